@@ -1,0 +1,1 @@
+# basestation: see the issue that builds it.

@@ -1,0 +1,1 @@
+# firmware: see the issue that builds it.

@@ -1,0 +1,1 @@
+# hil: see the issue that builds it.

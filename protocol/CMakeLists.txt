@@ -1,0 +1,1 @@
+# protocol: see the issue that builds it.

@@ -1,0 +1,1 @@
+# AVR image checks: added with the core's AVR proof image.

@@ -1,0 +1,39 @@
+# Rules for the code that runs on the eBug as well as on the host (common/, protocol/, the
+# firmware application): C++14, no exceptions, no RTTI, and on the host no C++ standard library
+# headers at all (-nostdinc++), so that a stray <array> fails here before it fails on avr-gcc 5.4.
+
+set(EBUG_HOST_WARNINGS -Wall -Wextra -Werror -Wshadow -Wpedantic)
+
+# ebug_host_warnings(<target>): warnings-as-errors for any host target.
+function(ebug_host_warnings target)
+  if(NOT EBUG_AVR)
+    target_compile_options(${target} PRIVATE ${EBUG_HOST_WARNINGS})
+  endif()
+endfunction()
+
+# ebug_portable_library(<name> SOURCES <src>... [INCLUDE <dir>] [DEPENDS <lib>...])
+# A static library of portable code. On the host a second object library <name>_cxx20 compiles
+# the same sources as C++20 to catch portability mistakes in both directions.
+function(ebug_portable_library name)
+  cmake_parse_arguments(ARG "" "INCLUDE" "SOURCES;DEPENDS" ${ARGN})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${ARG_INCLUDE})
+  target_link_libraries(${name} PUBLIC ${ARG_DEPENDS})
+  set_target_properties(${name} PROPERTIES CXX_STANDARD 14 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_compile_options(${name} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-fno-exceptions -fno-rtti>)
+  if(EBUG_AVR)
+    ebug_avr_target(${name})
+  else()
+    ebug_host_warnings(${name})
+    target_compile_options(${name} PRIVATE -nostdinc++ -Wdouble-promotion)
+    add_library(${name}_cxx20 OBJECT ${ARG_SOURCES})
+    target_include_directories(${name}_cxx20 PRIVATE ${ARG_INCLUDE})
+    foreach(dep IN LISTS ARG_DEPENDS)
+      target_include_directories(${name}_cxx20 PRIVATE $<TARGET_PROPERTY:${dep},INTERFACE_INCLUDE_DIRECTORIES>)
+    endforeach()
+    set_target_properties(${name}_cxx20 PROPERTIES CXX_STANDARD 20 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+    target_compile_options(${name}_cxx20 PRIVATE ${EBUG_HOST_WARNINGS} -nostdinc++ -fno-exceptions -fno-rtti)
+    # Built with `all`, so a C++20-only break fails every host build.
+    add_custom_target(${name}_cxx20_check ALL DEPENDS ${name}_cxx20)
+  endif()
+endfunction()
