@@ -1,6 +1,2 @@
-ebug_gtest(core_tests
-  SOURCES
-    angle_test.cpp
-    params_test.cpp
-    observation_test.cpp
-  LIBS ebug_core)
+file(GLOB EBUG_CORE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+ebug_gtest(core_tests SOURCES ${EBUG_CORE_TEST_SOURCES} LIBS ebug_core)
