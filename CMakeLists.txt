@@ -20,8 +20,8 @@ else()
     add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
     add_link_options(-fsanitize=address,undefined)
   endif()
-  enable_testing()
 endif()
+enable_testing()
 
 # Dependencies point one way: common <- protocol <- firmware <- hil <- basestation; tests on all.
 add_subdirectory(common)

@@ -30,3 +30,74 @@ function(ebug_avr_image target)
     COMMAND ${AVR_SIZE} -C --mcu=${ARG_MCU} ${out}.elf
     VERBATIM)
 endfunction()
+
+# --- simavr cycle benchmarks -------------------------------------------------------------------
+# simavr has no XMEGA core, so cycle counts come from the same code built for an atmega1284p, a
+# +-10 % proxy (FACTS.md). The runner is a host program, built here with the host C compiler.
+set(EBUG_AVR_BENCH_MCU "atmega1284p" CACHE STRING "MCU of the simavr cycle-count proxy images")
+find_program(EBUG_HOST_CC NAMES cc gcc NO_CMAKE_FIND_ROOT_PATH)
+# A Generic (bare-metal) toolchain searches no host prefixes, so name them.
+find_path(EBUG_SIMAVR_INCLUDE sim_avr.h PATHS /usr/include /usr/local/include PATH_SUFFIXES simavr
+  NO_CMAKE_FIND_ROOT_PATH)
+set(EBUG_AVR_TESTS_DIR ${CMAKE_SOURCE_DIR}/tests/avr)
+set(EBUG_AVR_CYCLES ${CMAKE_BINARY_DIR}/bin/ebug-avr-cycles)
+
+if(EBUG_HOST_CC AND EBUG_SIMAVR_INCLUDE)
+  add_custom_command(OUTPUT ${EBUG_AVR_CYCLES}
+    COMMAND ${EBUG_HOST_CC} -O2 -Wall -Wextra -Werror -I${EBUG_SIMAVR_INCLUDE}
+            ${EBUG_AVR_TESTS_DIR}/runner/ebug_avr_cycles.c -o ${EBUG_AVR_CYCLES} -lsimavr -lelf
+    DEPENDS ${EBUG_AVR_TESTS_DIR}/runner/ebug_avr_cycles.c
+    COMMENT "Building the simavr cycle runner (host)")
+  add_custom_target(ebug-avr-cycles ALL DEPENDS ${EBUG_AVR_CYCLES})
+else()
+  message(WARNING "simavr or a host C compiler is missing: no AVR cycle benchmarks")
+endif()
+
+# ebug_avr_cycle_bench(<name> SOURCES <src>... LIBS <portable lib>... [BUDGET <id:mean>...]
+#                      [BUDGET_MAX <id:max>...])
+# An atmega1284p image that marks segments with tests/avr/include/cycle_mark.h, a CTest
+# `avr_cycles_<name>` that runs it in simavr and fails past a cycle budget (simulated cycles are
+# deterministic, so this is no timed test), and a target `bench-<name>` that prints the table.
+function(ebug_avr_cycle_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;BUDGET;BUDGET_MAX" ${ARGN})
+  if(NOT TARGET ebug-avr-cycles)
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES} ${EBUG_AVR_TESTS_DIR}/include/bench_mcu.c)
+  target_include_directories(${name} PRIVATE ${EBUG_AVR_TESTS_DIR}/include ${EBUG_SIMAVR_INCLUDE}/avr)
+  foreach(lib IN LISTS ARG_LIBS)
+    target_link_libraries(${name} PRIVATE ${lib}_${EBUG_AVR_BENCH_MCU})
+  endforeach()
+  set_target_properties(${name} PROPERTIES CXX_STANDARD 14 CXX_EXTENSIONS OFF)
+  target_link_options(${name} PRIVATE -Wl,--undefined=_mmcu,--section-start=.mmcu=0x910000)
+  ebug_avr_image(${name} MCU ${EBUG_AVR_BENCH_MCU})
+  set(budget_args)
+  foreach(b IN LISTS ARG_BUDGET)
+    list(APPEND budget_args --budget ${b})
+  endforeach()
+  foreach(b IN LISTS ARG_BUDGET_MAX)
+    list(APPEND budget_args --budget-max ${b})
+  endforeach()
+  set(elf ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${name}.elf)
+  add_test(NAME avr_cycles_${name} COMMAND ${EBUG_AVR_CYCLES} ${elf} ${budget_args})
+  set_tests_properties(avr_cycles_${name} PROPERTIES LABELS "avr;cycles")
+  add_custom_target(bench-${name} COMMAND ${EBUG_AVR_CYCLES} ${elf} ${budget_args}
+    DEPENDS ${name} ebug-avr-cycles USES_TERMINAL)
+endfunction()
+
+# ebug_avr_image_checks(<target> FLASH_MAX <bytes> RAM_MAX <bytes> [EEPROM_MAX <bytes>])
+# CTests on a linked image: no heap or exception symbol, and flash / static RAM (data + bss) /
+# EEPROM within budget. Prints the sizes it measured.
+function(ebug_avr_image_checks target)
+  cmake_parse_arguments(ARG "" "FLASH_MAX;RAM_MAX;EEPROM_MAX" "" ${ARGN})
+  if(NOT ARG_EEPROM_MAX)
+    set(ARG_EEPROM_MAX 2048)
+  endif()
+  set(elf ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${target}.elf)
+  add_test(NAME avr_symbols_${target}
+    COMMAND ${CMAKE_COMMAND} -DNM=${AVR_NM} -DELF=${elf} -P ${EBUG_AVR_TESTS_DIR}/check_symbols.cmake)
+  add_test(NAME avr_size_${target}
+    COMMAND ${CMAKE_COMMAND} -DSIZE=${AVR_SIZE} -DELF=${elf} -DFLASH_MAX=${ARG_FLASH_MAX}
+            -DRAM_MAX=${ARG_RAM_MAX} -DEEPROM_MAX=${ARG_EEPROM_MAX} -P ${EBUG_AVR_TESTS_DIR}/check_size.cmake)
+  set_tests_properties(avr_symbols_${target} avr_size_${target} PROPERTIES LABELS "avr")
+endfunction()
