@@ -47,8 +47,10 @@ struct ParamEntry {
   size_t offset;
 };
 
-#define EBUG_PARAM_F(member, lo, hi) {{#member, lo, hi}, Field::kFloat, offsetof(Params, member)}
-#define EBUG_PARAM_MS(member, lo, hi) {{#member, lo, hi}, Field::kMillis, offsetof(Params, member)}
+#define EBUG_PARAM_F(member, lo, hi) \
+  { {#member, lo, hi}, Field::kFloat, offsetof(Params, member) }
+#define EBUG_PARAM_MS(member, lo, hi) \
+  { {#member, lo, hi}, Field::kMillis, offsetof(Params, member) }
 
 // Indexed by ParamId; the ranges reject values that make an equation meaningless (division by
 // zero, a negative radius), not values that are merely unusual.
@@ -153,7 +155,8 @@ Status params_validate(const Params& p) {
       return Status::kInvalidArgument;
     }
   }
-  const bool zones_ordered = p.r_stop_mm < p.r_wf_mm && p.r_wf_mm < p.r_avoid_mm && p.r_avoid_mm <= p.r_scan_mm;
+  const bool zones_ordered =
+      p.r_stop_mm < p.r_wf_mm && p.r_wf_mm < p.r_avoid_mm && p.r_avoid_mm <= p.r_scan_mm;
   const bool omega_ordered = p.omega_min_rad_s <= p.omega_max_rad_s;
   return zones_ordered && omega_ordered ? Status::kOk : Status::kInvalidArgument;
 }

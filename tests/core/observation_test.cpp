@@ -7,7 +7,9 @@
 namespace ebug::core {
 namespace {
 
-SensedObject obstacle_at(float range_mm) { return SensedObject{ObjectKind::kObstacle, kNoRobot, range_mm, 0.0f, 0.0f}; }
+SensedObject obstacle_at(float range_mm) {
+  return SensedObject{ObjectKind::kObstacle, kNoRobot, range_mm, 0.0f, 0.0f};
+}
 
 TEST(Observation, OverflowKeepsTheNearestAndSaysSo) {
   Observation obs;

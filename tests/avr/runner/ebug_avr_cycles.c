@@ -17,7 +17,7 @@
 
 #define MAX_SEGMENTS 256
 #define MAX_BUDGETS 32
-#define GPIOR0_DATA_ADDR 0x3E /* atmega1284p: GPIOR0 is I/O 0x1E */
+#define GPIOR0_DATA_ADDR 0x3E  /* atmega1284p: GPIOR0 is I/O 0x1E */
 #define MARK_OVERHEAD_CYCLES 2 /* the two `out` instructions of a begin/end pair */
 
 struct segment {

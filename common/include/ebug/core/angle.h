@@ -8,8 +8,12 @@ namespace core {
 constexpr float kPi = 3.14159265358979323846f;
 constexpr float kTwoPi = 2.0f * kPi;
 
-constexpr float deg_to_rad(float deg) { return deg * (kPi / 180.0f); }
-constexpr float rad_to_deg(float rad) { return rad * (180.0f / kPi); }
+constexpr float deg_to_rad(float deg) {
+  return deg * (kPi / 180.0f);
+}
+constexpr float rad_to_deg(float rad) {
+  return rad * (180.0f / kPi);
+}
 
 // Wraps to (-pi, pi], the range of eq. 11.
 float wrap_rad(float angle_rad);

@@ -21,12 +21,12 @@
 namespace ebug {
 namespace core {
 
-constexpr uint8_t kMaxRobots = EBUG_MAX_ROBOTS;        // robots in one formation = formation positions
+constexpr uint8_t kMaxRobots = EBUG_MAX_ROBOTS;  // robots in one formation = formation positions
 constexpr uint8_t kMaxFps = EBUG_MAX_ROBOTS;
-constexpr uint8_t kMaxObjects = EBUG_MAX_OBJECTS;      // sensed objects per control step
-constexpr uint8_t kMaxShapes = EBUG_MAX_SHAPES;        // shapes a formation may morph between
+constexpr uint8_t kMaxObjects = EBUG_MAX_OBJECTS;             // sensed objects per control step
+constexpr uint8_t kMaxShapes = EBUG_MAX_SHAPES;               // shapes a formation may morph between
 constexpr uint8_t kMaxPeerMessages = EBUG_MAX_PEER_MESSAGES;  // peer messages in or out per step
-constexpr uint8_t kMaxLocalLeaders = 2;                // an FP has one or two local leaders
+constexpr uint8_t kMaxLocalLeaders = 2;                       // an FP has one or two local leaders
 
 constexpr uint8_t kNoRobot = 0xFF;  // robot id meaning "none"
 constexpr uint8_t kNoFp = 0xFF;     // FP index meaning "unassigned"

@@ -12,30 +12,30 @@ namespace ebug {
 namespace core {
 
 struct Params {
-  float l_constraint0_mm;      // l_constraint(0): nominal LL distance, centre to centre
-  float v_leader_mm_s;         // V_leader of eq. 5: mm/s per decade of e_forward (Table I: 30, no unit)
-  float k_omega_per_s;         // K_omega of eq. 6
-  float r_dzone_mm;            // R_dzone of eq. 6
-  float r_avoid_mm;            // R_avoid: obstacle avoidance zone, from the body edge
-  float r_wf_mm;               // R_wf: wall-following zone
-  float r_stop_mm;             // R_stop: the VC output is 0 inside it
-  float r_scan_mm;             // R_scan: sensing range (not in Table I)
-  float k_rise;                // K_rise of eq. 9
-  float omega_min_rad_s;       // omega_min of eq. 14
-  float omega_max_rad_s;       // omega_max of eq. 14
-  float k_scale;               // K_scale of eqs. 16-17, per control step
-  float k_scale_min;           // K_scale_min of eq. 16
-  float k_morph;               // K_morph: hysteresis factor of morphing
-  uint32_t t_morph_ms;         // T_morph: minimum time between morphs
-  float theta_side_rad;        // Theta_side of wall following and escape
-  float v_lock_mm_s;           // V_lock of wall following
-  float v_trap_mm_s;           // V_trap: below it for T_trap means trapped (not in Table I)
-  uint32_t t_trap_ms;          // T_trap
-  uint32_t t_escape_ms;        // T_escape
-  float escape_step_rad;       // resolution of the theta_escape search (paper: 1 degree)
-  float body_diameter_mm;      // robot body disc (eBug: 120 mm)
-  float v_max_mm_s;            // clamp on |v| sent to the drive
-  float omega_max_out_rad_s;   // clamp on |omega| sent to the drive
+  float l_constraint0_mm;     // l_constraint(0): nominal LL distance, centre to centre
+  float v_leader_mm_s;        // V_leader of eq. 5: mm/s per decade of e_forward (Table I: 30, no unit)
+  float k_omega_per_s;        // K_omega of eq. 6
+  float r_dzone_mm;           // R_dzone of eq. 6
+  float r_avoid_mm;           // R_avoid: obstacle avoidance zone, from the body edge
+  float r_wf_mm;              // R_wf: wall-following zone
+  float r_stop_mm;            // R_stop: the VC output is 0 inside it
+  float r_scan_mm;            // R_scan: sensing range (not in Table I)
+  float k_rise;               // K_rise of eq. 9
+  float omega_min_rad_s;      // omega_min of eq. 14
+  float omega_max_rad_s;      // omega_max of eq. 14
+  float k_scale;              // K_scale of eqs. 16-17, per control step
+  float k_scale_min;          // K_scale_min of eq. 16
+  float k_morph;              // K_morph: hysteresis factor of morphing
+  uint32_t t_morph_ms;        // T_morph: minimum time between morphs
+  float theta_side_rad;       // Theta_side of wall following and escape
+  float v_lock_mm_s;          // V_lock of wall following
+  float v_trap_mm_s;          // V_trap: below it for T_trap means trapped (not in Table I)
+  uint32_t t_trap_ms;         // T_trap
+  uint32_t t_escape_ms;       // T_escape
+  float escape_step_rad;      // resolution of the theta_escape search (paper: 1 degree)
+  float body_diameter_mm;     // robot body disc (eBug: 120 mm)
+  float v_max_mm_s;           // clamp on |v| sent to the drive
+  float omega_max_out_rad_s;  // clamp on |omega| sent to the drive
 };
 
 // Table I (and the documented choices for what it leaves open).
