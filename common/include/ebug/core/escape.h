@@ -1,0 +1,64 @@
+// Escaping local minima, §3.5: trap detection, the theta_escape search and the forced escape motion.
+#ifndef EBUG_CORE_ESCAPE_H
+#define EBUG_CORE_ESCAPE_H
+
+#include <stdint.h>
+
+#include "ebug/core/observation.h"
+#include "ebug/core/params.h"
+#include "ebug/core/status.h"
+
+namespace ebug {
+namespace core {
+
+// The theta_escape search (Fig. 5). Candidates are k * escape_step_rad from the centre of the
+// robot's FRONT arc (the escape motion is forwards), tried in the order
+//   0, +1, -1, +2, -2, ..., +K, -K     with K = floor(pi / escape_step_rad)
+// (+ = counter-clockwise); when K steps reach 180 degrees the candidate -K is the same angle and is
+// skipped. A candidate is clear when every object within R_avoid (strictly nearer) is more than
+// Theta_side away from it. Cost: one pass over the objects marking blocked candidates in a bitmap
+// (no trigonometry), then one pass over the candidates; boundary cases are decided to float
+// rounding. Returns kOk and the first clear angle in (-pi, pi], kNotFound if no candidate is clear
+// (*theta_escape_rad untouched), kInvalidArgument if escape_step_rad is finer than
+// pi / kMaxEscapeStepsPerSide.
+Status escape_find_angle(const Observation& obs, const Params& params, float* theta_escape_rad);
+
+// Caller-owned state of trap detection and escape; start with escape_init().
+struct EscapeState {
+  bool slow;      // |v_final| < V_trap (outside the dead zone) since slow_since_ms
+  bool escaping;  // forced escape motion in progress since escape_start_ms
+  uint32_t slow_since_ms;
+  uint32_t escape_start_ms;
+  uint32_t last_update_ms;
+  float theta_escape_rad;  // the angle found when the escape started (robot frame at that time)
+  float turn_left_rad;     // remaining turn to theta_escape, dead-reckoned from the commanded omega
+  float omega_rad_s;       // omega commanded in the previous step (for the dead reckoning)
+};
+
+void escape_init(EscapeState* state);
+
+struct EscapeStep {
+  bool active;          // escaping: v_mm_s / omega_rad_s replace VC, AVC and avoidance
+  bool trapped_now;     // the trap was declared in this step (the search ran)
+  bool no_clear_angle;  // the trap was declared but no candidate was clear; normal control goes on
+                        // and the trap timer restarts (next search after another T_trap)
+  float v_mm_s;         // forced forward speed (>= 0), valid when active
+  float omega_rad_s;    // turn towards theta_escape, valid when active
+};
+
+// One control step of §3.5. Inputs: the time, this step's VC output (eq. 5) and v_final (eq. 12,
+// after wall following), the distance error to the FP (eq. 4) and the observation.
+// Trap detection: |v_final| < V_trap held for T_trap while d_error > R_dzone (a robot in its dead zone
+// is where it belongs, not trapped). A zero-radius turn keeps |v_final| near 0 for less than T_trap,
+// so it is not declared a trap; any step with |v_final| >= V_trap restarts the timer.
+// Escape: omega = K_omega * (remaining turn to theta_escape), clamped to omega_max_out; the robot
+// moves forwards at the magnitude of v_final recomputed each step for forward motion (eqs. 9-12 with
+// |v_vc|, so R_stop still stops it), times max(0, cos(remaining turn)) so it does not drive sideways
+// into what it is turning away from. After T_escape normal control resumes and the trap timer restarts.
+EscapeStep escape_update(EscapeState* state, uint32_t now_ms, float v_vc_mm_s, float v_final_mm_s,
+                         float d_error_mm, const Observation& obs, const Params& params);
+
+}  // namespace core
+}  // namespace ebug
+
+#endif

@@ -1,0 +1,55 @@
+// One robot's motion for one control step: VC + AVC (§2.2), avoidance (§3.1), wall following (§3.4)
+// and escape (§3.5) combined in the order the paper describes. The formation layer computes the
+// errors to the FP and calls this; it knows nothing of formations itself.
+#ifndef EBUG_CORE_LOCAL_MOTION_H
+#define EBUG_CORE_LOCAL_MOTION_H
+
+#include <stdint.h>
+
+#include "ebug/core/avoidance.h"
+#include "ebug/core/escape.h"
+#include "ebug/core/observation.h"
+#include "ebug/core/params.h"
+
+namespace ebug {
+namespace core {
+
+struct MotionInput {
+  uint32_t now_ms;
+  float e_forward_mm;       // eq. 2 to the FP (a two-LL follower: the combined error, formation layer)
+  float e_normal_mm;        // eq. 3
+  float theta_heading_rad;  // the robot's heading in the formation frame (angular_controller.h)
+  const Observation* obs;   // this step's sensed objects (must not be null)
+};
+
+enum class MotionMode : uint8_t {
+  kFormation = 0,      // VC + AVC only
+  kAvoiding = 1,       // an object within R_avoid: eqs. 9-15
+  kStopped = 2,        // a blocking object within R_stop: v = 0, still turning away
+  kWallFollowing = 3,  // v forced to +-V_lock (§3.4), omega from eq. 15
+  kEscaping = 4,       // forced escape motion (§3.5)
+};
+
+struct MotionState {
+  EscapeState escape;
+};
+
+void motion_init(MotionState* state);
+
+struct MotionCommand {
+  float v_mm_s;       // clamped to +-v_max_mm_s
+  float omega_rad_s;  // clamped to +-omega_max_out_rad_s
+  MotionMode mode;
+  bool object_in_avoid;  // some object within R_avoid (the morphing trigger of §3.3)
+  bool trapped_now;      // a trap was declared this step
+  bool no_clear_angle;   // ... and the theta_escape search found no clear angle
+  float v_vc_mm_s;       // eq. 5 output, for logs
+  float d_error_mm;      // eq. 4
+};
+
+MotionCommand motion_step(const MotionInput& input, MotionState* state, const Params& params);
+
+}  // namespace core
+}  // namespace ebug
+
+#endif
