@@ -30,6 +30,8 @@ constexpr uint8_t kMaxObjects = EBUG_MAX_OBJECTS;             // sensed objects 
 constexpr uint8_t kMaxShapes = EBUG_MAX_SHAPES;               // shapes a formation may morph between
 constexpr uint8_t kMaxPeerMessages = EBUG_MAX_PEER_MESSAGES;  // peer messages in or out per step
 constexpr uint8_t kMaxLocalLeaders = 2;                       // an FP has one or two local leaders
+// theta_escape candidates on each side of 0 (§3.5): 360 allows a 0.5-degree search resolution.
+constexpr uint16_t kMaxEscapeStepsPerSide = EBUG_MAX_ESCAPE_STEPS_PER_SIDE;
 
 constexpr uint8_t kNoRobot = 0xFF;  // robot id meaning "none"
 constexpr uint8_t kNoFp = 0xFF;     // FP index meaning "unassigned"
