@@ -1,1 +1,22 @@
-# firmware: see the issue that builds it.
+# eBug firmware: the portable application (src/, compiled for the robot and the host), the
+# ATxmega128A1 layer and image (xmega/, AVR only) and the host board (host/, host only).
+# Until protocol/ lands the application builds without it (its protocol-facing parts come later).
+set(EBUG_FIRMWARE_DEPENDS ebug_core)
+if(TARGET ebug_protocol)
+  list(PREPEND EBUG_FIRMWARE_DEPENDS ebug_protocol)
+endif()
+file(GLOB EBUG_FIRMWARE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+ebug_portable_library(ebug_firmware_app
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  SOURCES ${EBUG_FIRMWARE_APP_SOURCES}
+  DEPENDS ${EBUG_FIRMWARE_DEPENDS})
+
+if(EBUG_AVR AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/xmega/image.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/xmega/image.cmake)
+elseif(NOT EBUG_AVR)
+  file(GLOB EBUG_FIRMWARE_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/src/*.cpp)
+  add_library(ebug_firmware_host STATIC ${EBUG_FIRMWARE_HOST_SOURCES})
+  target_include_directories(ebug_firmware_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host/include)
+  target_link_libraries(ebug_firmware_host PUBLIC ebug_firmware_app)
+  ebug_host_warnings(ebug_firmware_host)
+endif()

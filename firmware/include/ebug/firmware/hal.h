@@ -52,9 +52,10 @@ struct Hal {
   // Driver ENABLE line (true = coils powered, holding torque).
   void (*stepper_set_enabled)(void* context, Wheel wheel, bool enabled);
   void (*stepper_set_microstep)(void* context, Microstep mode);
-  // One STEP pulse every `period_ticks` timer ticks; 0 stops the pulses. `forward` is the DIR line;
-  // the application changes it only while that wheel emits no pulses. A new period takes effect at
-  // the next pulse boundary (buffered), so no pulse is ever cut short or doubled.
+  // One STEP pulse every `period_ticks` timer ticks, `forward` is the DIR line. Starting from no
+  // pulses, the first pulse comes one period after the call; a new nonzero period takes effect at the
+  // next pulse boundary (buffered), so no pulse is cut short or doubled; 0 stops the pulses at once.
+  // The application changes `forward` only in a call that follows a call with period 0.
   void (*stepper_set_period)(void* context, Wheel wheel, uint16_t period_ticks, bool forward);
   // STEP pulses emitted since power-up, +1 per pulse with DIR forward, -1 per pulse backwards.
   int32_t (*stepper_steps)(void* context, Wheel wheel);

@@ -1,0 +1,183 @@
+#include "ebug/firmware/stepper_drive.h"
+
+namespace ebug {
+namespace firmware {
+
+namespace {
+
+constexpr int32_t kMicroPerStep = 1000000;  // commanded_micro unit: 1e-6 step = 1 mHz x 1 ms
+// Rate correction per step of position error. One step of error moves the rate by 20 Hz, about
+// what the default ramp changes per millisecond, so the loop never fights the acceleration limit
+// yet removes a period-rounding error (< 0.25 % of the rate with a 4 MHz timer) within one step.
+constexpr int32_t kPositionGainMhzPerStep = 20000;
+// Longest slice of one integration step: keeps ramp_mhz * dt inside int32.
+constexpr uint32_t kMaxSliceMs = 100;
+
+int32_t clamp_i32(int32_t value, int32_t lo, int32_t hi) {
+  return value < lo ? lo : (value > hi ? hi : value);
+}
+
+int32_t abs_i32(int32_t value) {
+  return value < 0 ? -value : value;
+}
+
+void program(const Hal& hal, Wheel wheel, WheelDrive* w, uint16_t period_ticks, bool forward) {
+  if (w->period_ticks != 0 && (period_ticks == 0 || forward != w->forward)) {
+    // DIR may only change while the wheel emits no pulses (Hal contract).
+    hal.stepper_set_period(hal.context, wheel, 0, w->forward);
+    w->period_ticks = 0;
+  }
+  if (period_ticks != w->period_ticks || forward != w->forward) {
+    hal.stepper_set_period(hal.context, wheel, period_ticks, forward);
+    w->period_ticks = period_ticks;
+    w->forward = forward;
+  }
+}
+
+void ramp_and_integrate(WheelDrive* w, int32_t accel_step_mhz, uint32_t dt_ms) {
+  if (w->target_mhz > w->ramp_mhz) {
+    w->ramp_mhz =
+        (w->target_mhz - w->ramp_mhz > accel_step_mhz) ? w->ramp_mhz + accel_step_mhz : w->target_mhz;
+  } else if (w->target_mhz < w->ramp_mhz) {
+    w->ramp_mhz =
+        (w->ramp_mhz - w->target_mhz > accel_step_mhz) ? w->ramp_mhz - accel_step_mhz : w->target_mhz;
+  }
+  const int32_t total = w->commanded_micro + w->ramp_mhz * static_cast<int32_t>(dt_ms);
+  int32_t whole = total / kMicroPerStep;
+  int32_t rest = total % kMicroPerStep;
+  if (rest < 0) {
+    rest += kMicroPerStep;
+    whole -= 1;
+  }
+  w->commanded_steps += whole;
+  w->commanded_micro = rest;
+}
+
+// Signed pulse rate (mHz) that makes the counted position follow the commanded one; 0 = no pulses.
+int32_t pulse_rate_mhz(const WheelDrive& w, const StepperLimits& limits) {
+  const int32_t min_mhz = static_cast<int32_t>(limits.min_step_hz) * 1000;
+  const int32_t max_mhz = static_cast<int32_t>(limits.max_step_hz) * 1000;
+  const int32_t error_steps = w.commanded_steps - w.counted_steps;
+  if (abs_i32(w.ramp_mhz) >= min_mhz) {
+    const int32_t wanted = w.ramp_mhz + error_steps * kPositionGainMhzPerStep;
+    return w.ramp_mhz > 0 ? clamp_i32(wanted, min_mhz, max_mhz) : clamp_i32(wanted, -max_mhz, -min_mhz);
+  }
+  // Slower than a pulse train can go: emit the owed steps in bursts at the minimum rate, never
+  // against the direction of travel (a step ahead is made good by waiting, not by reversing).
+  if (error_steps == 0) return 0;
+  const bool owed_forward = error_steps > 0;
+  if (w.ramp_mhz != 0 && owed_forward != (w.ramp_mhz > 0)) return 0;
+  return owed_forward ? min_mhz : -min_mhz;
+}
+
+uint16_t period_for(uint32_t timer_hz, int32_t rate_mhz) {
+  const uint32_t rate_hz = static_cast<uint32_t>(abs_i32(rate_mhz)) / 1000u;
+  if (rate_hz == 0) return 0;
+  const uint32_t period = (timer_hz + rate_hz / 2u) / rate_hz;
+  if (period < 1u) return 1u;
+  return period > 0xFFFFu ? static_cast<uint16_t>(0xFFFFu) : static_cast<uint16_t>(period);
+}
+
+}  // namespace
+
+StepperLimits default_stepper_limits() {
+  StepperLimits limits;
+  limits.min_step_hz = 500;
+  limits.max_step_hz = 9000;
+  limits.accel_step_hz_per_s = 20000;
+  return limits;
+}
+
+bool stepper_limits_valid(const StepperLimits& limits) {
+  return limits.min_step_hz > 0 && limits.min_step_hz <= limits.max_step_hz &&
+         limits.accel_step_hz_per_s > 0 && limits.accel_step_hz_per_s <= 1000000u;
+}
+
+void stepper_init(StepperDrive* drive, const Hal* hal, const StepperLimits& limits, Microstep mode) {
+  drive->hal = hal;
+  drive->limits = limits;
+  drive->enabled = false;
+  hal->stepper_set_microstep(hal->context, mode);
+  for (uint8_t i = 0; i < kWheelCount; ++i) {
+    const Wheel wheel = static_cast<Wheel>(i);
+    WheelDrive& w = drive->wheels[i];
+    hal->stepper_set_period(hal->context, wheel, 0, true);
+    hal->stepper_set_enabled(hal->context, wheel, false);
+    w.target_mhz = 0;
+    w.ramp_mhz = 0;
+    w.counted_steps = hal->stepper_steps(hal->context, wheel);
+    w.commanded_steps = w.counted_steps;
+    w.commanded_micro = 0;
+    w.period_ticks = 0;
+    w.forward = true;
+  }
+}
+
+void stepper_stop_now(StepperDrive* drive) {
+  const Hal& hal = *drive->hal;
+  for (uint8_t i = 0; i < kWheelCount; ++i) {
+    const Wheel wheel = static_cast<Wheel>(i);
+    WheelDrive& w = drive->wheels[i];
+    program(hal, wheel, &w, 0, w.forward);
+    w.target_mhz = 0;
+    w.ramp_mhz = 0;
+    // Read after the pulses stopped, so this is the final position.
+    w.counted_steps = hal.stepper_steps(hal.context, wheel);
+    w.commanded_steps = w.counted_steps;
+    w.commanded_micro = 0;
+  }
+}
+
+void stepper_set_enabled(StepperDrive* drive, bool enabled) {
+  if (!enabled) stepper_stop_now(drive);
+  const Hal& hal = *drive->hal;
+  for (uint8_t i = 0; i < kWheelCount; ++i)
+    hal.stepper_set_enabled(hal.context, static_cast<Wheel>(i), enabled);
+  drive->enabled = enabled;
+}
+
+void stepper_set_target(StepperDrive* drive, Wheel wheel, float step_hz) {
+  const float max_hz = static_cast<float>(drive->limits.max_step_hz);
+  float clamped = step_hz;
+  if (!(clamped == clamped)) clamped = 0.0f;  // NaN commands stand still
+  if (clamped > max_hz) clamped = max_hz;
+  if (clamped < -max_hz) clamped = -max_hz;
+  drive->wheels[static_cast<uint8_t>(wheel)].target_mhz = static_cast<int32_t>(clamped * 1000.0f);
+}
+
+void stepper_update(StepperDrive* drive, uint32_t dt_ms) {
+  if (!drive->enabled) return;
+  const Hal& hal = *drive->hal;
+  for (uint8_t i = 0; i < kWheelCount; ++i) {
+    WheelDrive& w = drive->wheels[i];
+    uint32_t left_ms = dt_ms;
+    while (left_ms > 0) {
+      const uint32_t slice_ms = left_ms > kMaxSliceMs ? kMaxSliceMs : left_ms;
+      const int32_t accel_step_mhz = static_cast<int32_t>(drive->limits.accel_step_hz_per_s * slice_ms);
+      ramp_and_integrate(&w, accel_step_mhz, slice_ms);
+      left_ms -= slice_ms;
+    }
+    const Wheel wheel = static_cast<Wheel>(i);
+    w.counted_steps = hal.stepper_steps(hal.context, wheel);
+    const int32_t rate_mhz = pulse_rate_mhz(w, drive->limits);
+    program(hal, wheel, &w, period_for(hal.step_timer_hz, rate_mhz),
+            rate_mhz != 0 ? rate_mhz > 0 : w.forward);
+  }
+}
+
+bool stepper_at_rest(const StepperDrive& drive) {
+  for (uint8_t i = 0; i < kWheelCount; ++i) {
+    const WheelDrive& w = drive.wheels[i];
+    if (w.target_mhz != 0 || w.ramp_mhz != 0 || w.period_ticks != 0 || w.commanded_steps != w.counted_steps) {
+      return false;
+    }
+  }
+  return true;
+}
+
+float stepper_rate_hz(const StepperDrive& drive, Wheel wheel) {
+  return static_cast<float>(drive.wheels[static_cast<uint8_t>(wheel)].ramp_mhz) * 0.001f;
+}
+
+}  // namespace firmware
+}  // namespace ebug
