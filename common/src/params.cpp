@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "ebug/core/angle.h"
+#include "ebug/core/capacity.h"
 
 namespace ebug {
 namespace core {
@@ -75,7 +76,7 @@ const ParamEntry kParamTable[] = {
     EBUG_PARAM_F(v_trap_mm_s, 0.0f, 1000.0f),
     EBUG_PARAM_MS(t_trap_ms, 0.0f, 600000.0f),
     EBUG_PARAM_MS(t_escape_ms, 0.0f, 600000.0f),
-    EBUG_PARAM_F(escape_step_rad, 0.001f, kPi),
+    EBUG_PARAM_F(escape_step_rad, kPi / kMaxEscapeStepsPerSide, kPi),  // escape.h bitmap capacity
     EBUG_PARAM_F(body_diameter_mm, 1.0f, 2000.0f),
     EBUG_PARAM_F(v_max_mm_s, 0.0f, 5000.0f),
     EBUG_PARAM_F(omega_max_out_rad_s, 0.0f, 100.0f),

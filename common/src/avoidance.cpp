@@ -1,0 +1,96 @@
+#include "ebug/core/avoidance.h"
+
+#include <math.h>
+
+#include "ebug/core/angle.h"
+
+namespace ebug {
+namespace core {
+
+namespace {
+
+constexpr float kRightAngleRad = 0.5f * kPi;
+
+float clamp_range_mm(float d_object_mm, float limit_mm) {
+  if (d_object_mm < 0.0f) {
+    return 0.0f;
+  }
+  return d_object_mm > limit_mm ? limit_mm : d_object_mm;
+}
+
+}  // namespace
+
+float motion_frame_bearing_rad(float bearing_rad, bool reversing) {
+  return reversing ? wrap_rad(bearing_rad - kPi) : bearing_rad;
+}
+
+float v_multiplier1(float d_object_mm, const Params& params) {
+  return 1.0f - expf(-(params.k_rise / params.r_avoid_mm) * (d_object_mm - params.r_wf_mm));  // eq. 9
+}
+
+float v_multiplier2(float theta_object_rad, float multiplier1) {
+  return fabsf(theta_object_rad) / kRightAngleRad * ((1.0f - multiplier1) / multiplier1) + 1.0f;  // eq. 10
+}
+
+float avoid_speed_factor(float d_object_mm, float theta_object_rad, const Params& params) {
+  const float m1 = v_multiplier1(d_object_mm, params);
+  const float product = m1 + fabsf(theta_object_rad) / kRightAngleRad * (1.0f - m1);  // m1 * m2 of eq. 10
+  return product > 0.0f ? product : 0.0f;                                             // max() of eq. 12
+}
+
+float omega_avoid_rad(float theta_object_rad) {
+  // Eq. 13, negated so that a positive (counter-clockwise) omega turns away from an object on the right.
+  return theta_object_rad > 0.0f ? theta_object_rad - kRightAngleRad : theta_object_rad + kRightAngleRad;
+}
+
+float omega_multiplier_per_s(float d_object_mm, const Params& params) {
+  const float d_mm = clamp_range_mm(d_object_mm, params.r_avoid_mm);
+  return d_mm * ((params.omega_min_rad_s - params.omega_max_rad_s) / params.r_avoid_mm) +
+         params.omega_max_rad_s;  // eq. 14
+}
+
+AvoidanceResult avoid_obstacles(float v_vc_mm_s, const Observation& obs, const Params& params) {
+  AvoidanceResult result;
+  result.active = false;
+  result.blocked = false;
+  result.stopped = false;
+  result.closest_index = kNoObject;
+  result.object_count = 0;
+  result.v_final_mm_s = v_vc_mm_s;
+  result.omega_final_rad_s = 0.0f;
+
+  const bool reversing = v_vc_mm_s < 0.0f;
+  float closest_theta_rad = 0.0f;
+  for (uint8_t i = 0; i < obs.object_count; ++i) {
+    const SensedObject& object = obs.objects[i];
+    if (!(object.range_mm < params.r_avoid_mm)) {
+      continue;
+    }
+    const float theta_rad = motion_frame_bearing_rad(object.bearing_rad, reversing);
+    result.active = true;
+    ++result.object_count;
+    result.omega_final_rad_s +=
+        omega_multiplier_per_s(object.range_mm, params) * omega_avoid_rad(theta_rad);  // eq. 15
+    const bool in_forward_arc = fabsf(theta_rad) <= kRightAngleRad;
+    if (in_forward_arc &&
+        (result.closest_index == kNoObject || object.range_mm < obs.objects[result.closest_index].range_mm)) {
+      result.closest_index = i;
+      closest_theta_rad = theta_rad;
+    }
+  }
+  if (result.closest_index == kNoObject) {
+    return result;
+  }
+  result.blocked = true;
+  const float d_closest_mm = obs.objects[result.closest_index].range_mm;
+  if (d_closest_mm < params.r_stop_mm) {
+    result.stopped = true;
+    result.v_final_mm_s = 0.0f;
+    return result;
+  }
+  result.v_final_mm_s = v_vc_mm_s * avoid_speed_factor(d_closest_mm, closest_theta_rad, params);  // eq. 12
+  return result;
+}
+
+}  // namespace core
+}  // namespace ebug

@@ -1,0 +1,41 @@
+#include "ebug/core/wall_following.h"
+
+#include <math.h>
+
+#include "ebug/core/avoidance.h"
+
+namespace ebug {
+namespace core {
+
+WallFollowResult wall_follow(float v_vc_mm_s, float d_error_mm, const Observation& obs,
+                             const Params& params) {
+  WallFollowResult result;
+  result.engaged = false;
+  result.v_mm_s = v_vc_mm_s;
+  if (!(d_error_mm > params.r_dzone_mm)) {
+    return result;
+  }
+  const bool reversing = v_vc_mm_s < 0.0f;
+  bool wall_beside = false;
+  for (uint8_t i = 0; i < obs.object_count; ++i) {
+    const SensedObject& object = obs.objects[i];
+    if (object.range_mm < params.r_stop_mm) {
+      return result;  // inside the safety margin: no forced motion
+    }
+    if (!(object.range_mm < params.r_wf_mm)) {
+      continue;
+    }
+    if (!(fabsf(motion_frame_bearing_rad(object.bearing_rad, reversing)) > params.theta_side_rad)) {
+      return result;  // something within R_wf lies ahead: the opening is not wide enough
+    }
+    wall_beside = true;
+  }
+  if (wall_beside) {
+    result.engaged = true;
+    result.v_mm_s = reversing ? -params.v_lock_mm_s : params.v_lock_mm_s;
+  }
+  return result;
+}
+
+}  // namespace core
+}  // namespace ebug
