@@ -1,0 +1,57 @@
+// The eBug's two stepper-driven wheels and the pose they produce: what the harness puts behind the
+// firmware's wheel interface. Wheel travel comes from the rotors (lost steps move nothing); the pose
+// follows by exact arc integration of the wheel travel between two calls of update_pose(), so the
+// harness calls it at least once per millisecond of simulated time.
+#ifndef EBUG_HIL_SIMULATED_DRIVE_H
+#define EBUG_HIL_SIMULATED_DRIVE_H
+
+#include <array>
+#include <cstdint>
+
+#include "ebug/hil/pose.h"
+#include "ebug/hil/stepper.h"
+
+namespace ebug::hil {
+
+enum class Wheel : uint8_t { kLeft = 0, kRight = 1 };
+
+struct DriveGeometry {
+  // The simulated robot's true geometry (the firmware holds its own belief in its parameters).
+  double wheel_diameter_mm = 40.0;  // assumed: FACTS.md found no public value
+  double track_width_mm = 70.0;     // assumed: ebug.inc puts the wheels about 35 mm off centre
+};
+
+struct DriveSettings {
+  StepperSettings stepper;
+  DriveGeometry geometry;
+  uint64_t seed = 1;  // each wheel draws from its own stream derived from it
+};
+
+// Throws std::invalid_argument naming the first setting out of range.
+void validate(const DriveSettings& settings);
+
+class SimulatedDrive {
+ public:
+  explicit SimulatedDrive(const DriveSettings& settings, Pose start = {});
+
+  SimulatedStepper& wheel(Wheel w) { return wheels_[static_cast<size_t>(w)]; }
+  const SimulatedStepper& wheel(Wheel w) const { return wheels_[static_cast<size_t>(w)]; }
+
+  // Moves the pose along the arc of the wheel travel since the previous call.
+  void update_pose();
+
+  const Pose& pose() const { return pose_; }
+  double wheel_travel_mm(Wheel w) const;  // signed rolling distance since the start
+  const DriveSettings& settings() const { return settings_; }
+
+ private:
+  DriveSettings settings_;
+  std::array<SimulatedStepper, 2> wheels_;
+  Pose pose_;
+  double integrated_left_mm_ = 0.0;
+  double integrated_right_mm_ = 0.0;
+};
+
+}  // namespace ebug::hil
+
+#endif

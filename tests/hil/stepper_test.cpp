@@ -1,0 +1,157 @@
+#include "ebug/hil/stepper.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ebug::hil {
+namespace {
+
+constexpr uint32_t kTimerHz = 4'000'000;
+
+StepperSettings settings() {
+  StepperSettings s;
+  s.timer_hz = kTimerHz;
+  return s;  // pull-in 100, pull-out 700 full steps/s, 5000 full steps/s^2, at 1/16: 1600 / 11200 Hz
+}
+
+// Feeds a pulse train that ramps from `from_hz` to `to_hz` at `accel_hz_s` and then holds `to_hz`
+// for `hold_pulses`, the way a timer with whole-tick periods would emit it.
+struct PulseTrain {
+  SimulatedStepper& stepper;
+  uint64_t tick = 0;
+  bool forward = true;
+
+  void run(double from_hz, double to_hz, double accel_hz_s, int hold_pulses) {
+    double rate_hz = from_hz;
+    while (true) {
+      const uint64_t period = static_cast<uint64_t>(std::llround(kTimerHz / rate_hz));
+      tick += period;
+      stepper.pulse(tick, forward);
+      if (rate_hz == to_hz) {
+        if (--hold_pulses <= 0) break;
+        continue;
+      }
+      const double dt_s = static_cast<double>(period) / kTimerHz;
+      rate_hz = to_hz > rate_hz ? std::min(to_hz, rate_hz + accel_hz_s * dt_s)
+                                : std::max(to_hz, rate_hz - accel_hz_s * dt_s);
+    }
+  }
+};
+
+TEST(SimulatedStepper, FollowsARampWithinTheLimitsWithoutLosingAStep) {
+  SimulatedStepper stepper(settings(), 1);
+  stepper.set_enabled(true);
+  stepper.set_microstep_divisor(16);
+  PulseTrain train{stepper};
+  train.run(500.0, 9000.0, 30000.0, 5000);  // 1875 full steps/s^2, top 562 full steps/s
+  train.run(9000.0, 500.0, 30000.0, 10);
+  EXPECT_EQ(stepper.lost_pulses(), 0u);
+  EXPECT_EQ(stepper.stall_count(), 0u);
+  EXPECT_EQ(stepper.rotor_units(), stepper.pulse_count() * SimulatedStepper::kRotorUnitsPerFullStep / 16);
+}
+
+TEST(SimulatedStepper, StallsBeyondThePullOutRate) {
+  SimulatedStepper stepper(settings(), 1);
+  stepper.set_enabled(true);
+  PulseTrain train{stepper};
+  train.run(500.0, 12800.0, 30000.0, 2000);  // 800 full steps/s: above the 700 pull-out
+  EXPECT_EQ(stepper.stall_count(), 1u);
+  EXPECT_FALSE(stepper.in_sync());
+  // Synchronism is lost where the ramp passes 11200 Hz; everything after it is lost.
+  EXPECT_GE(stepper.lost_pulses(), 2000u);
+  EXPECT_LT(stepper.rotor_units(), stepper.pulse_count() * 16);
+}
+
+TEST(SimulatedStepper, StallsWhenAskedToAccelerateTooFast) {
+  SimulatedStepper stepper(settings(), 1);
+  stepper.set_enabled(true);
+  PulseTrain train{stepper};
+  train.run(9000.0, 9000.0, 0.0, 1000);  // 0 -> 562 full steps/s in one pulse, below pull-out
+  EXPECT_EQ(stepper.stall_count(), 1u);
+  EXPECT_GT(stepper.lost_pulses(), 900u);
+  // It moved a little (less than the stall lag plus a pulse) before it slipped.
+  EXPECT_LE(stepper.rotor_units(), 3 * SimulatedStepper::kRotorUnitsPerFullStep);
+}
+
+TEST(SimulatedStepper, RecoversOnceTheRateFallsBelowPullIn) {
+  SimulatedStepper stepper(settings(), 1);
+  stepper.set_enabled(true);
+  PulseTrain train{stepper};
+  train.run(9000.0, 9000.0, 0.0, 200);
+  ASSERT_FALSE(stepper.in_sync());
+  const uint64_t lost = stepper.lost_pulses();
+  const int64_t rotor_before = stepper.rotor_units();
+  train.run(1000.0, 1000.0, 0.0, 100);  // 62.5 full steps/s: below pull-in
+  EXPECT_TRUE(stepper.in_sync());
+  EXPECT_EQ(stepper.lost_pulses(), lost);
+  EXPECT_EQ(stepper.rotor_units() - rotor_before, 100 * SimulatedStepper::kRotorUnitsPerFullStep / 16);
+}
+
+TEST(SimulatedStepper, ReversingAtSpeedLosesSteps) {
+  SimulatedStepper stepper(settings(), 1);
+  stepper.set_enabled(true);
+  PulseTrain train{stepper};
+  train.run(500.0, 8000.0, 30000.0, 100);
+  ASSERT_EQ(stepper.lost_pulses(), 0u);
+  train.forward = false;
+  train.run(8000.0, 8000.0, 0.0, 100);
+  EXPECT_EQ(stepper.stall_count(), 1u);
+  EXPECT_GT(stepper.lost_pulses(), 50u);  // a few pulses of lag, then all lost
+}
+
+TEST(SimulatedStepper, DisabledDriverCountsPulsesButDoesNotMove) {
+  SimulatedStepper stepper(settings(), 1);
+  PulseTrain train{stepper};
+  train.run(1000.0, 1000.0, 0.0, 50);
+  EXPECT_EQ(stepper.pulse_count(), 50);
+  EXPECT_EQ(stepper.rotor_units(), 0);
+  EXPECT_EQ(stepper.lost_pulses(), 50u);
+}
+
+TEST(SimulatedStepper, MicrostepModeScalesTheRotorTravel) {
+  SimulatedStepper stepper(settings(), 1);
+  stepper.set_enabled(true);
+  stepper.set_microstep_divisor(1);
+  PulseTrain train{stepper};
+  train.forward = false;
+  train.run(50.0, 50.0, 0.0, 200);  // one revolution backwards in full steps
+  EXPECT_EQ(stepper.pulse_count(), -200);
+  EXPECT_NEAR(stepper.rotor_angle_rad(), -2.0 * M_PI, 1e-12);
+  EXPECT_THROW(stepper.set_microstep_divisor(3), std::invalid_argument);
+  EXPECT_THROW(stepper.set_microstep_divisor(32), std::invalid_argument);
+}
+
+TEST(SimulatedStepper, ScatteredLimitsAreReproducibleFromTheSeed) {
+  StepperSettings s = settings();
+  s.limit_scatter = 0.2;
+  auto lost_with_seed = [&](uint64_t seed) {
+    SimulatedStepper stepper(s, seed);
+    stepper.set_enabled(true);
+    PulseTrain train{stepper};
+    for (int i = 0; i < 5; ++i) {
+      train.run(500.0, 12000.0, 30000.0, 50);  // near the scattered pull-out
+      train.run(1000.0, 1000.0, 0.0, 2);       // resynchronise, drawing new limits
+    }
+    return stepper.lost_pulses();
+  };
+  EXPECT_EQ(lost_with_seed(7), lost_with_seed(7));
+  bool any_difference = false;
+  for (uint64_t seed = 1; seed < 6 && !any_difference; ++seed)
+    any_difference = lost_with_seed(seed) != lost_with_seed(7);
+  EXPECT_TRUE(any_difference) << "the scatter setting had no effect on where the rotor stalls";
+}
+
+TEST(StepperSettings, RejectsInconsistentLimits) {
+  StepperSettings s = settings();
+  s.pull_out_full_steps_s = 50.0;  // below pull-in
+  EXPECT_THROW(validate(s), std::invalid_argument);
+  s = settings();
+  s.limit_scatter = 1.0;
+  EXPECT_THROW(validate(s), std::invalid_argument);
+  EXPECT_NO_THROW(validate(settings()));
+}
+
+}  // namespace
+}  // namespace ebug::hil
