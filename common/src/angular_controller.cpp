@@ -17,7 +17,7 @@ float formation_frame_fp_angle_rad(float e_forward_mm, float e_normal_mm) {
   if (e_forward_mm == 0.0f && e_normal_mm == 0.0f) {
     return 0.0f;
   }
-  return atan2f(-e_normal_mm, -e_forward_mm);
+  return wrap_rad(atan2f(-e_normal_mm, -e_forward_mm));  // atan2f(-0, -x) gives -pi: keep (-pi, pi]
 }
 
 float avc_alpha_rad(float theta_desired_rad, float theta_heading_rad) {

@@ -1,0 +1,80 @@
+#include "ebug/core/wall_following.h"
+
+#include <gtest/gtest.h>
+
+#include "ebug/core/angle.h"
+
+namespace ebug::core {
+namespace {
+
+SensedObject obstacle(float range_mm, float bearing_deg) {
+  return SensedObject{ObjectKind::kObstacle, kNoRobot, range_mm, deg_to_rad(bearing_deg), 0.0f};
+}
+
+Observation observe(std::initializer_list<SensedObject> objects) {
+  Observation obs;
+  observation_clear(&obs, 0);
+  for (const SensedObject& o : objects) {
+    observation_add(&obs, o);
+  }
+  return obs;
+}
+
+constexpr float kFarFromFp = 300.0f;  // d_error outside the dead zone
+
+TEST(WallFollowing, WallAbeamForcesVLockForwards) {
+  const Params p = default_params();
+  const WallFollowResult r =
+      wall_follow(8.0f, kFarFromFp, observe({obstacle(15.0f, 90.0f), obstacle(12.0f, -75.0f)}), p);
+  EXPECT_TRUE(r.engaged);
+  EXPECT_FLOAT_EQ(r.v_mm_s, 70.0f);
+}
+
+TEST(WallFollowing, ReversingFollowsTheWallBackwards) {
+  const Params p = default_params();
+  // 100 degrees from the front is 80 degrees from the back: beyond Theta_side either way.
+  const WallFollowResult r = wall_follow(-8.0f, kFarFromFp, observe({obstacle(15.0f, 100.0f)}), p);
+  EXPECT_TRUE(r.engaged);
+  EXPECT_FLOAT_EQ(r.v_mm_s, -70.0f);
+}
+
+TEST(WallFollowing, ObjectWithinThetaSideOfTheWayAheadPreventsIt) {
+  const Params p = default_params();
+  const WallFollowResult r =
+      wall_follow(8.0f, kFarFromFp, observe({obstacle(15.0f, 90.0f), obstacle(15.0f, 40.0f)}), p);
+  EXPECT_FALSE(r.engaged);
+  EXPECT_FLOAT_EQ(r.v_mm_s, 8.0f);
+  // The same object is behind when reversing (140 degrees from the front arc's centre is 40 from the back).
+  EXPECT_FALSE(wall_follow(-8.0f, kFarFromFp, observe({obstacle(15.0f, 140.0f)}), p).engaged);
+}
+
+TEST(WallFollowing, AnythingInsideRStopPreventsIt) {
+  const Params p = default_params();
+  EXPECT_FALSE(
+      wall_follow(8.0f, kFarFromFp, observe({obstacle(15.0f, 90.0f), obstacle(4.0f, 170.0f)}), p).engaged);
+  EXPECT_FALSE(wall_follow(8.0f, kFarFromFp, observe({obstacle(4.0f, 90.0f)}), p).engaged);
+}
+
+TEST(WallFollowing, NeedsAWallWithinRWf) {
+  const Params p = default_params();
+  EXPECT_FALSE(wall_follow(8.0f, kFarFromFp, observe({}), p).engaged);
+  EXPECT_FALSE(
+      wall_follow(8.0f, kFarFromFp, observe({obstacle(20.0f, 90.0f)}), p).engaged);  // at R_wf: outside
+  // Objects beyond R_wf do not count against it either, even dead ahead.
+  EXPECT_TRUE(
+      wall_follow(8.0f, kFarFromFp, observe({obstacle(15.0f, 90.0f), obstacle(50.0f, 0.0f)}), p).engaged);
+}
+
+TEST(WallFollowing, NotInsideTheDeadZone) {
+  const Params p = default_params();
+  EXPECT_FALSE(wall_follow(0.0f, 50.0f, observe({obstacle(15.0f, 90.0f)}), p).engaged);
+}
+
+TEST(WallFollowing, VLockIsAParameter) {
+  Params p = default_params();
+  p.v_lock_mm_s = 40.0f;
+  EXPECT_FLOAT_EQ(wall_follow(0.0f, kFarFromFp, observe({obstacle(15.0f, -90.0f)}), p).v_mm_s, 40.0f);
+}
+
+}  // namespace
+}  // namespace ebug::core
