@@ -1,0 +1,37 @@
+// Finds markers of the configured kinds in a grey or colour image.
+#ifndef EBUG_VISION_MARKER_DETECTOR_H
+#define EBUG_VISION_MARKER_DETECTOR_H
+
+#include <vector>
+
+#include <opencv2/core/mat.hpp>
+
+#include "ebug/vision/cell_sampler.h"
+#include "ebug/vision/marker.h"
+#include "ebug/vision/quad_finder.h"
+
+namespace ebug::basestation::vision {
+
+struct DetectorOptions {
+  std::vector<MarkerKind> kinds = {MarkerKind{MarkerFamily::kBch, MarkerBorder::kThin}};
+  QuadFinderOptions quads;
+  CellReadOptions cells;
+  bool refine_corners = true;  // cv::cornerSubPix on the outer corners of the black square
+};
+
+class MarkerDetector {
+ public:
+  explicit MarkerDetector(DetectorOptions options = {});
+
+  // One entry per marker, in no particular order. Throws std::invalid_argument for an empty image.
+  std::vector<MarkerDetection> detect(const cv::Mat& image) const;
+
+  const DetectorOptions& options() const { return options_; }
+
+ private:
+  DetectorOptions options_;
+};
+
+}  // namespace ebug::basestation::vision
+
+#endif

@@ -1,0 +1,98 @@
+#include "ebug/vision/marker_detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+#include "ebug/vision/grid_decoder.h"
+
+namespace ebug::basestation::vision {
+
+namespace {
+
+float perimeter_of(const Corners& c) {
+  float sum = 0.0f;
+  for (int i = 0; i < 4; ++i) sum += static_cast<float>(cv::norm(c[i] - c[(i + 1) % 4]));
+  return sum;
+}
+
+// The refinement window stays inside one border cell of the smallest cell size any kind uses, so
+// that only the L-shaped outer corner (border against the white margin) is in view.
+void refine_corners(const cv::Mat& gray, Corners& corners) {
+  const float cell_px = perimeter_of(corners) / 4.0f / static_cast<float>(cells_across(MarkerBorder::kThin));
+  const int half = std::clamp(static_cast<int>(std::lround(0.8f * cell_px)), 2, 10);
+  std::vector<cv::Point2f> points(corners.begin(), corners.end());
+  cv::cornerSubPix(gray, points, cv::Size(half, half), cv::Size(-1, -1),
+                   cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01));
+  std::copy(points.begin(), points.end(), corners.begin());
+}
+
+std::optional<MarkerDetection> decode_candidate(const cv::Mat& gray, const Corners& quad,
+                                                const DetectorOptions& options) {
+  std::optional<MarkerDetection> best;
+  for (const MarkerKind& kind : options.kinds) {
+    const MarkerBorder border =
+        kind.family == MarkerFamily::kAprilTag36h11 ? MarkerBorder::kThin : kind.border;
+    const auto grid = read_data_grid(gray, quad, border, options.cells);
+    if (!grid) continue;
+    const auto decoded = decode_grid(kind.family, *grid);
+    if (!decoded || (best && best->corrected_errors <= decoded->corrected_errors)) continue;
+    MarkerDetection detection;
+    detection.kind = MarkerKind{kind.family, border};
+    detection.id = decoded->id;
+    for (int i = 0; i < 4; ++i) detection.corners[i] = quad[(decoded->rotation + i) % 4];
+    detection.corrected_errors = decoded->corrected_errors;
+    detection.ambiguous = decoded->ambiguous;
+    best = detection;
+  }
+  return best;
+}
+
+// The inner and outer outline of one border band can both decode; keep the outer (larger) one.
+void drop_nested_duplicates(std::vector<MarkerDetection>& detections) {
+  std::sort(detections.begin(), detections.end(), [](const MarkerDetection& a, const MarkerDetection& b) {
+    return perimeter_of(a.corners) > perimeter_of(b.corners);
+  });
+  std::vector<MarkerDetection> kept;
+  for (const auto& candidate : detections) {
+    const float radius = perimeter_of(candidate.corners) / 4.0f;
+    const bool inside_kept = std::any_of(kept.begin(), kept.end(), [&](const MarkerDetection& k) {
+      return cv::norm(k.center - candidate.center) < 0.5f * std::max(radius, perimeter_of(k.corners) / 4.0f);
+    });
+    if (!inside_kept) kept.push_back(candidate);
+  }
+  detections = std::move(kept);
+}
+
+}  // namespace
+
+MarkerDetector::MarkerDetector(DetectorOptions options) : options_(std::move(options)) {
+  if (options_.kinds.empty()) throw std::invalid_argument("marker detector needs at least one marker kind");
+}
+
+std::vector<MarkerDetection> MarkerDetector::detect(const cv::Mat& image) const {
+  if (image.empty()) throw std::invalid_argument("marker detector: empty image");
+  cv::Mat gray;
+  if (image.channels() == 1) {
+    gray = image;
+  } else {
+    cv::cvtColor(image, gray, image.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+  }
+  if (gray.depth() != CV_8U) throw std::invalid_argument("marker detector: expected an 8-bit image");
+
+  std::vector<MarkerDetection> detections;
+  for (const Corners& quad : find_quads(gray, options_.quads)) {
+    auto detection = decode_candidate(gray, quad, options_);
+    if (!detection) continue;
+    if (options_.refine_corners) refine_corners(gray, detection->corners);
+    detection->center = diagonal_center(detection->corners);
+    detections.push_back(*detection);
+  }
+  drop_nested_duplicates(detections);
+  return detections;
+}
+
+}  // namespace ebug::basestation::vision
