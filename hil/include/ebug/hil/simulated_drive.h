@@ -8,12 +8,13 @@
 #include <array>
 #include <cstdint>
 
+#include "ebug/firmware/hal.h"
 #include "ebug/hil/pose.h"
 #include "ebug/hil/stepper.h"
 
 namespace ebug::hil {
 
-enum class Wheel : uint8_t { kLeft = 0, kRight = 1 };
+using firmware::Wheel;
 
 struct DriveGeometry {
   // The simulated robot's true geometry (the firmware holds its own belief in its parameters).
