@@ -12,27 +12,64 @@ namespace core {
 
 namespace {
 
-constexpr uint16_t kCandidateBits = 2u * kMaxEscapeStepsPerSide + 1u;
-constexpr uint16_t kBitmapBytes = (kCandidateBits + 7u) / 8u;
+// Blocked candidates, one bitmap per side indexed by |k| so the search order (0, +1, -1, +2, ...) walks
+// both maps in step and can skip eight fully blocked steps per side at once.
+constexpr uint16_t kBitmapBytes = (kMaxEscapeStepsPerSide + 1u + 7u) / 8u;
 
-// Sets bits first..last (inclusive) of the blocked-candidate bitmap, whole bytes at a time where it can.
-void mark_blocked(uint8_t* bitmap, int16_t first, int16_t last) {
-  while (first <= last && (first & 7) != 0) {
-    bitmap[first >> 3] |= static_cast<uint8_t>(1u << (first & 7));
-    ++first;
+struct CandidateMaps {
+  uint8_t positive[kBitmapBytes];  // bit m: candidate +m (m = 0 is straight ahead)
+  uint8_t negative[kBitmapBytes];  // bit m: candidate -m (bit 0 is always set: 0 is in `positive`)
+};
+
+// Sets bits first..last (inclusive, first <= last): a mask for each end byte, whole bytes between.
+void mark_bits(uint8_t* bitmap, int16_t first, int16_t last) {
+  const int16_t first_byte = static_cast<int16_t>(first >> 3);
+  const int16_t last_byte = static_cast<int16_t>(last >> 3);
+  const uint8_t head = static_cast<uint8_t>(0xFFu << (first & 7));       // bits (first % 8)..7
+  const uint8_t tail = static_cast<uint8_t>(0xFFu >> (7 - (last & 7)));  // bits 0..(last % 8)
+  if (first_byte == last_byte) {
+    bitmap[first_byte] |= static_cast<uint8_t>(head & tail);
+    return;
   }
-  while (first + 7 <= last) {
-    bitmap[first >> 3] = 0xFF;
-    first = static_cast<int16_t>(first + 8);
+  bitmap[first_byte] |= head;
+  for (int16_t byte = static_cast<int16_t>(first_byte + 1); byte < last_byte; ++byte) {
+    bitmap[byte] = 0xFF;
   }
-  while (first <= last) {
-    bitmap[first >> 3] |= static_cast<uint8_t>(1u << (first & 7));
-    ++first;
-  }
+  bitmap[last_byte] |= tail;
 }
 
-bool is_blocked(const uint8_t* bitmap, int16_t index) {
+bool bit_set(const uint8_t* bitmap, int16_t index) {
   return (bitmap[index >> 3] & (1u << (index & 7))) != 0;
+}
+
+// Candidate positions in fixed point, 1/256 of a search step: per object one float multiply and one
+// conversion, the interval arithmetic in integers (a float operation costs ~100 cycles on the AVR).
+constexpr int16_t kFineShift = 8;
+
+int32_t round_to_fine(float fine) {
+  return static_cast<int32_t>(fine >= 0.0f ? fine + 0.5f : fine - 0.5f);
+}
+
+// floor(fine / 256). GCC defines >> on negative numbers as an arithmetic shift, which is the floor.
+int32_t floor_to_step(int32_t fine) {
+  return fine >> kFineShift;
+}
+
+// Marks the candidates k with lowest <= k * 256 <= highest, k clipped to [-steps_per_side, steps_per_side].
+void mark_interval(CandidateMaps* maps, int32_t lowest, int32_t highest, int16_t steps_per_side) {
+  const int32_t first = -floor_to_step(-lowest);  // ceiling
+  const int32_t last = floor_to_step(highest);
+  const int16_t from = static_cast<int16_t>(first < -steps_per_side ? -steps_per_side : first);
+  const int16_t to = static_cast<int16_t>(last > steps_per_side ? steps_per_side : last);
+  if (from > to) {
+    return;
+  }
+  if (to >= 0) {
+    mark_bits(maps->positive, from > 0 ? from : 0, to);
+  }
+  if (from < 0) {
+    mark_bits(maps->negative, to < -1 ? static_cast<int16_t>(-to) : 1, static_cast<int16_t>(-from));
+  }
 }
 
 float clamp_abs(float value, float limit) {
@@ -54,40 +91,49 @@ Status escape_find_angle(const Observation& obs, const Params& params, float* th
   const bool reaches_half_turn = kPi - static_cast<float>(steps_per_side) * step_rad < 0.001f * step_rad;
   const float per_step = 1.0f / step_rad;
 
-  // Bit j stands for candidate k = j - steps_per_side. Object i blocks k when
-  // |wrap(theta_i - k * step)| <= Theta_side, i.e. k * step lies in [theta_i - side, theta_i + side]
-  // shifted by -2pi, 0 or +2pi: three index intervals per object, no trigonometry.
-  uint8_t blocked[kBitmapBytes];
-  memset(blocked, 0, sizeof(blocked));
+  // Object i blocks candidate k when |wrap(theta_i - k * step)| <= Theta_side, i.e. k lies in
+  // [c - w, c + w] with c = theta_i / step and w = Theta_side / step, or in that interval shifted by a
+  // full turn where it runs past +-180 degrees: at most two intervals per object, no trigonometry.
+  CandidateMaps maps;
+  memset(&maps, 0, sizeof(maps));
+  maps.negative[0] = 1u;  // -0 is +0
+  if (reaches_half_turn) {
+    mark_bits(maps.negative, steps_per_side, steps_per_side);  // -180 is +180
+  }
+  const float fine_per_rad = per_step * static_cast<float>(1 << kFineShift);
+  const int32_t half_width = round_to_fine(params.theta_side_rad * fine_per_rad);
+  const int32_t full_turn = round_to_fine(kTwoPi * fine_per_rad);
+  const int32_t edge = static_cast<int32_t>(steps_per_side) << kFineShift;
   for (uint8_t i = 0; i < obs.object_count; ++i) {
     if (!(obs.objects[i].range_mm < params.r_avoid_mm)) {
       continue;
     }
-    const float theta_rad = wrap_rad(obs.objects[i].bearing_rad);
-    for (int8_t turn = -1; turn <= 1; ++turn) {
-      const float centre_rad = theta_rad + static_cast<float>(turn) * kTwoPi;
-      float lowest = ceilf((centre_rad - params.theta_side_rad) * per_step);
-      float highest = floorf((centre_rad + params.theta_side_rad) * per_step);
-      const float limit = static_cast<float>(steps_per_side);
-      lowest = lowest < -limit ? -limit : lowest;
-      highest = highest > limit ? limit : highest;
-      if (lowest <= highest) {
-        mark_blocked(blocked, static_cast<int16_t>(static_cast<int16_t>(lowest) + steps_per_side),
-                     static_cast<int16_t>(static_cast<int16_t>(highest) + steps_per_side));
-      }
+    const int32_t centre = round_to_fine(wrap_rad(obs.objects[i].bearing_rad) * fine_per_rad);
+    const int32_t lowest = centre - half_width;
+    const int32_t highest = centre + half_width;
+    mark_interval(&maps, lowest, highest, steps_per_side);
+    if (lowest < -edge) {
+      mark_interval(&maps, lowest + full_turn, highest + full_turn, steps_per_side);
+    }
+    if (highest > edge) {
+      mark_interval(&maps, lowest - full_turn, highest - full_turn, steps_per_side);
     }
   }
 
-  // Fig. 5: 0, +1, -1, +2, -2, ... (+K and -K are one angle when K steps make 180 degrees).
-  for (int16_t k = 0; k <= steps_per_side; ++k) {
-    if (!is_blocked(blocked, static_cast<int16_t>(steps_per_side + k))) {
-      *theta_escape_rad = wrap_rad(static_cast<float>(k) * step_rad);
-      return Status::kOk;
+  // Fig. 5: 0, +1, -1, +2, -2, ... up to +-steps_per_side.
+  for (int16_t byte = 0; byte <= (steps_per_side >> 3); ++byte) {
+    if ((maps.positive[byte] & maps.negative[byte]) == 0xFF) {
+      continue;  // eight steps blocked on both sides
     }
-    const bool duplicate = k == 0 || (k == steps_per_side && reaches_half_turn);
-    if (!duplicate && !is_blocked(blocked, static_cast<int16_t>(steps_per_side - k))) {
-      *theta_escape_rad = wrap_rad(-static_cast<float>(k) * step_rad);
-      return Status::kOk;
+    for (int16_t m = static_cast<int16_t>(byte << 3); m < ((byte + 1) << 3) && m <= steps_per_side; ++m) {
+      if (!bit_set(maps.positive, m)) {
+        *theta_escape_rad = wrap_rad(static_cast<float>(m) * step_rad);
+        return Status::kOk;
+      }
+      if (!bit_set(maps.negative, m)) {
+        *theta_escape_rad = wrap_rad(-static_cast<float>(m) * step_rad);
+        return Status::kOk;
+      }
     }
   }
   return Status::kNotFound;

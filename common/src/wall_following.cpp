@@ -19,11 +19,11 @@ WallFollowResult wall_follow(float v_vc_mm_s, float d_error_mm, const Observatio
   bool wall_beside = false;
   for (uint8_t i = 0; i < obs.object_count; ++i) {
     const SensedObject& object = obs.objects[i];
+    if (!(object.range_mm < params.r_wf_mm)) {
+      continue;  // R_stop < R_wf (params_validate), so this skips the far objects with one comparison
+    }
     if (object.range_mm < params.r_stop_mm) {
       return result;  // inside the safety margin: no forced motion
-    }
-    if (!(object.range_mm < params.r_wf_mm)) {
-      continue;
     }
     if (!(fabsf(motion_frame_bearing_rad(object.bearing_rad, reversing)) > params.theta_side_rad)) {
       return result;  // something within R_wf lies ahead: the opening is not wide enough
