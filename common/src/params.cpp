@@ -35,6 +35,7 @@ Params default_params() {
   p.body_diameter_mm = 120.0f;
   p.v_max_mm_s = 300.0f;
   p.omega_max_out_rad_s = 6.0f;
+  p.t_lost_ms = 1000;
   return p;
 }
 
@@ -80,6 +81,7 @@ const ParamEntry kParamTable[] = {
     EBUG_PARAM_F(body_diameter_mm, 1.0f, 2000.0f),
     EBUG_PARAM_F(v_max_mm_s, 0.0f, 5000.0f),
     EBUG_PARAM_F(omega_max_out_rad_s, 0.0f, 100.0f),
+    EBUG_PARAM_MS(t_lost_ms, 0.0f, 600000.0f),
 };
 
 #undef EBUG_PARAM_F

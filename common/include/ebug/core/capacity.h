@@ -18,7 +18,7 @@
 #define EBUG_MAX_ESCAPE_STEPS_PER_SIDE 360
 #endif
 #ifndef EBUG_MAX_PEER_MESSAGES
-#define EBUG_MAX_PEER_MESSAGES 8
+#define EBUG_MAX_PEER_MESSAGES 16  // an FP bid round: one bid from every other robot
 #endif
 
 namespace ebug {

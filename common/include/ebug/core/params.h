@@ -36,6 +36,7 @@ struct Params {
   float body_diameter_mm;     // robot body disc (eBug: 120 mm)
   float v_max_mm_s;           // clamp on |v| sent to the drive
   float omega_max_out_rad_s;  // clamp on |omega| sent to the drive
+  uint32_t t_lost_ms;         // an LL unseen (within R_scan) this long is lost: rebuild (§4; not in Table I)
 };
 
 // Table I (and the documented choices for what it leaves open).
@@ -67,6 +68,7 @@ enum class ParamId : uint8_t {
   kBodyDiameterMm,
   kVMaxMmS,
   kOmegaMaxOutRadS,
+  kTLostMs,
   kCount
 };
 

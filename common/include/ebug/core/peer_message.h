@@ -13,12 +13,20 @@ namespace ebug {
 namespace core {
 
 enum class PeerKind : uint8_t {
-  kFpBid = 1,          // value = this sender's d_error_mm for (shape_index, fp_index) in `round`
-  kScaleTrigger = 2,   // value = 1 while the sender sees an obstacle within R_scan, 0 when clear
+  kFpBid = 1,          // value = this sender's d_error_mm for fp_index in assignment epoch `round`
+                       // (FP 0: its distance to the destination, 1e9 when unknown)
+  kScaleTrigger = 2,   // value = 1: the sender now sees an obstacle within R_scan, 0: clear (sent on change)
   kMorphTrigger = 3,   // sender saw an object within R_avoid: evaluate all shapes
-  kMorphError = 4,     // value = sender's distance error (mm) to its FP in shape_index, for `round`
+  kMorphError = 4,     // value = sender's distance error (mm) to its FP in shape_index, for `round`;
+                       // < 0: the sender cannot see its LLs in that shape (the shape is not eligible)
   kMorphDecision = 5,  // the formation switches to shape_index (round = morph round)
-  kRebuild = 6,        // rebuild from fp_index onwards; subject_id = robot added or lost
+  kRebuild = 6,        // (re)run the FP assignment; value = RebuildReason (rebuild.h):
+                       //   kStart: from FP 0, subject_id = chosen FL or kNoRobot (closest to the
+                       //           destination), shape_index = starting shape, round = new epoch
+                 //   kLost:  from fp_index (the lost robot's FP), subject_id = lost robot, round = new epoch
+                 //   kAdded: subject_id = the new robot asking to join, fp_index = kNoFp, round unused
+  kJoinReply = 7,  // answer to kAdded: fp_index = sender's FP, shape_index = current shape,
+                   // round = sender's epoch, value = sender's range to subject_id (mm, < 0 unseen)
   kCount
 };
 

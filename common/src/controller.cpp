@@ -1,0 +1,436 @@
+#include "ebug/core/controller.h"
+
+#include <math.h>
+
+#include "ebug/core/angle.h"
+#include "ebug/core/angular_controller.h"
+#include "ebug/core/avoidance.h"
+
+namespace ebug {
+namespace core {
+
+namespace {
+
+// What the messages of one step asked for; acted on once all of them are in.
+struct Requests {
+  RebuildPick pick;
+  bool join_request_seen;
+  bool decision_seen;
+  uint8_t decided_shape;
+};
+
+void send(ControllerState* s, ControllerOutput* out, const PeerMessage& message) {
+  if (peer_list_push(&out->outbox, message) != Status::kOk) {
+    out->overflow = true;
+  }
+  if (s->echo_count < kMaxEchoMessages) {
+    s->echo[s->echo_count++] = message;
+  } else {
+    out->overflow = true;
+  }
+}
+
+bool newer_round(uint16_t round, uint16_t than) {
+  return static_cast<int16_t>(round - than) > 0;
+}
+
+void on_join_request(const PeerMessage& m, uint8_t self_id, const Observation& obs, ControllerState* s,
+                     ControllerOutput* out, Requests* requests) {
+  requests->join_request_seen = true;
+  if (m.subject_id == self_id) {
+    join_begin(&s->join, self_id, true);
+    return;
+  }
+  if (s->fp == kNoFp || s->session.active) {
+    return;  // only robots holding an FP answer; a running session finishes first
+  }
+  join_begin(&s->join, m.subject_id, false);
+  const SensedObject* newcomer = observation_find_robot(obs, m.subject_id);
+  const float range_mm = newcomer != nullptr ? newcomer->range_mm : -1.0f;
+  send(s, out,
+       PeerMessage{PeerKind::kJoinReply, self_id, m.subject_id, s->shape_index, s->fp, s->session.epoch,
+                   range_mm});
+}
+
+void dispatch(const PeerMessage& m, const ControllerInput& in, ControllerState* s, ControllerOutput* out,
+              Requests* requests) {
+  switch (m.kind) {
+    case PeerKind::kFpBid:
+      assignment_session_receive(&s->session, m);
+      break;
+    case PeerKind::kScaleTrigger:
+      scaling_receive(&s->scaling, m);
+      break;
+    case PeerKind::kMorphTrigger:
+      if (s->fp != kNoFp && !s->session.active) {
+        morph_open_round(&s->morph, m.round);
+      }
+      break;
+    case PeerKind::kMorphError:
+      morph_receive_error(&s->morph, m);
+      break;
+    case PeerKind::kMorphDecision:
+      if (m.round == s->morph.round || newer_round(m.round, s->morph.round)) {
+        requests->decision_seen = true;
+        requests->decided_shape = m.shape_index;
+        s->morph.round = m.round;  // a robot that missed the round catches up
+      }
+      break;
+    case PeerKind::kRebuild:
+      if (rebuild_reason(m) == RebuildReason::kAdded) {
+        on_join_request(m, in.self_id, *in.obs, s, out, requests);
+      } else {
+        rebuild_pick_offer(&requests->pick, m, s->session.epoch);
+      }
+      break;
+    case PeerKind::kJoinReply:
+      join_receive_reply(&s->join, m, &s->assignment);
+      break;
+    case PeerKind::kCount:
+      break;
+  }
+  if (m.kind == PeerKind::kMorphError && !s->morph.evaluating && newer_round(m.round, s->morph.round)) {
+    s->morph.round = m.round;  // keeps a robot that missed a trigger numbering its next one right
+  }
+}
+
+void start_session(ControllerState* s, uint16_t epoch, uint8_t from_fp, uint8_t chosen_leader) {
+  assignment_session_start(&s->session, &s->assignment, epoch, from_fp, chosen_leader);
+  s->morph.evaluating = false;
+  s->join.collecting = false;
+  s->no_free_fp = false;
+}
+
+void apply_requests(const Requests& requests, const ShapeTable& shapes, uint32_t now_ms, ControllerState* s) {
+  if (requests.decision_seen && requests.decided_shape < shapes.count) {
+    s->shape_index = requests.decided_shape;
+    morph_record_switch(&s->morph, now_ms);
+  }
+  if (requests.pick.present) {
+    const RebuildPick& pick = requests.pick;
+    if (pick.reason == RebuildReason::kLost) {
+      scaling_forget(&s->scaling, pick.subject_id);
+      start_session(s, pick.epoch, pick.from_fp, kNoRobot);
+    } else {
+      if (pick.shape_index < shapes.count) {
+        s->shape_index = pick.shape_index;
+      }
+      start_session(s, pick.epoch, 0, pick.subject_id);
+    }
+    return;
+  }
+  if (s->join.collecting && !requests.join_request_seen) {
+    const bool learning = s->join.learning;
+    const uint16_t replies_epoch = s->join.epoch;
+    const uint8_t replies_shape = s->join.shape_index;
+    const uint8_t from_fp = join_finish(&s->join, &s->assignment);
+    if (learning && replies_shape < shapes.count) {
+      s->shape_index = replies_shape;
+    }
+    const uint16_t epoch = newer_round(replies_epoch, s->session.epoch) ? replies_epoch : s->session.epoch;
+    start_session(s, static_cast<uint16_t>(epoch + 1), from_fp, kNoRobot);
+  }
+}
+
+void handle_command(const ControllerInput& in, ControllerState* s, ControllerOutput* out) {
+  if (in.command.kind == FormationCommandKind::kAssign) {
+    send(s, out,
+         rebuild_start_message(in.self_id, in.command.leader_id, in.command.shape_index,
+                               static_cast<uint16_t>(s->session.epoch + 1)));
+  } else if (in.command.kind == FormationCommandKind::kJoin) {
+    assignment_clear(&s->assignment);
+    s->fp = kNoFp;
+    send(s, out, rebuild_added_message(in.self_id));
+  }
+}
+
+void refresh_links(const ShapeRef& shape, uint32_t now_ms, ControllerState* s) {
+  FpLinks& links = s->links;
+  if (links.for_fp == s->fp && links.for_shape == s->shape_index && links.for_epoch == s->session.epoch) {
+    return;
+  }
+  links.for_fp = s->fp;
+  links.for_shape = s->shape_index;
+  links.for_epoch = s->session.epoch;
+  links.count = 0;
+  FpSpec spec;
+  if (s->fp == kNoFp || shape_fp(shape, s->fp, &spec) != Status::kOk) {
+    leader_watch_reset(&s->watch, 0, links.leader_id, links.leader_fp, now_ms);
+    return;
+  }
+  for (uint8_t i = 0; i < spec.leader_count; ++i) {
+    links.leader_fp[i] = spec.leaders[i].leader_fp;
+    links.leader_id[i] = spec.leaders[i].leader_fp < s->assignment.fp_count
+                             ? s->assignment.robot_at[spec.leaders[i].leader_fp]
+                             : kNoRobot;
+    links.target[i] = leader_target(spec.leaders[i]);
+  }
+  links.count = spec.leader_count;
+  leader_watch_reset(&s->watch, links.count, links.leader_id, links.leader_fp, now_ms);
+}
+
+float clamp_magnitude(float value, float limit) {
+  return fminf(fmaxf(value, -limit), limit);
+}
+
+void leader_motion(const LeaderCommand& command, const Observation& obs, const Params& params,
+                   ControllerOutput* out) {
+  float v_mm_s = 0.0f;
+  float omega_rad_s = 0.0f;
+  switch (command.kind) {
+    case LeaderCommandKind::kStop:
+      break;
+    case LeaderCommandKind::kVelocity:
+      v_mm_s = command.v_mm_s;
+      omega_rad_s = command.omega_rad_s;
+      break;
+    case LeaderCommandKind::kHeading:
+      v_mm_s = command.v_mm_s;
+      omega_rad_s = params.k_omega_per_s * wrap_rad(command.heading_bearing_rad);
+      break;
+    case LeaderCommandKind::kDestination:
+      if (command.destination_range_mm > params.r_dzone_mm) {
+        const float bearing_rad = wrap_rad(command.destination_bearing_rad);
+        omega_rad_s = params.k_omega_per_s * bearing_rad;
+        v_mm_s = command.v_mm_s * fmaxf(0.0f, cosf(bearing_rad));
+      }
+      break;
+  }
+  // Every robot avoids obstacles by itself (§3), the FL too.
+  const AvoidanceResult avoidance = avoid_obstacles(v_mm_s, obs, params);
+  if (avoidance.active) {
+    v_mm_s = avoidance.v_final_mm_s;
+    omega_rad_s = avoidance.omega_final_rad_s;
+  }
+  out->v_mm_s = clamp_magnitude(v_mm_s, params.v_max_mm_s);
+  out->omega_rad_s = clamp_magnitude(omega_rad_s, params.omega_max_out_rad_s);
+  out->mode = ControlMode::kLeader;
+}
+
+ControlMode control_mode_of(MotionMode mode) {
+  switch (mode) {
+    case MotionMode::kFormation:
+      return ControlMode::kFormation;
+    case MotionMode::kAvoiding:
+      return ControlMode::kAvoiding;
+    case MotionMode::kStopped:
+      return ControlMode::kStopped;
+    case MotionMode::kWallFollowing:
+      return ControlMode::kWallFollowing;
+    case MotionMode::kEscaping:
+      return ControlMode::kEscaping;
+  }
+  return ControlMode::kStopped;
+}
+
+void follower_motion(const ControllerInput& in, const Params& params, ControllerState* s,
+                     ControllerOutput* out) {
+  FormationError errors[kMaxLocalLeaders];
+  uint8_t seen = 0;
+  for (uint8_t i = 0; i < s->links.count; ++i) {
+    const SensedObject* leader = visible_robot(*in.obs, s->links.leader_id[i], params);
+    if (leader != nullptr) {
+      errors[seen++] = error_to_leader(s->links.target[i], s->scaling.l_mm, *leader, params);
+    }
+  }
+  if (seen == 0) {
+    out->ll_lost = true;  // nothing to measure against: stand and let the watch decide on a rebuild
+    out->mode = ControlMode::kStopped;
+    return;
+  }
+  out->error = seen == 2 ? combine_leader_errors(errors[0], errors[1]) : errors[0];
+  MotionInput motion_in;
+  motion_in.now_ms = in.now_ms;
+  motion_in.e_forward_mm = out->error.e_forward_mm;
+  motion_in.e_normal_mm = out->error.e_normal_mm;
+  motion_in.theta_heading_rad = formation_frame_heading_rad(out->error.heading_bearing_rad);
+  motion_in.obs = in.obs;
+  const MotionCommand command = motion_step(motion_in, &s->motion, params);
+  out->v_mm_s = command.v_mm_s;
+  out->omega_rad_s = command.omega_rad_s;
+  out->mode = control_mode_of(command.mode);
+}
+
+bool object_within_avoid(const Observation& obs, const Params& params) {
+  for (uint8_t i = 0; i < obs.object_count; ++i) {
+    if (obs.objects[i].range_mm < params.r_avoid_mm) {
+      return true;
+    }
+  }
+  return false;
+}
+
+void run_morph_round(const ControllerInput& in, const Params& params, const ShapeTable& shapes,
+                     ControllerState* s, ControllerOutput* out) {
+  const MorphRoundStep step = morph_round_advance(&s->morph, shapes.count);
+  if (step.send_error && s->fp != kNoFp && s->fp != 0) {
+    float d_error_mm = -1.0f;
+    if (!fp_bid_mm(shapes.shapes[step.shape_index], s->fp, s->assignment, *in.obs, s->scaling.l_mm, params,
+                   &d_error_mm)) {
+      d_error_mm = -1.0f;
+    }
+    send(s, out,
+         PeerMessage{PeerKind::kMorphError, in.self_id, kNoRobot, step.shape_index, s->fp, s->morph.round,
+                     d_error_mm});
+  }
+  if (step.decide && s->fp == 0 && morph_timer_allows(s->morph, in.now_ms, params)) {
+    const uint8_t followers = static_cast<uint8_t>(s->assignment.fp_count - 1);
+    const uint16_t eligible = morph_eligible_mask(s->morph, shapes, followers);
+    const uint8_t chosen =
+        morph_choose_shape(s->morph.total_mm, eligible, shapes.count, s->shape_index, params.k_morph);
+    if (chosen != s->shape_index) {
+      send(s, out,
+           PeerMessage{PeerKind::kMorphDecision, in.self_id, kNoRobot, chosen, kNoFp, s->morph.round,
+                       s->morph.total_mm[chosen]});
+    }
+  }
+}
+
+void clear_output(const ControllerState& s, ControllerOutput* out) {
+  out->v_mm_s = 0.0f;
+  out->omega_rad_s = 0.0f;
+  out->mode = ControlMode::kUnassigned;
+  out->fp_index = s.fp;
+  out->shape_index = s.shape_index;
+  out->l_constraint_mm = s.scaling.l_mm;
+  out->error = FormationError{0.0f, 0.0f, 0.0f, 0.0f};
+  out->ll_lost = false;
+  out->no_free_fp = s.no_free_fp;
+  out->assigning = s.session.active;
+  out->overflow = false;
+  peer_list_clear(&out->outbox);
+}
+
+}  // namespace
+
+const char* control_mode_name(ControlMode mode) {
+  switch (mode) {
+    case ControlMode::kUnassigned:
+      return "unassigned";
+    case ControlMode::kLeader:
+      return "leader";
+    case ControlMode::kFormation:
+      return "formation";
+    case ControlMode::kAvoiding:
+      return "avoiding";
+    case ControlMode::kWallFollowing:
+      return "wall-following";
+    case ControlMode::kEscaping:
+      return "escaping";
+    case ControlMode::kStopped:
+      return "stopped";
+  }
+  return "unknown";
+}
+
+void controller_init(ControllerState* state, const Params& params) {
+  state->shape_index = 0;
+  state->fp = kNoFp;
+  state->no_free_fp = false;
+  assignment_clear(&state->assignment);
+  assignment_session_init(&state->session);
+  scaling_init(&state->scaling, params);
+  morph_init(&state->morph);
+  join_init(&state->join);
+  state->watch.count = 0;
+  state->watch.reported = false;
+  state->links.count = 0;
+  state->links.for_fp = kNoFp;
+  state->links.for_shape = 0;
+  state->links.for_epoch = 0;
+  motion_init(&state->motion);
+  state->echo_count = 0;
+}
+
+Status controller_step(const Params& params, const ShapeTable& shapes, const ControllerInput& in,
+                       ControllerState* s, ControllerOutput* out) {
+  clear_output(*s, out);
+  if (in.obs == nullptr || shapes.count == 0 || shapes.count > kMaxShapes || s->shape_index >= shapes.count) {
+    return Status::kInvalidArgument;
+  }
+  const Observation& obs = *in.obs;
+
+  // (1) Own broadcasts of the previous step first, then everybody else's.
+  PeerMessage echo[kMaxEchoMessages];
+  const uint8_t echo_count = s->echo_count;
+  for (uint8_t i = 0; i < echo_count; ++i) {
+    echo[i] = s->echo[i];
+  }
+  s->echo_count = 0;
+  Requests requests;
+  rebuild_pick_init(&requests.pick);
+  requests.join_request_seen = false;
+  requests.decision_seen = false;
+  requests.decided_shape = 0;
+  for (uint8_t i = 0; i < echo_count; ++i) {
+    dispatch(echo[i], in, s, out, &requests);
+  }
+  if (in.inbox != nullptr) {
+    out->overflow = out->overflow || in.inbox->overflowed;
+    for (uint8_t i = 0; i < in.inbox->count; ++i) {
+      dispatch(in.inbox->items[i], in, s, out, &requests);
+    }
+  }
+  // (2) A user command is broadcast and acted on next step, in step with the other robots.
+  handle_command(in, s, out);
+  // (3) Morph decision, rebuild and join requests.
+  apply_requests(requests, shapes, in.now_ms, s);
+  // (4) The assignment round.
+  const ShapeRef& shape = shapes.shapes[s->shape_index];
+  if (s->session.active) {
+    PeerMessage bid;
+    const AssignmentRound round =
+        assignment_session_step(&s->session, &s->assignment, in.self_id, shape, obs, s->scaling.l_mm,
+                                in.leader.destination_range_mm, params, &bid);
+    if (round.bid_sent) {
+      send(s, out, bid);
+    }
+    s->fp = assignment_fp_of(s->assignment, in.self_id);
+    if (round.ended) {
+      s->no_free_fp = round.full && s->fp == kNoFp;
+    }
+  } else {
+    s->fp = assignment_fp_of(s->assignment, in.self_id);
+  }
+  // (5) Scaling: only formation members report obstacles.
+  PeerMessage trigger;
+  if (scaling_observe(&s->scaling, in.self_id, s->fp != kNoFp && obstacle_within_scan(obs, params),
+                      &trigger)) {
+    send(s, out, trigger);
+  }
+  scaling_step(&s->scaling, params);
+  // (6) The morph round.
+  run_morph_round(in, params, shapes, s, out);
+  // (7) Motion.
+  refresh_links(shape, in.now_ms, s);
+  if (s->fp == 0) {
+    leader_motion(in.leader, obs, params, out);
+  } else if (s->fp != kNoFp) {
+    follower_motion(in, params, s, out);
+    // (8) A robot on an LL FP unseen for t_lost_ms has failed (§4).
+    bool none_seen = false;
+    const uint8_t lost = leader_watch_update(&s->watch, obs, in.now_ms, params, &none_seen);
+    if (lost != kNoFp && !s->session.active) {
+      send(s, out,
+           rebuild_lost_message(in.self_id, s->watch.robot_id[lost], s->watch.fp[lost],
+                                static_cast<uint16_t>(s->session.epoch + 1)));
+    }
+  }
+  // (9) An object within R_avoid asks the formation to consider morphing (§3.3).
+  if (s->fp != kNoFp && shapes.count > 1 && !s->session.active && !s->morph.evaluating &&
+      morph_timer_allows(s->morph, in.now_ms, params) && object_within_avoid(obs, params)) {
+    send(s, out,
+         PeerMessage{PeerKind::kMorphTrigger, in.self_id, kNoRobot, 0, kNoFp,
+                     static_cast<uint16_t>(s->morph.round + 1), 0.0f});
+  }
+  out->fp_index = s->fp;
+  out->shape_index = s->shape_index;
+  out->l_constraint_mm = s->scaling.l_mm;
+  out->no_free_fp = s->no_free_fp;
+  out->assigning = s->session.active;
+  out->overflow = out->overflow || obs.overflowed || s->scaling.overflowed;
+  return Status::kOk;
+}
+
+}  // namespace core
+}  // namespace ebug
