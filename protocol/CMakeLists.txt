@@ -1,1 +1,13 @@
-# protocol: see the issue that builds it.
+# protocol: XBee API frames and eBug messages, shared by the firmware and the base station.
+# Portable C++14 (no heap, no exceptions, no STL); depends only on the core (common/).
+file(GLOB EBUG_PROTOCOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+ebug_portable_library(ebug_protocol
+  INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
+  SOURCES ${EBUG_PROTOCOL_SOURCES}
+  DEPENDS ebug_core)
+
+# Host-only: the ebug-frame tool (C++20, JSON) and the throughput benchmark.
+if(NOT EBUG_AVR)
+  add_subdirectory(tools)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,206 @@
+// Digi XBee API frames (Zigbee and 802.15.4), decoded into one plain structure and encoded from it
+// in API mode 1 or 2. The layout of every frame type is written once, in visit_frame_fields():
+// the encoder, the decoder, the JSON form of ebug-frame and docs/protocol.md all walk it.
+#ifndef EBUG_PROTOCOL_XBEE_FRAME_H
+#define EBUG_PROTOCOL_XBEE_FRAME_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "ebug/protocol/error.h"
+
+namespace ebug {
+namespace protocol {
+
+constexpr uint8_t kStartDelimiter = 0x7E;
+constexpr uint8_t kEscape = 0x7D;
+constexpr uint8_t kEscapeXor = 0x20;
+constexpr uint8_t kXon = 0x11;
+constexpr uint8_t kXoff = 0x13;
+
+// Largest frame data (type byte .. last data byte) the parser holds: an 802.15.4 TX/RX with its
+// 100-byte payload is 111 bytes; the rest is room for long AT responses. Override to save RAM.
+#ifndef EBUG_XBEE_MAX_FRAME_DATA
+#define EBUG_XBEE_MAX_FRAME_DATA 128
+#endif
+constexpr uint16_t kMaxFrameData = EBUG_XBEE_MAX_FRAME_DATA;
+
+// AP=1 sends bytes as they are; AP=2 escapes 0x7E 0x7D 0x11 0x13 after the start delimiter.
+enum class ApiMode : uint8_t { kUnescaped = 1, kEscaped = 2 };
+
+// The X-macro lists every frame type once: (enumerator, value).
+#define EBUG_XBEE_FRAME_TYPES(X) \
+  X(kTx64Request, 0x00)          \
+  X(kTx16Request, 0x01)          \
+  X(kAtCommand, 0x08)            \
+  X(kZbTxRequest, 0x10)          \
+  X(kRx64, 0x80)                 \
+  X(kRx16, 0x81)                 \
+  X(kAtResponse, 0x88)           \
+  X(kTxStatus, 0x89)             \
+  X(kModemStatus, 0x8A)          \
+  X(kZbTxStatus, 0x8B)           \
+  X(kZbRx, 0x90)
+
+#define EBUG_XBEE_ENUMERATOR(name, value) name = value,
+enum class FrameType : uint8_t { EBUG_XBEE_FRAME_TYPES(EBUG_XBEE_ENUMERATOR) };
+#undef EBUG_XBEE_ENUMERATOR
+
+bool frame_type_known(uint8_t type);
+
+// Field names used by the layout; the host tools turn them into JSON keys (same spelling).
+#define EBUG_XBEE_FIELDS(X) \
+  X(kFrameId, frame_id)     \
+  X(kDest64, dest64)        \
+  X(kDest16, dest16)        \
+  X(kSrc64, src64)          \
+  X(kSrc16, src16)          \
+  X(kRadius, radius)        \
+  X(kOptions, options)      \
+  X(kStatus, status)        \
+  X(kRetries, retries)      \
+  X(kDiscovery, discovery)  \
+  X(kRssi, rssi)            \
+  X(kCommand, command)      \
+  X(kData, data)
+
+#define EBUG_XBEE_FIELD_ENUMERATOR(name, key) name,
+enum class FrameField : uint8_t { EBUG_XBEE_FIELDS(EBUG_XBEE_FIELD_ENUMERATOR) kCount };
+#undef EBUG_XBEE_FIELD_ENUMERATOR
+
+struct Address64 {
+  uint8_t bytes[8];  // most significant byte first, as on the wire
+};
+
+constexpr uint16_t kAddress16Unknown = 0xFFFE;
+constexpr uint16_t kAddress16Broadcast = 0xFFFF;
+
+Address64 address64_from_u32(uint32_t high, uint32_t low);
+Address64 address64_broadcast();  // 00 00 00 00 00 00 FF FF
+bool address64_is_broadcast(const Address64& address);
+
+// Zigbee 0x10 options and 0x90 receive options.
+constexpr uint8_t kTxOptionDisableRetries = 0x01;
+constexpr uint8_t kTxOptionApsEncryption = 0x20;
+constexpr uint8_t kTxOptionExtendedTimeout = 0x40;
+constexpr uint8_t kRxOptionAcknowledged = 0x01;
+constexpr uint8_t kRxOptionBroadcast = 0x02;
+constexpr uint8_t kRxOptionEncrypted = 0x20;
+
+// One frame, any type. Only the fields of `type` are meaningful (see visit_frame_fields).
+// `address64`/`address16` are the destination in TX frames and the source in RX frames.
+// `data` is RF data (TX/RX), the AT parameter (0x08) or the AT response value (0x88); after a
+// decode it points into the decoded buffer, so it lives as long as that buffer.
+struct XbeeFrame {
+  FrameType type;
+  uint8_t frame_id;
+  Address64 address64;
+  uint16_t address16;
+  uint8_t radius;
+  uint8_t options;
+  uint8_t status;     // delivery status (0x8B, 0x89), command status (0x88), modem status (0x8A)
+  uint8_t retries;    // 0x8B transmit retry count
+  uint8_t discovery;  // 0x8B discovery status
+  uint8_t rssi;       // 0x80 / 0x81: received signal strength, -dBm
+  char command[2];    // AT command, two ASCII characters
+  const uint8_t* data;
+  uint16_t data_length;
+};
+
+// A frame of `type` with every field zero, no data.
+XbeeFrame frame_make(FrameType type);
+
+// The layout of each frame type after its type byte, in wire order. A visitor has
+//   void u8(FrameField, U8& value); void u16(FrameField, U16& value);
+//   void address64(FrameField, A64& value); void command(FrameField, C& chars);
+//   void data(FrameField, Frame& frame);      // the rest of the frame
+// where the references are const for visitors that only read the frame.
+template <class Visitor, class Frame>
+void visit_frame_fields(Visitor& v, Frame& f) {
+  switch (f.type) {
+    case FrameType::kZbTxRequest:
+      v.u8(FrameField::kFrameId, f.frame_id);
+      v.address64(FrameField::kDest64, f.address64);
+      v.u16(FrameField::kDest16, f.address16);
+      v.u8(FrameField::kRadius, f.radius);
+      v.u8(FrameField::kOptions, f.options);
+      break;
+    case FrameType::kZbTxStatus:
+      v.u8(FrameField::kFrameId, f.frame_id);
+      v.u16(FrameField::kDest16, f.address16);
+      v.u8(FrameField::kRetries, f.retries);
+      v.u8(FrameField::kStatus, f.status);
+      v.u8(FrameField::kDiscovery, f.discovery);
+      break;
+    case FrameType::kZbRx:
+      v.address64(FrameField::kSrc64, f.address64);
+      v.u16(FrameField::kSrc16, f.address16);
+      v.u8(FrameField::kOptions, f.options);
+      break;
+    case FrameType::kAtCommand:
+      v.u8(FrameField::kFrameId, f.frame_id);
+      v.command(FrameField::kCommand, f.command);
+      break;
+    case FrameType::kAtResponse:
+      v.u8(FrameField::kFrameId, f.frame_id);
+      v.command(FrameField::kCommand, f.command);
+      v.u8(FrameField::kStatus, f.status);
+      break;
+    case FrameType::kModemStatus:
+      v.u8(FrameField::kStatus, f.status);
+      break;
+    case FrameType::kTx64Request:
+      v.u8(FrameField::kFrameId, f.frame_id);
+      v.address64(FrameField::kDest64, f.address64);
+      v.u8(FrameField::kOptions, f.options);
+      break;
+    case FrameType::kTx16Request:
+      v.u8(FrameField::kFrameId, f.frame_id);
+      v.u16(FrameField::kDest16, f.address16);
+      v.u8(FrameField::kOptions, f.options);
+      break;
+    case FrameType::kRx64:
+      v.address64(FrameField::kSrc64, f.address64);
+      v.u8(FrameField::kRssi, f.rssi);
+      v.u8(FrameField::kOptions, f.options);
+      break;
+    case FrameType::kRx16:
+      v.u16(FrameField::kSrc16, f.address16);
+      v.u8(FrameField::kRssi, f.rssi);
+      v.u8(FrameField::kOptions, f.options);
+      break;
+    case FrameType::kTxStatus:
+      v.u8(FrameField::kFrameId, f.frame_id);
+      v.u8(FrameField::kStatus, f.status);
+      break;
+  }
+  // Every type ends with its variable part; types without one normally leave it empty.
+  v.data(FrameField::kData, f);
+}
+
+// Radio settings the payload limit depends on.
+struct RadioSettings {
+  bool network_encryption;  // Zigbee EE=1
+};
+
+// Largest RF data Digi documents for this frame: Zigbee 84 unicast / 92 broadcast, 66 / 74 with
+// encryption (EE=1, or APS encryption in the options); 802.15.4 100. Frames without RF data
+// (AT, status) are bounded only by the frame capacity. The radio's ATNP gives the exact figure.
+uint16_t max_payload(const XbeeFrame& frame, RadioSettings settings);
+
+// Frame data (type byte onwards, no delimiter/length/checksum) into `frame`. `data` points into
+// `frame_data`. Errors: kUnknownFrameType, kFrameTooShort.
+Error frame_decode(const uint8_t* frame_data, size_t length, XbeeFrame* frame);
+
+// A whole frame (delimiter, length, data, checksum), escaped in kEscaped mode, into `out`.
+// Errors: kPayloadTooLarge, kUnknownFrameType, kBufferTooSmall; `*size` is set only on success.
+Error frame_encode(const XbeeFrame& frame, ApiMode mode, RadioSettings settings, uint8_t* out,
+                   size_t capacity, size_t* size);
+
+// Bytes of the fixed fields of `type` after the type byte (0x10: 13).
+uint8_t frame_fixed_size(FrameType type);
+
+}  // namespace protocol
+}  // namespace ebug
+
+#endif

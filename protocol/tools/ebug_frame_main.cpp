@@ -1,0 +1,59 @@
+// ebug-frame: decode and encode XBee API frames and the eBug messages inside them.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "frame_tool.h"
+
+int main(int argc, char** argv) {
+  using ebug::protocol::ApiMode;
+  namespace tools = ebug::protocol::tools;
+
+  CLI::App app{
+      "Decode and encode Digi XBee API frames (Zigbee 0x10 0x8B 0x90 0x08 0x88 0x8A, 802.15.4 0x00 0x01 0x80 "
+      "0x81 0x89) and the eBug messages (or stock eBug firmware v1.18 packets) in their RF data."};
+  app.require_subcommand(1);
+
+  bool decode_escaped = false;
+  bool hex_input = false;
+  CLI::App* decode = app.add_subcommand(
+      "decode",
+      "Read a byte stream on stdin and print one JSON object per frame on stdout. Keys: type (frame type "
+      "number), frame_id, dest64/src64 (16 hex digits), dest16/src16 (4 hex digits), radius, options, "
+      "status, "
+      "retries, discovery, rssi, command (AT command text), data (lower-case hex) - those of the frame's "
+      "type - "
+      "and message (a decoded eBug message) or stock (a stock firmware packet) when the data is one. Errors "
+      "go "
+      "to stderr, one line each with the byte offset, and decoding goes on with the next frame. Exit status "
+      "0 "
+      "when every frame was good, 1 otherwise.");
+  decode->add_flag("--escaped", decode_escaped, "API mode 2 (AP=2, escaped); default API mode 1");
+  decode->add_flag("--hex", hex_input, "stdin is hex text (whitespace between bytes allowed), not raw bytes");
+
+  bool encode_escaped = false;
+  CLI::App* encode = app.add_subcommand(
+      "encode",
+      "Read JSON objects of the decode form, one per line, on stdin and print each frame as lower-case hex "
+      "on "
+      "its own line. Give the RF data as 'data' (hex), 'message' ({\"type\":\"drive\",\"sender_id\":..,"
+      "\"sequence\":..,\"body\":{..}}) or 'stock'; absent fields are zero. Errors go to stderr as 'line N: "
+      "...'; exit status 0 when every line encoded, 1 otherwise.");
+  encode->add_flag("--escaped", encode_escaped, "API mode 2 (AP=2, escaped); default API mode 1");
+
+  app.add_subcommand("schema", "Print the byte tables of every frame, message and stock packet (Markdown).");
+
+  CLI11_PARSE(app, argc, argv);
+
+  if (decode->parsed()) {
+    tools::DecodeOptions options;
+    options.mode = decode_escaped ? ApiMode::kEscaped : ApiMode::kUnescaped;
+    options.hex_input = hex_input;
+    return tools::run_decode(std::cin, std::cout, std::cerr, options);
+  }
+  if (encode->parsed()) {
+    return tools::run_encode(std::cin, std::cout, std::cerr,
+                             encode_escaped ? ApiMode::kEscaped : ApiMode::kUnescaped);
+  }
+  tools::print_schema_markdown(std::cout);
+  return 0;
+}

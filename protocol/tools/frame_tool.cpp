@@ -1,0 +1,195 @@
+#include "frame_tool.h"
+
+#include <iostream>
+#include <iterator>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "ebug/protocol/messages.h"
+#include "ebug/protocol/stock_firmware.h"
+#include "ebug/protocol/xbee_parser.h"
+#include "hex.h"
+#include "message_json.h"
+
+namespace ebug::protocol::tools {
+
+namespace {
+
+struct DecodeSession {
+  std::ostream& out;
+  std::ostream& err;
+  size_t offset = 0;  // of the byte being fed
+  bool all_good = true;
+
+  void error(const std::string& what) {
+    err << "byte " << offset << ": " << what << "\n";
+    all_good = false;
+  }
+};
+
+void on_frame(void* context, const uint8_t* frame_data, uint16_t length) {
+  auto* session = static_cast<DecodeSession*>(context);
+  std::vector<std::string> errors;
+  const Json json = decode_frame_json(frame_data, length, &errors);
+  for (const std::string& e : errors) {
+    session->error(e);
+  }
+  if (!json.is_null()) {
+    session->out << json.dump() << "\n";
+  }
+}
+
+void on_error(void* context, Error error) {
+  static_cast<DecodeSession*>(context)->error(error_name(error));
+}
+
+std::string message_error(Error error, const MessageHeader& header) {
+  std::ostringstream text;
+  text << "eBug message: " << error_name(error);
+  if (error == Error::kSchemaMismatch) {
+    text << " (peer 0x" << std::hex << header.schema_hash << ", ours 0x" << kSchemaHash << ")";
+  } else if (error == Error::kBadVersion) {
+    text << " (peer " << static_cast<int>(header.version) << ", ours " << static_cast<int>(kProtocolVersion)
+         << ")";
+  } else if (error == Error::kUnknownMessageType) {
+    text << " (0x" << std::hex << static_cast<int>(header.type) << ")";
+  }
+  return text.str();
+}
+
+// Finds what the RF data holds. A message whose CRC matches is an eBug message (so version, schema
+// and type errors are real errors); one that starts like an eBug message but fails the CRC is a
+// corrupted one; otherwise it may be a stock eBug packet, or opaque data.
+void decode_rf_data(const XbeeFrame& frame, Json* json, std::vector<std::string>* errors) {
+  static AnyMessage message;  // large; one decode at a time
+  const Error checked = message_check(frame.data, frame.data_length, &message.header);
+  if (checked == Error::kOk) {
+    const Error decoded = message_decode_any(frame.data, frame.data_length, &message);
+    if (decoded == Error::kOk) {
+      (*json)["message"] = message_to_json(message);
+    } else {
+      errors->push_back(message_error(decoded, message.header));
+    }
+    return;
+  }
+  const bool crc_matched = checked != Error::kBadCrc && checked != Error::kMessageTooShort;
+  const bool looks_like_message = frame.data_length >= kMessageOverhead &&
+                                  frame.data[0] == kProtocolVersion && message_type_known(frame.data[1]);
+  if (crc_matched || (checked == Error::kBadCrc && looks_like_message)) {
+    errors->push_back(message_error(checked, message.header));
+    return;
+  }
+  StockPacket stock;
+  if (stock_decode(frame.data, frame.data_length, &stock) == Error::kOk) {
+    (*json)["stock"] = stock_to_json(stock);
+  }
+}
+
+}  // namespace
+
+Json decode_frame_json(const uint8_t* frame_data, uint16_t length, std::vector<std::string>* errors) {
+  XbeeFrame frame;
+  const Error decoded = frame_decode(frame_data, length, &frame);
+  if (decoded != Error::kOk) {
+    std::ostringstream text;
+    text << error_name(decoded) << " (type 0x" << std::hex << static_cast<int>(frame_data[0]) << std::dec
+         << ", " << length << " bytes)";
+    errors->push_back(text.str());
+    return Json();
+  }
+  Json json = frame_to_json(frame);
+  if (frame_carries_rf_data(frame.type) && frame.data_length > 0) {
+    decode_rf_data(frame, &json, errors);
+  }
+  return json;
+}
+
+std::vector<uint8_t> encode_frame_json(const Json& json, ApiMode mode) {
+  std::vector<uint8_t> data;
+  XbeeFrame frame = frame_from_json(json, &data);
+  const bool has_message = json.contains("message");
+  const bool has_stock = json.contains("stock");
+  if ((has_message || has_stock) && (json.contains("data") || (has_message && has_stock))) {
+    throw std::invalid_argument("give only one of 'data', 'message' and 'stock'");
+  }
+  if ((has_message || has_stock) && !frame_carries_rf_data(frame.type)) {
+    throw std::invalid_argument("frame type " + std::to_string(static_cast<int>(frame.type)) +
+                                " carries no RF data for a message");
+  }
+  data.resize(1024);
+  size_t size = 0;
+  Error error = Error::kOk;
+  if (has_message) {
+    static AnyMessage message;
+    message_from_json(json["message"], &message);
+    error = message_encode_any(message, data.data(), data.size(), &size);
+  } else if (has_stock) {
+    StockPacket stock;
+    stock_from_json(json["stock"], &stock);
+    error = stock_encode(stock, kStockStartXbee, data.data(), data.size(), &size);
+  }
+  if (error != Error::kOk) {
+    throw std::invalid_argument(std::string(has_message ? "message" : "stock") + ": " + error_name(error));
+  }
+  if (has_message || has_stock) {
+    data.resize(size);
+    frame.data = data.data();
+    frame.data_length = static_cast<uint16_t>(size);
+  }
+  std::vector<uint8_t> out(2 * (kMaxFrameData + 4) + 2 * data.size());
+  const Error encoded = frame_encode(frame, mode, RadioSettings{false}, out.data(), out.size(), &size);
+  if (encoded != Error::kOk) {
+    throw std::invalid_argument(std::string("frame: ") + error_name(encoded) + " (" +
+                                std::to_string(frame.data_length) + " data bytes, limit " +
+                                std::to_string(max_payload(frame, RadioSettings{false})) + ")");
+  }
+  out.resize(size);
+  return out;
+}
+
+int run_decode(std::istream& in, std::ostream& out, std::ostream& err, const DecodeOptions& options) {
+  const std::string input((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<uint8_t> bytes;
+  if (options.hex_input) {
+    try {
+      bytes = parse_hex(input);
+    } catch (const std::invalid_argument& e) {
+      err << "hex input: " << e.what() << "\n";
+      return 1;
+    }
+  } else {
+    bytes.assign(input.begin(), input.end());
+  }
+  DecodeSession session{out, err};
+  static XbeeParser parser;
+  xbee_parser_init(&parser, options.mode, on_frame, on_error, &session);
+  for (; session.offset < bytes.size(); ++session.offset) {
+    xbee_parser_feed(&parser, bytes[session.offset]);
+  }
+  xbee_parser_finish(&parser);
+  return session.all_good ? 0 : 1;
+}
+
+int run_encode(std::istream& in, std::ostream& out, std::ostream& err, ApiMode mode) {
+  bool all_good = true;
+  std::string line;
+  for (size_t number = 1; std::getline(in, line); ++number) {
+    if (line.find_first_not_of(" \t\r") == std::string::npos) {
+      continue;
+    }
+    try {
+      const Json json = Json::parse(line);
+      out << to_hex(encode_frame_json(json, mode)) << "\n";
+    } catch (const Json::exception& e) {
+      err << "line " << number << ": invalid JSON: " << e.what() << "\n";
+      all_good = false;
+    } catch (const std::invalid_argument& e) {
+      err << "line " << number << ": " << e.what() << "\n";
+      all_good = false;
+    }
+  }
+  return all_good ? 0 : 1;
+}
+
+}  // namespace ebug::protocol::tools

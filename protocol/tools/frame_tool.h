@@ -1,0 +1,39 @@
+// The two commands of ebug-frame, on streams so that tests can run them without a process.
+#ifndef EBUG_PROTOCOL_TOOLS_FRAME_TOOL_H
+#define EBUG_PROTOCOL_TOOLS_FRAME_TOOL_H
+
+#include <iosfwd>
+#include <vector>
+
+#include "ebug/protocol/xbee_frame.h"
+#include "frame_json.h"
+
+namespace ebug::protocol::tools {
+
+struct DecodeOptions {
+  ApiMode mode = ApiMode::kUnescaped;
+  bool hex_input = false;
+};
+
+// Reads the whole of `in` (raw bytes, or hex text), prints one JSON object per good frame on
+// `out` and one line per error on `err` ("byte N: ..."), and goes on after each error.
+// Returns 0 when every frame (and every eBug message in one) was good, 1 otherwise.
+int run_decode(std::istream& in, std::ostream& out, std::ostream& err, const DecodeOptions& options);
+
+// Reads JSON objects, one per line, and prints each frame as lower-case hex on its own line.
+// Errors go to `err` as "line N: ..."; returns 0 when every line encoded, 1 otherwise.
+int run_encode(std::istream& in, std::ostream& out, std::ostream& err, ApiMode mode);
+
+// Decodes one frame's data (type byte onwards) to JSON; eBug messages and stock packets found in
+// the RF data go under "message" / "stock". Message errors are appended to `errors`.
+Json decode_frame_json(const uint8_t* frame_data, uint16_t length, std::vector<std::string>* errors);
+
+// Encodes one JSON object (same form) into a whole frame. Throws std::invalid_argument.
+std::vector<uint8_t> encode_frame_json(const Json& json, ApiMode mode);
+
+// Markdown byte tables of every frame type, message and stock packet (docs/protocol.md).
+void print_schema_markdown(std::ostream& out);
+
+}  // namespace ebug::protocol::tools
+
+#endif
