@@ -1,15 +1,10 @@
 # eBug firmware: the portable application (src/, compiled for the robot and the host), the
 # ATxmega128A1 layer and image (xmega/, AVR only) and the host board (host/, host only).
-# Until protocol/ lands the application builds without it (its protocol-facing parts come later).
-set(EBUG_FIRMWARE_DEPENDS ebug_core)
-if(TARGET ebug_protocol)
-  list(PREPEND EBUG_FIRMWARE_DEPENDS ebug_protocol)
-endif()
 file(GLOB EBUG_FIRMWARE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 ebug_portable_library(ebug_firmware_app
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   SOURCES ${EBUG_FIRMWARE_APP_SOURCES}
-  DEPENDS ${EBUG_FIRMWARE_DEPENDS})
+  DEPENDS ebug_protocol ebug_core)
 
 if(EBUG_AVR AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/xmega/image.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/xmega/image.cmake)

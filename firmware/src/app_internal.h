@@ -1,0 +1,68 @@
+// Pieces of the application shared by its source files (not part of the public API).
+#ifndef EBUG_FIRMWARE_APP_INTERNAL_H
+#define EBUG_FIRMWARE_APP_INTERNAL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "ebug/firmware/app.h"
+
+namespace ebug {
+namespace firmware {
+
+inline uint32_t app_now(const App& app) {
+  return app.hal->now_ms(app.hal->context);
+}
+
+// How the application stops the wheels when it enters kStopped.
+enum class StopKind : uint8_t { kRamp, kAtOnce };
+
+// app.cpp: state transitions with their entry actions (and a TELEMETRY so the change is seen).
+void app_enter(App* app, AppState state, StopKind stop = StopKind::kRamp);
+// The wheels follow (v, omega) through the core's differential-drive conversion.
+void app_drive_twist(App* app, float v_mm_s, float omega_rad_s);
+// A valid command arrived: link supervision restarts, an idle or stopped robot takes up `mode`.
+// False when the robot cannot act on commands now (boot, fault).
+bool app_accept_command(App* app, AppState mode);
+// Re-derives the stepper limits and the drive geometry after a settings change.
+void app_apply_settings(App* app);
+
+// app_receive.cpp: the XBee parser's callbacks.
+void app_on_frame(void* context, const uint8_t* frame_data, uint16_t length);
+void app_on_parse_error(void* context, protocol::Error error);
+
+// app_transmit.cpp
+enum class Destination : uint8_t { kBaseStation, kBroadcast };
+// Wraps an encoded message in an XBee TX frame and queues it whole, or counts a failure.
+bool app_send_payload(App* app, const uint8_t* payload, size_t length, Destination destination);
+void app_send_hello(App* app);
+void app_send_telemetry(App* app);
+void app_send_peer_messages(App* app, const core::PeerMessageList& outbox);
+
+// Encodes any message body with this robot's id and the next sequence number.
+template <class Record>
+bool app_send(App* app, const Record& body, Destination destination) {
+  uint8_t payload[protocol::kMaxFrameData];
+  size_t size = 0;
+  const protocol::Error error = protocol::message_encode(app->settings.firmware.robot_id, app->tx_sequence,
+                                                         body, payload, sizeof(payload), &size);
+  app->tx_sequence = static_cast<uint8_t>(app->tx_sequence + 1u);
+  if (error != protocol::Error::kOk) {
+    ++app->counters.tx_failures;
+    app->fault_flags |= kFaultTxDropped;
+    return false;
+  }
+  return app_send_payload(app, payload, size, destination);
+}
+
+// app_onboard.cpp: one control step of the core on the latest SENSE and PEER messages.
+void app_onboard_init(App* app);
+void app_onboard_step(App* app);
+// FORMATION_SHAPE, GOAL and CONFIG's formation part.
+bool app_store_shape(App* app, const protocol::FormationShape& message);
+void app_set_goal(App* app, const protocol::Goal& goal);
+
+}  // namespace firmware
+}  // namespace ebug
+
+#endif

@@ -1,0 +1,136 @@
+// Everything the application sends: TX frames around encoded messages, HELLO, TELEMETRY, PEER.
+#include "app_internal.h"
+#include "ebug/core/diff_drive.h"
+
+namespace ebug {
+namespace firmware {
+
+namespace {
+
+// A frame escaped in API mode 2 is at most twice its unescaped size plus the delimiter.
+constexpr size_t kMaxEscapedFrame = 2u * (protocol::kMaxFrameData + 3u) + 1u;
+
+protocol::XbeeFrame tx_frame(const App& app, Destination destination) {
+  const bool broadcast = destination == Destination::kBroadcast;
+  protocol::XbeeFrame frame = protocol::frame_make(app.reply_802154 ? protocol::FrameType::kTx64Request
+                                                                    : protocol::FrameType::kZbTxRequest);
+  // The base station is the Zigbee coordinator (64-bit address 0); 802.15.4 has no coordinator
+  // address, so there the base station's frames are broadcast too (it filters by message type).
+  frame.address64 =
+      (broadcast || app.reply_802154) ? protocol::address64_broadcast() : protocol::address64_from_u32(0, 0);
+  frame.address16 = protocol::kAddress16Unknown;
+  return frame;
+}
+
+uint8_t next_frame_id(App* app) {
+  const uint8_t id = app->tx_frame_id;
+  app->tx_frame_id = static_cast<uint8_t>(id == 0xFF ? 1 : id + 1);  // 0 would ask for no TX status
+  return id;
+}
+
+void count_tx_failure(App* app) {
+  ++app->counters.tx_failures;
+  app->fault_flags |= kFaultTxDropped;
+}
+
+}  // namespace
+
+bool app_send_payload(App* app, const uint8_t* payload, size_t length, Destination destination) {
+  protocol::XbeeFrame frame = tx_frame(*app, destination);
+  frame.frame_id = next_frame_id(app);
+  frame.data = payload;
+  frame.data_length = static_cast<uint16_t>(length);
+  uint8_t out[kMaxEscapedFrame];
+  size_t size = 0;
+  const protocol::RadioSettings radio = {false};  // ASSUMED: the eBug network runs without EE=1
+  if (protocol::frame_encode(frame, protocol::ApiMode::kEscaped, radio, out, sizeof(out), &size) !=
+      protocol::Error::kOk) {
+    count_tx_failure(app);
+    return false;
+  }
+  const Hal& hal = *app->hal;
+  // Whole frames or nothing: half a frame would cost the next one too at the radio's parser.
+  if (hal.uart_write_space(hal.context) < size) {
+    count_tx_failure(app);
+    return false;
+  }
+  hal.uart_write(hal.context, out, size);
+  ++app->counters.tx_frames;
+  return true;
+}
+
+void app_send_hello(App* app) {
+  protocol::Hello hello;
+  hello.firmware_major = kFirmwareVersionMajor;
+  hello.firmware_minor = kFirmwareVersionMinor;
+  hello.firmware_patch = kFirmwareVersionPatch;
+  hello.role = protocol::NodeRole::kRobot;
+  hello.schema_hash = protocol::kSchemaHash;
+  hello.max_robots = core::kMaxRobots;
+  hello.max_objects = core::kMaxObjects;
+  app_send(app, hello, Destination::kBaseStation);
+}
+
+void app_send_telemetry(App* app) {
+  const Hal& hal = *app->hal;
+  protocol::Telemetry t;
+  t.time_ms = app_now(*app);
+  t.mode = app->state;
+  const bool onboard = app->state == AppState::kOnboard;
+  t.fp_index = onboard ? app->control_out.fp_index : core::kNoFp;
+  t.shape_index = onboard ? app->control_out.shape_index : static_cast<uint8_t>(0xFF);
+  // What the wheels are doing (after the ramp), not what was asked.
+  const core::DriveGeometry geometry = settings_drive_geometry(app->settings.firmware);
+  const float left_mm_s =
+      core::diff_drive_step_rate_to_mm_s(stepper_rate_hz(app->drive, Wheel::kLeft), geometry);
+  const float right_mm_s =
+      core::diff_drive_step_rate_to_mm_s(stepper_rate_hz(app->drive, Wheel::kRight), geometry);
+  t.v_mm_s = 0.0f;
+  t.omega_rad_s = 0.0f;
+  core::diff_drive_twist(left_mm_s, right_mm_s, geometry, &t.v_mm_s, &t.omega_rad_s);
+  t.left_steps = hal.stepper_steps(hal.context, Wheel::kLeft);
+  t.right_steps = hal.stepper_steps(hal.context, Wheel::kRight);
+  t.rx_frames = app->counters.rx_frames;
+  t.rx_errors = app->counters.rx_errors;
+  t.rx_lost = static_cast<uint16_t>(app->base_station_rx.lost);
+  t.tx_failures = app->counters.tx_failures;
+  t.temperature_c = static_cast<float>(hal.temperature_centi_degc(hal.context)) * 0.01f;
+  t.battery_mv = hal.battery_mv(hal.context);
+  t.fault_flags = app->fault_flags;
+  app_send(app, t, Destination::kBaseStation);
+}
+
+void app_send_peer_messages(App* app, const core::PeerMessageList& outbox) {
+  // As many per PEER message as one broadcast frame carries; the rest in further messages.
+  const protocol::RadioSettings radio = {false};
+  const uint16_t limit = protocol::max_payload(tx_frame(*app, Destination::kBroadcast), radio);
+  uint8_t sent = 0;
+  while (sent < outbox.count) {
+    uint8_t n = static_cast<uint8_t>(outbox.count - sent);
+    for (;;) {
+      protocol::CorePeerMessageList part;
+      part.count = n;
+      part.overflowed = false;
+      for (uint8_t i = 0; i < n; ++i) part.items[i] = outbox.items[sent + i];
+      uint8_t payload[protocol::kMaxFrameData];
+      size_t size = 0;
+      const protocol::Error e = protocol::message_encode(app->settings.firmware.robot_id, app->tx_sequence,
+                                                         part, payload, sizeof(payload), &size);
+      const bool fits = e == protocol::Error::kOk && size <= limit;
+      if (fits || n == 1) {
+        app->tx_sequence = static_cast<uint8_t>(app->tx_sequence + 1u);
+        if (e == protocol::Error::kOk) {
+          app_send_payload(app, payload, size, Destination::kBroadcast);
+        } else {
+          count_tx_failure(app);
+        }
+        break;
+      }
+      --n;
+    }
+    sent = static_cast<uint8_t>(sent + n);
+  }
+}
+
+}  // namespace firmware
+}  // namespace ebug

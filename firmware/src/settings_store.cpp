@@ -1,0 +1,119 @@
+#include "ebug/firmware/settings_store.h"
+
+#include "ebug/protocol/byte_io.h"
+#include "ebug/protocol/codecs.h"
+#include "ebug/protocol/crc16.h"
+
+namespace ebug {
+namespace firmware {
+
+namespace {
+
+constexpr uint8_t kMagic0 = 'e';
+constexpr uint8_t kMagic1 = 'B';
+constexpr uint8_t kLayoutVersion = 1;
+constexpr uint8_t kHeaderSize = 5;
+constexpr uint8_t kFirmwareCount = static_cast<uint8_t>(FirmwareParamId::kCount);
+constexpr uint8_t kCoreCount = static_cast<uint8_t>(core::ParamId::kCount);
+
+bool all_erased(const uint8_t* bytes, uint16_t length) {
+  for (uint16_t i = 0; i < length; ++i) {
+    if (bytes[i] != 0xFF) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+const char* settings_load_name(SettingsLoad result) {
+  switch (result) {
+    case SettingsLoad::kLoaded:
+      return "loaded";
+    case SettingsLoad::kBlank:
+      return "blank";
+    case SettingsLoad::kCorrupt:
+      return "corrupt";
+    case SettingsLoad::kReadError:
+      return "read error";
+  }
+  return "?";
+}
+
+uint16_t settings_image_encode(const Settings& settings, uint8_t* out) {
+  protocol::ByteWriter w(out, kSettingsImageMax);
+  w.u8(kMagic0);
+  w.u8(kMagic1);
+  w.u8(kLayoutVersion);
+  w.u8(kFirmwareCount);
+  w.u8(kCoreCount);
+  for (uint8_t i = 0; i < kFirmwareCount; ++i) {
+    float value = 0.0f;
+    firmware_param_get(settings.firmware, static_cast<FirmwareParamId>(i), &value);
+    protocol::F32::write(w, value);
+  }
+  for (uint8_t i = 0; i < kCoreCount; ++i) {
+    float value = 0.0f;
+    core::param_get(settings.core, static_cast<core::ParamId>(i), &value);
+    protocol::F32::write(w, value);
+  }
+  w.u16_le(protocol::crc16(out, w.size()));
+  return static_cast<uint16_t>(w.size());
+}
+
+SettingsLoad settings_image_decode(const uint8_t* image, uint16_t length, Settings* settings) {
+  *settings = default_settings();
+  if (length >= kHeaderSize && all_erased(image, kHeaderSize)) return SettingsLoad::kBlank;
+  if (length < kHeaderSize + 2u || image[0] != kMagic0 || image[1] != kMagic1 || image[2] != kLayoutVersion) {
+    return SettingsLoad::kCorrupt;
+  }
+  const uint8_t n_firmware = image[3];
+  const uint8_t n_core = image[4];
+  if (n_firmware > kFirmwareCount || n_core > kCoreCount) return SettingsLoad::kCorrupt;
+  const uint16_t body = static_cast<uint16_t>(kHeaderSize + 4u * (n_firmware + n_core));
+  if (length < body + 2u) return SettingsLoad::kCorrupt;
+  protocol::ByteReader crc_reader(image + body, 2, protocol::Error::kMessageTooShort);
+  if (crc_reader.u16_le() != protocol::crc16(image, body)) return SettingsLoad::kCorrupt;
+
+  Settings loaded = default_settings();
+  protocol::ByteReader r(image + kHeaderSize, body - kHeaderSize, protocol::Error::kMessageTooShort);
+  bool values_ok = true;
+  for (uint8_t i = 0; i < n_firmware; ++i) {
+    float value = 0.0f;
+    protocol::F32::read(r, &value);
+    values_ok &=
+        firmware_param_set(&loaded.firmware, static_cast<FirmwareParamId>(i), value) == core::Status::kOk;
+  }
+  for (uint8_t i = 0; i < n_core; ++i) {
+    float value = 0.0f;
+    protocol::F32::read(r, &value);
+    values_ok &= core::param_set(&loaded.core, static_cast<core::ParamId>(i), value) == core::Status::kOk;
+  }
+  if (!values_ok || !r.ok() || settings_validate(loaded) != core::Status::kOk) return SettingsLoad::kCorrupt;
+  *settings = loaded;
+  return SettingsLoad::kLoaded;
+}
+
+SettingsLoad settings_load(const Hal& hal, Settings* settings) {
+  uint8_t image[kSettingsImageMax];
+  const uint16_t length = hal.eeprom_size < kSettingsImageMax ? hal.eeprom_size : kSettingsImageMax;
+  if (!hal.eeprom_read(hal.context, 0, image, length)) {
+    *settings = default_settings();
+    return SettingsLoad::kReadError;
+  }
+  return settings_image_decode(image, length, settings);
+}
+
+bool settings_save(const Hal& hal, const Settings& settings) {
+  uint8_t image[kSettingsImageMax];
+  const uint16_t length = settings_image_encode(settings, image);
+  if (!hal.eeprom_write(hal.context, 0, image, length)) return false;
+  uint8_t check[kSettingsImageMax];
+  if (!hal.eeprom_read(hal.context, 0, check, length)) return false;
+  for (uint16_t i = 0; i < length; ++i) {
+    if (check[i] != image[i]) return false;
+  }
+  return true;
+}
+
+}  // namespace firmware
+}  // namespace ebug
