@@ -118,9 +118,11 @@ void app_onboard_step(App* app) {
 
   const core::ControllerOutput& out = app->control_out;
   const uint16_t step_flags = kFaultControlError | kFaultLeaderLost;
-  app->fault_flags = static_cast<uint16_t>(
-      (app->fault_flags & ~step_flags) | (status != core::Status::kOk ? kFaultControlError : 0) |
-      (out.ll_lost ? kFaultLeaderLost : 0) | (out.overflow ? kFaultControlOverflow : 0));
+  uint16_t flags = static_cast<uint16_t>(app->fault_flags & ~step_flags);
+  if (status != core::Status::kOk) flags |= kFaultControlError;
+  if (out.ll_lost) flags |= kFaultLeaderLost;
+  if (out.overflow) flags |= kFaultControlOverflow;
+  app->fault_flags = flags;
   app_send_peer_messages(app, out.outbox);
   app_drive_twist(app, out.v_mm_s, out.omega_rad_s);
 }
