@@ -6,6 +6,7 @@
 #include "ebug/core/angle.h"
 #include "ebug/core/avoidance.h"
 #include "ebug/core/capacity.h"
+#include "ebug/core/clamp.h"
 
 namespace ebug {
 namespace core {
@@ -70,13 +71,6 @@ void mark_interval(CandidateMaps* maps, int32_t lowest, int32_t highest, int16_t
   if (from < 0) {
     mark_bits(maps->negative, to < -1 ? static_cast<int16_t>(-to) : 1, static_cast<int16_t>(-from));
   }
-}
-
-float clamp_abs(float value, float limit) {
-  if (value > limit) {
-    return limit;
-  }
-  return value < -limit ? -limit : value;
 }
 
 }  // namespace
@@ -159,7 +153,8 @@ void escape_command(EscapeState* state, float v_vc_mm_s, const Observation& obs,
   const float heading_factor = cosf(state->turn_left_rad);
   step->active = true;
   step->v_mm_s = heading_factor > 0.0f ? forwards.v_final_mm_s * heading_factor : 0.0f;
-  step->omega_rad_s = clamp_abs(params.k_omega_per_s * state->turn_left_rad, params.omega_max_out_rad_s);
+  step->omega_rad_s =
+      clamp_magnitude(params.k_omega_per_s * state->turn_left_rad, params.omega_max_out_rad_s);
   state->omega_rad_s = step->omega_rad_s;
 }
 

@@ -3,22 +3,12 @@
 #include <math.h>
 
 #include "ebug/core/angular_controller.h"
+#include "ebug/core/clamp.h"
 #include "ebug/core/velocity_controller.h"
 #include "ebug/core/wall_following.h"
 
 namespace ebug {
 namespace core {
-
-namespace {
-
-float clamp_abs(float value, float limit) {
-  if (value > limit) {
-    return limit;
-  }
-  return value < -limit ? -limit : value;
-}
-
-}  // namespace
 
 void motion_init(MotionState* state) {
   escape_init(&state->escape);
@@ -63,8 +53,8 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
     omega_rad_s = escape.omega_rad_s;
     command.mode = MotionMode::kEscaping;
   }
-  command.v_mm_s = clamp_abs(v_mm_s, params.v_max_mm_s);
-  command.omega_rad_s = clamp_abs(omega_rad_s, params.omega_max_out_rad_s);
+  command.v_mm_s = clamp_magnitude(v_mm_s, params.v_max_mm_s);
+  command.omega_rad_s = clamp_magnitude(omega_rad_s, params.omega_max_out_rad_s);
   return command;
 }
 

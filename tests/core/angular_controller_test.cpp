@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "ebug/core/angle.h"
 
 namespace ebug::core {
@@ -11,6 +13,22 @@ constexpr float kTol = 1e-4f;
 
 float deg(float d) {
   return deg_to_rad(d);
+}
+
+// wrap_rad adds or subtracts one turn for |angle| <= 3 pi instead of calling fmodf: the same results.
+TEST(WrapRad, FastPathAgreesWithTheRemainderOverThreeTurns) {
+  for (int i = -3000; i <= 3000; ++i) {
+    const float angle = static_cast<float>(i) * (3.0f * kPi / 3000.0f) + 1e-4f;
+    const float wrapped = wrap_rad(angle);
+    const double reference = std::remainder(static_cast<double>(angle), 2.0 * 3.14159265358979323846);
+    EXPECT_GT(wrapped, -kPi) << angle;
+    EXPECT_LE(wrapped, kPi) << angle;
+    EXPECT_NEAR(std::cos(wrapped), std::cos(reference), 1e-5) << angle;
+    EXPECT_NEAR(std::sin(wrapped), std::sin(reference), 1e-5) << angle;
+  }
+  EXPECT_NEAR(wrap_rad(deg(-539.0f)), deg(-179.0f), 1e-4f);
+  EXPECT_NEAR(wrap_rad(deg(539.0f)), deg(179.0f), 1e-4f);
+  EXPECT_NEAR(wrap_rad(deg(3601.0f)), deg(1.0f), 1e-3f);  // beyond 3 pi: through fmodf
 }
 
 TEST(FormationFrame, HeadingIsMeasuredFromTheOppositeOfTheFormationHeading) {

@@ -6,27 +6,18 @@
 #include <random>
 
 #include "ebug/core/angle.h"
+#include "motion_test_support.h"
 
 namespace ebug::core {
 namespace {
+
+using testing::observe;
+using testing::obstacle;
 
 constexpr float kTol = 1e-4f;
 
 float deg(float d) {
   return deg_to_rad(d);
-}
-
-SensedObject obstacle(float range_mm, float bearing_deg) {
-  return SensedObject{ObjectKind::kObstacle, kNoRobot, range_mm, deg(bearing_deg), 0.0f};
-}
-
-Observation observe(std::initializer_list<SensedObject> objects) {
-  Observation obs;
-  observation_clear(&obs, 0);
-  for (const SensedObject& o : objects) {
-    observation_add(&obs, o);
-  }
-  return obs;
 }
 
 float find(const Observation& obs, const Params& p) {

@@ -6,13 +6,13 @@
 
 #include "ebug/core/angle.h"
 #include "ebug/core/angular_controller.h"
+#include "motion_test_support.h"
 
 namespace ebug::core {
 namespace {
 
-SensedObject obstacle(float range_mm, float bearing_deg) {
-  return SensedObject{ObjectKind::kObstacle, kNoRobot, range_mm, deg_to_rad(bearing_deg), 0.0f};
-}
+using testing::observe;
+using testing::obstacle;
 
 class LocalMotion : public ::testing::Test {
  protected:

@@ -3,22 +3,13 @@
 #include <gtest/gtest.h>
 
 #include "ebug/core/angle.h"
+#include "motion_test_support.h"
 
 namespace ebug::core {
 namespace {
 
-SensedObject obstacle(float range_mm, float bearing_deg) {
-  return SensedObject{ObjectKind::kObstacle, kNoRobot, range_mm, deg_to_rad(bearing_deg), 0.0f};
-}
-
-Observation observe(std::initializer_list<SensedObject> objects) {
-  Observation obs;
-  observation_clear(&obs, 0);
-  for (const SensedObject& o : objects) {
-    observation_add(&obs, o);
-  }
-  return obs;
-}
+using testing::observe;
+using testing::obstacle;
 
 constexpr float kFarFromFp = 300.0f;  // d_error outside the dead zone
 
