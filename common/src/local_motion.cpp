@@ -37,11 +37,14 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
     omega_rad_s = avoidance.omega_final_rad_s;
     command.mode = avoidance.stopped ? MotionMode::kStopped : MotionMode::kAvoiding;
   }
-  // §3.4: a wall beside an open way ahead forces V_lock; the steering stays eq. 15.
-  const WallFollowResult wall = wall_follow(command.v_vc_mm_s, d_error_mm, obs, params);
-  if (wall.engaged) {
-    v_mm_s = wall.v_mm_s;
-    command.mode = MotionMode::kWallFollowing;
+  // §3.4: a wall beside an open way ahead forces V_lock; the steering stays eq. 15. R_wf < R_avoid
+  // (params_validate), so with nothing within R_avoid there is no wall to follow and no second pass.
+  if (avoidance.active) {
+    const WallFollowResult wall = wall_follow(command.v_vc_mm_s, d_error_mm, obs, params);
+    if (wall.engaged) {
+      v_mm_s = wall.v_mm_s;
+      command.mode = MotionMode::kWallFollowing;
+    }
   }
   // §3.5: watches the speed actually commanded, and takes over while escaping.
   const EscapeStep escape =

@@ -1,0 +1,95 @@
+// simavr cycle counts of the per-robot motion parts (atmega1284p proxy of the eBug's XMEGA, FACTS.md).
+// Run with tests/core/avr/motion_cycles.sh. Segment ids:
+//   1  escape_find_angle, 32 objects within R_avoid all round, no clear angle, 1 degree steps (worst case)
+//   2  the same at 0.5 degree steps (the finest the parameter allows)
+//   3  avoid_obstacles, 32 objects within R_avoid, reversing (every bearing re-measured from the back)
+//   4  motion_step, 16 objects of which 8 within R_avoid (a normal step among obstacles)
+//   5  motion_step, 16 objects none within R_avoid (a normal step in the open)
+//   6  motion_step on the step that declares a trap: 32 objects, search without a clear angle
+//   7  diff_drive_command
+#include "cycle_mark.h"
+#include "ebug/core/angle.h"
+#include "ebug/core/avoidance.h"
+#include "ebug/core/diff_drive.h"
+#include "ebug/core/escape.h"
+#include "ebug/core/local_motion.h"
+
+namespace {
+
+using namespace ebug::core;
+
+Observation g_obs;
+volatile float g_sink;
+volatile float g_range_mm = 50.0f;  // volatile: the compiler must not fold the scenes
+constexpr int kRepeats = 3;
+
+void fill(uint8_t count, uint8_t within_avoid, float spread_deg) {
+  observation_clear(&g_obs, 0);
+  for (uint8_t i = 0; i < count; ++i) {
+    SensedObject object;
+    object.kind = ObjectKind::kObstacle;
+    object.robot_id = kNoRobot;
+    object.range_mm = i < within_avoid ? g_range_mm + static_cast<float>(i) : 300.0f;
+    object.bearing_rad = wrap_rad(deg_to_rad(static_cast<float>(i) * spread_deg + 0.3f));
+    object.relative_heading_rad = 0.0f;
+    observation_add(&g_obs, object);
+  }
+}
+
+MotionInput input(uint32_t now_ms) { return MotionInput{now_ms, 150.0f, 40.0f, 2.5f, &g_obs}; }
+
+}  // namespace
+
+int main() {
+  Params params = default_params();
+  const DriveGeometry geometry = default_drive_geometry();
+  for (int repeat = 0; repeat < kRepeats; ++repeat) {
+    float theta_rad = 0.0f;
+    fill(32, 32, 11.25f);
+    cycle_mark_begin(1);
+    Status status = escape_find_angle(g_obs, params, &theta_rad);
+    cycle_mark_end();
+    params.escape_step_rad = kPi / kMaxEscapeStepsPerSide;
+    cycle_mark_begin(2);
+    status = escape_find_angle(g_obs, params, &theta_rad);
+    cycle_mark_end();
+    params.escape_step_rad = deg_to_rad(1.0f);
+    g_sink = theta_rad + static_cast<float>(status);
+
+    cycle_mark_begin(3);
+    const AvoidanceResult avoidance = avoid_obstacles(-60.0f, g_obs, params);
+    cycle_mark_end();
+    g_sink = avoidance.omega_final_rad_s;
+
+    MotionState state;
+    motion_init(&state);
+    fill(16, 8, 22.5f);
+    cycle_mark_begin(4);
+    MotionCommand command = motion_step(input(0), &state, params);
+    cycle_mark_end();
+    g_sink = command.v_mm_s;
+    fill(16, 0, 22.5f);
+    cycle_mark_begin(5);
+    command = motion_step(input(100), &state, params);
+    cycle_mark_end();
+    g_sink = command.v_mm_s;
+
+    // Boxed in closer than R_stop: slow from t = 0, the trap is declared at t = T_trap.
+    g_range_mm = 3.0f;
+    fill(32, 32, 11.25f);
+    motion_init(&state);
+    motion_step(input(0), &state, params);
+    cycle_mark_begin(6);
+    command = motion_step(input(params.t_trap_ms), &state, params);
+    cycle_mark_end();
+    g_sink = command.no_clear_angle ? 1.0f : 0.0f;
+    g_range_mm = 50.0f;
+
+    WheelCommand wheels;
+    cycle_mark_begin(7);
+    diff_drive_command(120.0f, 0.8f, geometry, &wheels);
+    cycle_mark_end();
+    g_sink = wheels.left_mm_s;
+  }
+  cycle_bench_done();
+}
