@@ -13,7 +13,9 @@ namespace {
 // Sample offsets inside a cell (in cells from its centre): the middle half, away from blurred edges.
 constexpr std::array<float, 3> kSampleOffsets = {-0.25f, 0.0f, 0.25f};
 
-float bilinear(const cv::Mat& gray, cv::Point2f p) {
+}  // namespace
+
+float bilinear_grey(const cv::Mat& gray, cv::Point2f p) {
   const float x = std::clamp(p.x, 0.0f, static_cast<float>(gray.cols - 1));
   const float y = std::clamp(p.y, 0.0f, static_cast<float>(gray.rows - 1));
   const int x0 = static_cast<int>(x);
@@ -28,6 +30,8 @@ float bilinear(const cv::Mat& gray, cv::Point2f p) {
   const float bottom = static_cast<float>(row1[x0]) * (1.0f - fx) + static_cast<float>(row1[x1]) * fx;
   return top * (1.0f - fy) + bottom * fy;
 }
+
+namespace {
 
 // Otsu's threshold over a handful of values: the split that maximises the between-class variance.
 float otsu_split(std::vector<float> values) {
@@ -77,7 +81,7 @@ cv::Mat1f sample_cell_means(const cv::Mat& gray, const Corners& corners, int cel
   for (int row = 0; row < cells; ++row) {
     for (int col = 0; col < cells; ++col) {
       float sum = 0.0f;
-      for (std::size_t s = 0; s < 9; ++s) sum += bilinear(gray, image_points[next++]);
+      for (std::size_t s = 0; s < 9; ++s) sum += bilinear_grey(gray, image_points[next++]);
       means(row, col) = sum / 9.0f;
     }
   }

@@ -7,6 +7,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "ebug/vision/edge_refiner.h"
 #include "ebug/vision/grid_decoder.h"
 
 namespace ebug::basestation::vision {
@@ -20,14 +21,33 @@ float perimeter_of(const Corners& c) {
 }
 
 // The refinement window stays inside one border cell of the smallest cell size any kind uses, so
-// that only the L-shaped outer corner (border against the white margin) is in view.
-void refine_corners(const cv::Mat& gray, Corners& corners) {
+// that only the L-shaped outer corner (border against the white margin) is in view. The patch is
+// smoothed first: on a sharp, rotated edge the pixel gradients are quantised and bias the corner.
+void refine_corners(const cv::Mat& gray, Corners& corners, double smoothing_sigma_px) {
   const float cell_px = perimeter_of(corners) / 4.0f / static_cast<float>(cells_across(MarkerBorder::kThin));
   const int half = std::clamp(static_cast<int>(std::lround(0.8f * cell_px)), 2, 10);
-  std::vector<cv::Point2f> points(corners.begin(), corners.end());
-  cv::cornerSubPix(gray, points, cv::Size(half, half), cv::Size(-1, -1),
-                   cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01));
-  std::copy(points.begin(), points.end(), corners.begin());
+  const cv::TermCriteria stop(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01);
+  const int reach = half + 6;
+  for (cv::Point2f& corner : corners) {
+    const cv::Point centre(static_cast<int>(std::lround(corner.x)), static_cast<int>(std::lround(corner.y)));
+    const cv::Rect patch_rect = cv::Rect(centre.x - reach, centre.y - reach, 2 * reach + 1, 2 * reach + 1) &
+                                cv::Rect({0, 0}, gray.size());
+    cv::Mat patch;
+    if (smoothing_sigma_px > 0.0) {
+      cv::GaussianBlur(gray(patch_rect), patch, cv::Size(0, 0), smoothing_sigma_px);
+    } else {
+      patch = gray(patch_rect);
+    }
+    std::vector<cv::Point2f> point = {corner - cv::Point2f(patch_rect.tl())};
+    if (point[0].x < half + 1 || point[0].y < half + 1 || point[0].x > patch.cols - half - 2 ||
+        point[0].y > patch.rows - half - 2) {
+      continue;  // too near the image edge to refine
+    }
+    cv::cornerSubPix(patch, point, cv::Size(half, half), cv::Size(-1, -1), stop);
+    const cv::Point2f refined = point[0] + cv::Point2f(patch_rect.tl());
+    // A dark object just past the white margin can pull the corner away; then keep the contour's.
+    if (cv::norm(refined - corner) <= std::max(1.5f, 0.3f * cell_px)) corner = refined;
+  }
 }
 
 std::optional<MarkerDetection> decode_candidate(const cv::Mat& gray, const Corners& quad,
@@ -39,7 +59,8 @@ std::optional<MarkerDetection> decode_candidate(const cv::Mat& gray, const Corne
     const auto grid = read_data_grid(gray, quad, border, options.cells);
     if (!grid) continue;
     const auto decoded = decode_grid(kind.family, *grid);
-    if (!decoded || (best && best->corrected_errors <= decoded->corrected_errors)) continue;
+    if (!decoded || decoded->corrected_errors > options.max_corrected_errors) continue;
+    if (best && best->corrected_errors <= decoded->corrected_errors) continue;
     MarkerDetection detection;
     detection.kind = MarkerKind{kind.family, border};
     detection.id = decoded->id;
@@ -87,7 +108,12 @@ std::vector<MarkerDetection> MarkerDetector::detect(const cv::Mat& image) const 
   for (const Corners& quad : find_quads(gray, options_.quads)) {
     auto detection = decode_candidate(gray, quad, options_);
     if (!detection) continue;
-    if (options_.refine_corners) refine_corners(gray, detection->corners);
+    if (options_.refine_corners) {
+      refine_corners(gray, detection->corners, options_.corner_smoothing_px);
+      const float cell_px =
+          perimeter_of(detection->corners) / 4.0f / static_cast<float>(cells_across(detection->kind.border));
+      if (options_.refine_edges) refine_outline_by_edges(gray, detection->corners, cell_px);
+    }
     detection->center = diagonal_center(detection->corners);
     detections.push_back(*detection);
   }

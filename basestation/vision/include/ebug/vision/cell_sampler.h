@@ -16,6 +16,9 @@ struct CellReadOptions {
   float min_contrast = 20.0f;              // grey levels between the mean white and mean black cell
 };
 
+// Grey level of an 8-bit image between pixel centres (clamped to the image).
+float bilinear_grey(const cv::Mat& gray, cv::Point2f p);
+
 // Mean grey level of each of cells x cells cells of the square whose outline is `corners`.
 cv::Mat1f sample_cell_means(const cv::Mat& gray, const Corners& corners, int cells);
 

@@ -16,7 +16,12 @@ struct DetectorOptions {
   std::vector<MarkerKind> kinds = {MarkerKind{MarkerFamily::kBch, MarkerBorder::kThin}};
   QuadFinderOptions quads;
   CellReadOptions cells;
-  bool refine_corners = true;  // cv::cornerSubPix on the outer corners of the black square
+  // Accept a decode only with at most this many corrected cells (BCH corrects up to 4; fewer lowers
+  // the chance that clutter with a black frame reads as a marker).
+  int max_corrected_errors = 4;
+  bool refine_corners = true;        // cv::cornerSubPix on the outer corners of the black square
+  double corner_smoothing_px = 1.0;  // Gaussian sigma applied around a corner before refining it
+  bool refine_edges = true;          // then fit lines to the four edges (edge_refiner.h)
 };
 
 class MarkerDetector {
