@@ -14,8 +14,10 @@ constexpr uint32_t kFaultCheckPeriodMs = 100;
 // A fault clears only this far inside the limit, so a reading near it does not flap the state.
 constexpr uint16_t kBatteryHysteresisMv = 200;
 constexpr int16_t kTemperatureHysteresisCentiDegc = 500;
-// Bytes taken from the UART per pass: bounds the time one pass spends parsing.
+// Bytes taken from the UART per pass, in chunks: a whole receive ring (128 bytes, 11 ms of
+// 115200 baud) at most, which bounds the time one pass spends parsing.
 constexpr uint8_t kRxChunk = 32;
+constexpr uint8_t kRxChunksPerPoll = 4;
 
 struct Rgb {
   uint8_t r, g, b;
@@ -94,8 +96,11 @@ void supervise_link(App* app, uint32_t now) {
 void read_uart(App* app) {
   const Hal& hal = *app->hal;
   uint8_t chunk[kRxChunk];
-  const size_t n = hal.uart_read(hal.context, chunk, sizeof(chunk));
-  protocol::xbee_parser_feed_bytes(&app->parser, chunk, n);
+  for (uint8_t i = 0; i < kRxChunksPerPoll; ++i) {
+    const size_t n = hal.uart_read(hal.context, chunk, sizeof(chunk));
+    protocol::xbee_parser_feed_bytes(&app->parser, chunk, n);
+    if (n < sizeof(chunk)) break;
+  }
 }
 
 }  // namespace

@@ -70,6 +70,7 @@ void on_config(App* app, const protocol::Config& config) {
   if (config.control_rate_hz > 0) s.control_period_ms = static_cast<uint16_t>(1000u / config.control_rate_hz);
   s.telemetry_period_ms =
       config.telemetry_rate_hz > 0 ? static_cast<uint16_t>(1000u / config.telemetry_rate_hz) : 0;
+  app->next_telemetry_ms = app_now(*app) + s.telemetry_period_ms;  // the new rate starts now
   if (config.link_timeout_ms > 0) s.link_timeout_ms = config.link_timeout_ms;
   if (config.shape_index != 0xFF) {
     app->pending_formation.kind = core::FormationCommandKind::kAssign;

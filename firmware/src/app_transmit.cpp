@@ -1,6 +1,7 @@
 // Everything the application sends: TX frames around encoded messages, HELLO, TELEMETRY, PEER.
 #include "app_internal.h"
 #include "ebug/core/diff_drive.h"
+#include "ebug/protocol/fragment.h"
 
 namespace ebug {
 namespace firmware {
@@ -22,6 +23,8 @@ protocol::XbeeFrame tx_frame(const App& app, Destination destination) {
   return frame;
 }
 
+const protocol::RadioSettings kRadio = {false};  // ASSUMED: the eBug network runs without EE=1
+
 uint8_t next_frame_id(App* app) {
   const uint8_t id = app->tx_frame_id;
   app->tx_frame_id = static_cast<uint8_t>(id == 0xFF ? 1 : id + 1);  // 0 would ask for no TX status
@@ -35,15 +38,16 @@ void count_tx_failure(App* app) {
 
 }  // namespace
 
-bool app_send_payload(App* app, const uint8_t* payload, size_t length, Destination destination) {
+namespace {
+
+bool send_frame(App* app, const uint8_t* payload, size_t length, Destination destination) {
   protocol::XbeeFrame frame = tx_frame(*app, destination);
   frame.frame_id = next_frame_id(app);
   frame.data = payload;
   frame.data_length = static_cast<uint16_t>(length);
   uint8_t out[kMaxEscapedFrame];
   size_t size = 0;
-  const protocol::RadioSettings radio = {false};  // ASSUMED: the eBug network runs without EE=1
-  if (protocol::frame_encode(frame, protocol::ApiMode::kEscaped, radio, out, sizeof(out), &size) !=
+  if (protocol::frame_encode(frame, protocol::ApiMode::kEscaped, kRadio, out, sizeof(out), &size) !=
       protocol::Error::kOk) {
     count_tx_failure(app);
     return false;
@@ -57,6 +61,36 @@ bool app_send_payload(App* app, const uint8_t* payload, size_t length, Destinati
   hal.uart_write(hal.context, out, size);
   ++app->counters.tx_frames;
   return true;
+}
+
+}  // namespace
+
+bool app_send_payload(App* app, const uint8_t* payload, size_t length, Destination destination) {
+  const uint16_t limit = protocol::max_payload(tx_frame(*app, destination), kRadio);
+  if (length <= limit) return send_frame(app, payload, length, destination);
+  // Too big for one frame (a PARAM block, say): FRAGMENT messages the receiver puts back together.
+  protocol::FragmentPlan plan;
+  if (protocol::fragment_plan(length, limit, &plan) != protocol::Error::kOk) {
+    count_tx_failure(app);
+    return false;
+  }
+  const uint8_t group = app->tx_fragment_group;
+  app->tx_fragment_group = static_cast<uint8_t>(group + 1u);
+  bool all_sent = true;
+  for (uint8_t i = 0; i < plan.count; ++i) {
+    uint8_t fragment[protocol::kMaxFrameData];
+    size_t size = 0;
+    const protocol::Error e =
+        protocol::fragment_encode(payload, length, plan, group, i, app->settings.firmware.robot_id,
+                                  app->tx_sequence, fragment, sizeof(fragment), &size);
+    app->tx_sequence = static_cast<uint8_t>(app->tx_sequence + 1u);
+    if (e != protocol::Error::kOk) {
+      count_tx_failure(app);
+      return false;
+    }
+    all_sent = send_frame(app, fragment, size, destination) && all_sent;
+  }
+  return all_sent;
 }
 
 void app_send_hello(App* app) {
@@ -102,8 +136,7 @@ void app_send_telemetry(App* app) {
 
 void app_send_peer_messages(App* app, const core::PeerMessageList& outbox) {
   // As many per PEER message as one broadcast frame carries; the rest in further messages.
-  const protocol::RadioSettings radio = {false};
-  const uint16_t limit = protocol::max_payload(tx_frame(*app, Destination::kBroadcast), radio);
+  const uint16_t limit = protocol::max_payload(tx_frame(*app, Destination::kBroadcast), kRadio);
   uint8_t sent = 0;
   while (sent < outbox.count) {
     uint8_t n = static_cast<uint8_t>(outbox.count - sent);

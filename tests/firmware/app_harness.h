@@ -12,6 +12,7 @@
 
 #include "ebug/firmware/app.h"
 #include "ebug/firmware/host_board.h"
+#include "ebug/protocol/fragment.h"
 #include "ebug/protocol/messages.h"
 #include "ebug/protocol/xbee_frame.h"
 #include "ebug/protocol/xbee_parser.h"
@@ -57,6 +58,27 @@ class AppHarness {
     ASSERT_EQ(protocol::message_encode(sender, sequence_++, body, payload, sizeof(payload), &size),
               protocol::Error::kOk);
     send_rf_data(payload, size, broadcast);
+  }
+
+  // A message too big for one frame, as FRAGMENT messages of at most `max_payload` bytes each.
+  template <class Record>
+  void send_fragmented(const Record& body, uint16_t max_payload = 84) {
+    uint8_t message[1024];
+    size_t length = 0;
+    ASSERT_EQ(protocol::message_encode(protocol::kBaseStationId, sequence_++, body, message, sizeof(message),
+                                       &length),
+              protocol::Error::kOk);
+    protocol::FragmentPlan plan{};
+    ASSERT_EQ(protocol::fragment_plan(length, max_payload, &plan), protocol::Error::kOk);
+    for (uint8_t i = 0; i < plan.count; ++i) {
+      uint8_t fragment[protocol::kMaxFrameData];
+      size_t size = 0;
+      ASSERT_EQ(protocol::fragment_encode(message, length, plan, fragment_group_, i, protocol::kBaseStationId,
+                                          sequence_++, fragment, sizeof(fragment), &size),
+                protocol::Error::kOk);
+      send_rf_data(fragment, size);
+    }
+    ++fragment_group_;
   }
 
   void send_rf_data(const uint8_t* data, size_t length, bool broadcast = false,
@@ -117,6 +139,20 @@ class AppHarness {
       ++self->undecodable_;
       return;
     }
+    if (m.message.header.type == protocol::MessageType::kFragment) {
+      // Put the robot's fragmented messages back together; record the whole message.
+      const uint8_t* whole = nullptr;
+      uint16_t whole_length = 0;
+      const protocol::Error e =
+          protocol::reassembler_add(&self->reassembler_, m.message.header.sender_id, m.message.body.fragment,
+                                    m.at_ms, &whole, &whole_length);
+      if (e == protocol::Error::kReassemblyIncomplete) return;
+      if (e != protocol::Error::kOk ||
+          protocol::message_decode_any(whole, whole_length, &m.message) != protocol::Error::kOk) {
+        ++self->undecodable_;
+        return;
+      }
+    }
     self->sent_.push_back(m);
   }
   static void on_error(void* context, protocol::Error) { ++static_cast<AppHarness*>(context)->undecodable_; }
@@ -124,6 +160,7 @@ class AppHarness {
   void collect() {
     if (!parser_ready_) {
       protocol::xbee_parser_init(&parser_, protocol::ApiMode::kEscaped, on_frame, on_error, this);
+      protocol::reassembler_init(&reassembler_, reassembly_buffer_, sizeof(reassembly_buffer_), 1000);
       parser_ready_ = true;
     }
     const std::vector<uint8_t> bytes = board_.take_transmitted();
@@ -133,6 +170,9 @@ class AppHarness {
   HostBoard board_;
   std::unique_ptr<App> app_;
   protocol::XbeeParser parser_{};
+  protocol::Reassembler reassembler_{};
+  uint8_t reassembly_buffer_[1024];
+  uint8_t fragment_group_ = 0;
   bool parser_ready_ = false;
   uint8_t sequence_ = 0;
   std::vector<SentMessage> sent_;

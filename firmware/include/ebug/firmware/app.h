@@ -117,6 +117,7 @@ struct App {
   bool reply_802154;  // the radio speaks 802.15.4 frames (learnt from what it receives)
   uint8_t tx_sequence;
   uint8_t tx_frame_id;
+  uint8_t tx_fragment_group;
 
   uint32_t last_poll_ms;
   uint32_t last_command_ms;  // last valid command (link supervision)
