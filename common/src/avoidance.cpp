@@ -54,14 +54,9 @@ float omega_multiplier_per_s(float d_object_mm, const Params& params) {
 }
 
 AvoidanceResult avoid_obstacles(float v_vc_mm_s, const Observation& obs, const Params& params) {
-  AvoidanceResult result;
-  result.active = false;
-  result.blocked = false;
-  result.stopped = false;
+  AvoidanceResult result{};
   result.closest_index = kNoObject;
-  result.object_count = 0;
   result.v_final_mm_s = v_vc_mm_s;
-  result.omega_final_rad_s = 0.0f;
 
   const bool reversing = v_vc_mm_s < 0.0f;
   // Eqs. 14-15 regrouped to save a multiply per object (~150 cycles on the AVR):

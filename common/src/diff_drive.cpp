@@ -44,7 +44,7 @@ int16_t round_rate(float steps_s) {
 }  // namespace
 
 DriveGeometry default_drive_geometry() {
-  DriveGeometry geometry;
+  DriveGeometry geometry{};
   geometry.wheel_diameter_mm = 40.0f;
   geometry.track_width_mm = 70.0f;
   geometry.steps_per_rev = 3200;

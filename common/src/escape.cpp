@@ -1,7 +1,6 @@
 #include "ebug/core/escape.h"
 
 #include <math.h>
-#include <string.h>
 
 #include "ebug/core/angle.h"
 #include "ebug/core/avoidance.h"
@@ -88,8 +87,7 @@ Status escape_find_angle(const Observation& obs, const Params& params, float* th
   // Object i blocks candidate k when |wrap(theta_i - k * step)| <= Theta_side, i.e. k lies in
   // [c - w, c + w] with c = theta_i / step and w = Theta_side / step, or in that interval shifted by a
   // full turn where it runs past +-180 degrees: at most two intervals per object, no trigonometry.
-  CandidateMaps maps;
-  memset(&maps, 0, sizeof(maps));
+  CandidateMaps maps{};
   maps.negative[0] = 1u;  // -0 is +0
   if (reaches_half_turn) {
     mark_bits(maps.negative, steps_per_side, steps_per_side);  // -180 is +180
@@ -162,12 +160,7 @@ void escape_command(EscapeState* state, float v_vc_mm_s, const Observation& obs,
 
 EscapeStep escape_update(EscapeState* state, uint32_t now_ms, float v_vc_mm_s, float v_final_mm_s,
                          float d_error_mm, const Observation& obs, const Params& params) {
-  EscapeStep step;
-  step.active = false;
-  step.trapped_now = false;
-  step.no_clear_angle = false;
-  step.v_mm_s = 0.0f;
-  step.omega_rad_s = 0.0f;
+  EscapeStep step{};
 
   if (state->escaping) {
     const float dt_s = static_cast<float>(now_ms - state->last_update_ms) * 0.001f;

@@ -22,7 +22,7 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
   const float alpha_rad = avc_alpha_rad(theta_desired_rad, input.theta_heading_rad);
   const float beta_rad = avc_beta_rad(input.theta_heading_rad);
 
-  MotionCommand command;
+  MotionCommand command{};
   command.mode = MotionMode::kFormation;
   command.d_error_mm = d_error_mm;
   command.v_vc_mm_s = vc_velocity_mm_s(input.e_forward_mm, alpha_rad, params);

@@ -9,8 +9,7 @@ namespace core {
 
 WallFollowResult wall_follow(float v_vc_mm_s, float d_error_mm, const Observation& obs,
                              const Params& params) {
-  WallFollowResult result;
-  result.engaged = false;
+  WallFollowResult result{};
   result.v_mm_s = v_vc_mm_s;
   if (!(d_error_mm > params.r_dzone_mm)) {
     return result;
