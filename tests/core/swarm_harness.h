@@ -1,0 +1,162 @@
+// Test support: several robots running controller_step against the Observations their true poses
+// give, with a perfect broadcast (every message reaches every other robot one step later).
+#ifndef EBUG_TESTS_CORE_SWARM_HARNESS_H
+#define EBUG_TESTS_CORE_SWARM_HARNESS_H
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ebug/core/controller.h"
+#include "formation_world.h"
+
+namespace ebug::core::testing {
+
+constexpr int kMaxSwarm = 6;
+
+struct PointObstacle {
+  float x_mm;
+  float y_mm;
+};
+
+struct Swarm {
+  Params params = default_params();
+  ShapeTable shapes{};
+  int count = 0;
+  uint8_t ids[kMaxSwarm] = {};
+  bool present[kMaxSwarm] = {};  // a robot not present neither senses, nor is sensed, nor talks
+  Pose poses[kMaxSwarm] = {};
+  ControllerState states[kMaxSwarm];
+  ControllerOutput outputs[kMaxSwarm];
+  LeaderCommand leader{LeaderCommandKind::kStop, 0.0f, 0.0f, 0.0f, -1.0f, 0.0f};
+  FormationCommand pending[kMaxSwarm] = {};  // one-shot commands for the next step
+  PointObstacle obstacles[8] = {};
+  int obstacle_count = 0;
+  PeerMessageList air{};
+  uint32_t now_ms = 0;
+  uint32_t step_ms = 50;
+  bool move = true;  // integrate the commanded motion
+
+  Swarm() { peer_list_clear(&air); }
+
+  void add(uint8_t id, const Pose& pose, bool is_present = true) {
+    ids[count] = id;
+    poses[count] = pose;
+    present[count] = is_present;
+    controller_init(&states[count], params);
+    pending[count] = FormationCommand{FormationCommandKind::kNone, 0, kNoRobot};
+    ++count;
+  }
+
+  void observe(int r, Observation* obs) const {
+    observation_clear(obs, now_ms);
+    for (int i = 0; i < count; ++i) {
+      if (i != r && present[i]) {
+        observation_add(obs, sense_robot(poses[r], poses[i], ids[i], params));
+      }
+    }
+    for (int o = 0; o < obstacle_count; ++o) {
+      observation_add(obs, sense_point(poses[r], obstacles[o].x_mm, obstacles[o].y_mm, params));
+    }
+  }
+
+  void step() {
+    PeerMessageList sent;
+    peer_list_clear(&sent);
+    for (int r = 0; r < count; ++r) {
+      if (!present[r]) {
+        continue;
+      }
+      Observation obs;
+      observe(r, &obs);
+      PeerMessageList inbox;
+      peer_list_clear(&inbox);
+      for (int m = 0; m < air.count; ++m) {
+        if (air.items[m].sender_id != ids[r]) {
+          peer_list_push(&inbox, air.items[m]);
+        }
+      }
+      ControllerInput in{};
+      in.self_id = ids[r];
+      in.now_ms = now_ms;
+      in.obs = &obs;
+      in.inbox = &inbox;
+      in.leader = leader;
+      in.command = pending[r];
+      pending[r] = FormationCommand{FormationCommandKind::kNone, 0, kNoRobot};
+      ASSERT_EQ(controller_step(params, shapes, in, &states[r], &outputs[r]), Status::kOk);
+      for (int m = 0; m < outputs[r].outbox.count; ++m) {
+        peer_list_push(&sent, outputs[r].outbox.items[m]);
+      }
+    }
+    air = sent;
+    if (move) {
+      for (int r = 0; r < count; ++r) {
+        if (present[r]) {
+          integrate(&poses[r], outputs[r].v_mm_s, outputs[r].omega_rad_s,
+                    static_cast<float>(step_ms) / 1000.0f);
+        }
+      }
+    }
+    now_ms += step_ms;
+  }
+
+  void run(int steps) {
+    for (int i = 0; i < steps; ++i) {
+      step();
+    }
+  }
+
+  // Index of the present robot on `fp`, or -1.
+  int index_of_fp(uint8_t fp) const {
+    for (int r = 0; r < count; ++r) {
+      if (present[r] && outputs[r].fp_index == fp) {
+        return r;
+      }
+    }
+    return -1;
+  }
+
+  int index_of_id(uint8_t id) const {
+    for (int r = 0; r < count; ++r) {
+      if (ids[r] == id) {
+        return r;
+      }
+    }
+    return -1;
+  }
+
+  // Distance of the robot on `fp` from where the current shape puts that FP behind the FL's pose.
+  float true_fp_error_mm(uint8_t fp) const {
+    const int leader_index = index_of_fp(0);
+    const int robot_index = index_of_fp(fp);
+    EXPECT_GE(leader_index, 0);
+    EXPECT_GE(robot_index, 0);
+    if (leader_index < 0 || robot_index < 0) {
+      return 1e9f;
+    }
+    float back = 0.0f;
+    float right = 0.0f;
+    EXPECT_EQ(shape_fp_position(shapes.shapes[outputs[leader_index].shape_index], fp, &back, &right),
+              Status::kOk);
+    float x = 0.0f;
+    float y = 0.0f;
+    fp_world_position(poses[leader_index], back, right, outputs[leader_index].l_constraint_mm, &x, &y);
+    return std::hypot(poses[robot_index].x_mm - x, poses[robot_index].y_mm - y);
+  }
+
+  // Puts every robot exactly on its FP of shape `shape` (l(0)) for a leader at `leader_pose`.
+  void place_on_shape(const ShapeRef& shape, const Pose& leader_pose) {
+    for (int r = 0; r < count; ++r) {
+      float back = 0.0f;
+      float right = 0.0f;
+      ASSERT_EQ(shape_fp_position(shape, static_cast<uint8_t>(r), &back, &right), Status::kOk);
+      fp_world_position(leader_pose, back, right, params.l_constraint0_mm, &poses[r].x_mm, &poses[r].y_mm);
+      poses[r].heading_rad = leader_pose.heading_rad;
+    }
+  }
+};
+
+}  // namespace ebug::core::testing
+
+#endif
