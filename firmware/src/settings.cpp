@@ -1,5 +1,7 @@
 #include "ebug/firmware/settings.h"
 
+#include <string.h>
+
 #include "ebug/core/capacity.h"
 
 namespace ebug {
@@ -173,6 +175,16 @@ core::Status firmware_param_set(FirmwareSettings* s, FirmwareParamId id, float v
       return core::Status::kNotFound;
   }
   return core::Status::kOk;
+}
+
+core::Status firmware_param_find(const char* name, FirmwareParamId* id) {
+  for (uint8_t i = 0; i < static_cast<uint8_t>(FirmwareParamId::kCount); ++i) {
+    if (strcmp(kFirmwareParamTable[i].info.name, name) == 0) {
+      *id = static_cast<FirmwareParamId>(i);
+      return core::Status::kOk;
+    }
+  }
+  return core::Status::kNotFound;
 }
 
 core::DriveGeometry settings_drive_geometry(const FirmwareSettings& s) {

@@ -16,10 +16,12 @@ find_program(EBUG_AVRDUDE avrdude)
 set(EBUG_AVRDUDE_PART "x128a1" CACHE STRING "avrdude part id of the eBug MCU")
 set(EBUG_AVRDUDE_PROGRAMMER "atmelice_pdi" CACHE STRING "avrdude programmer (-c), a PDI one")
 set(EBUG_AVRDUDE_PORT "usb" CACHE STRING "avrdude port (-P)")
+set(EBUG_EEPROM_IMAGE "" CACHE FILEPATH
+  "Settings image (Intel HEX from the host tool ebug-eeprom) that `flash` also writes; empty: EEPROM untouched")
 set(EBUG_FIRMWARE_HEX ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/ebug-firmware.hex)
 set(EBUG_FLASH_SCRIPT ${CMAKE_CURRENT_LIST_DIR}/flash.cmake)
 set(EBUG_FLASH_ARGS -DAVRDUDE=${EBUG_AVRDUDE} -DPART=${EBUG_AVRDUDE_PART} -DPROGRAMMER=${EBUG_AVRDUDE_PROGRAMMER}
-    -DPORT=${EBUG_AVRDUDE_PORT} -DHEX=${EBUG_FIRMWARE_HEX})
+    -DPORT=${EBUG_AVRDUDE_PORT} -DHEX=${EBUG_FIRMWARE_HEX} -DEEPROM=${EBUG_EEPROM_IMAGE})
 add_custom_target(flash
   COMMAND ${CMAKE_COMMAND} ${EBUG_FLASH_ARGS} -P ${EBUG_FLASH_SCRIPT}
   DEPENDS ebug-firmware
@@ -29,10 +31,14 @@ add_custom_target(flash
 # The flash path without hardware: the exact command the target runs, the part and programmer as
 # avrdude knows them, and the .hex against the part's application flash.
 add_test(NAME firmware_flash_command
-  COMMAND ${CMAKE_COMMAND} ${EBUG_FLASH_ARGS} -DPRINT_ONLY=ON -P ${EBUG_FLASH_SCRIPT})
+  COMMAND ${CMAKE_COMMAND} ${EBUG_FLASH_ARGS} -DEEPROM= -DPRINT_ONLY=ON -P ${EBUG_FLASH_SCRIPT})
 string(REGEX REPLACE "([.+])" "\\\\\\1" _hex_regex "${EBUG_FIRMWARE_HEX}")
 set_tests_properties(firmware_flash_command PROPERTIES LABELS "avr;firmware" PASS_REGULAR_EXPRESSION
   "avrdude command: [^ ]*avrdude -p ${EBUG_AVRDUDE_PART} -c ${EBUG_AVRDUDE_PROGRAMMER} -P ${EBUG_AVRDUDE_PORT} -U flash:w:${_hex_regex}:i\n")
+add_test(NAME firmware_flash_command_with_eeprom
+  COMMAND ${CMAKE_COMMAND} ${EBUG_FLASH_ARGS} -DEEPROM=robot3.eep -DPRINT_ONLY=ON -P ${EBUG_FLASH_SCRIPT})
+set_tests_properties(firmware_flash_command_with_eeprom PROPERTIES LABELS "avr;firmware" PASS_REGULAR_EXPRESSION
+  "-U flash:w:${_hex_regex}:i -U eeprom:w:robot3\\.eep:i\n")
 add_test(NAME firmware_flash_image_fits_part
   COMMAND ${CMAKE_COMMAND} -DAVRDUDE=${EBUG_AVRDUDE} -DPART=${EBUG_AVRDUDE_PART}
           -DPROGRAMMER=${EBUG_AVRDUDE_PROGRAMMER} -DOBJCOPY=${AVR_OBJCOPY} -DHEX=${EBUG_FIRMWARE_HEX}

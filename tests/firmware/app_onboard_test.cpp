@@ -111,7 +111,7 @@ TEST_F(AppOnboard, FragmentedSenseIsReassembled) {
   big.robots[1] = {2, 400.0f, -0.5f, 0.0f};
   big.obstacle_count = 20;
   for (uint8_t i = 0; i < big.obstacle_count; ++i) big.obstacles[i] = {500.0f + 10.0f * i, -1.0f + 0.1f * i};
-  h.send_fragmented(big);  // 160 bytes: two unicast frames
+  h.send_fragmented(big);  // 149 bytes: more than one unicast frame carries
   h.run_ms(2);
   EXPECT_EQ(h.state(), AppState::kOnboard);
   EXPECT_EQ(h.app().observation.object_count, 22);

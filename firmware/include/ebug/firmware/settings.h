@@ -63,6 +63,9 @@ core::Status firmware_param_get(const FirmwareSettings& settings, FirmwareParamI
 // Range-checked (integers must be whole numbers); on kInvalidArgument nothing changes.
 core::Status firmware_param_set(FirmwareSettings* settings, FirmwareParamId id, float value);
 
+// Looks a firmware setting up by name (e.g. "robot_id"); kNotFound if there is none.
+core::Status firmware_param_find(const char* name, FirmwareParamId* id);
+
 // Relations the single ranges cannot express: min <= max step rate, a valid drive geometry, and
 // the core's own params_validate.
 core::Status settings_validate(const Settings& settings);

@@ -1,0 +1,154 @@
+// ebug-eeprom: writes and reads the eBug's settings EEPROM image (robot id, wheel geometry,
+// stepper limits, timeouts and the core's parameters) as Intel HEX for avrdude.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ebug/core/params.h"
+#include "ebug/firmware/intel_hex.h"
+#include "ebug/firmware/settings.h"
+#include "ebug/firmware/settings_store.h"
+
+namespace {
+
+using ebug::core::ParamId;
+using ebug::core::Status;
+using ebug::firmware::FirmwareParamId;
+using ebug::firmware::Settings;
+
+// Applies "name=value"; returns an error message, empty on success.
+std::string apply_assignment(Settings* settings, const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) return "expected NAME=VALUE";
+  const std::string name = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  float value = 0.0f;
+  std::size_t used = 0;
+  try {
+    value = std::stof(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) return "value '" + text + "' is not a number";
+  FirmwareParamId firmware_id;
+  ParamId core_id;
+  ebug::core::ParamInfo info{};
+  Status status;
+  if (ebug::firmware::firmware_param_find(name.c_str(), &firmware_id) == Status::kOk) {
+    info = ebug::firmware::firmware_param_info(firmware_id);
+    status = ebug::firmware::firmware_param_set(&settings->firmware, firmware_id, value);
+  } else if (ebug::core::param_find(name.c_str(), &core_id) == Status::kOk) {
+    info = ebug::core::param_info(core_id);
+    status = ebug::core::param_set(&settings->core, core_id, value);
+  } else {
+    return "no setting named '" + name + "' (ebug-eeprom show lists them)";
+  }
+  if (status != Status::kOk) {
+    std::ostringstream why;
+    why << "value " << text << " is outside [" << info.min_value << ", " << info.max_value << "]"
+        << " or not a whole number where one is needed";
+    return why.str();
+  }
+  return "";
+}
+
+bool read_file(const std::string& path, std::string* text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  *text = buffer.str();
+  return true;
+}
+
+void print_settings(const Settings& s) {
+  for (uint8_t i = 0; i < static_cast<uint8_t>(FirmwareParamId::kCount); ++i) {
+    float value = 0.0f;
+    ebug::firmware::firmware_param_get(s.firmware, static_cast<FirmwareParamId>(i), &value);
+    std::printf("%s = %g\n", ebug::firmware::firmware_param_info(static_cast<FirmwareParamId>(i)).name,
+                value);
+  }
+  for (uint8_t i = 0; i < static_cast<uint8_t>(ParamId::kCount); ++i) {
+    float value = 0.0f;
+    ebug::core::param_get(s.core, static_cast<ParamId>(i), &value);
+    std::printf("%s = %g\n", ebug::core::param_info(static_cast<ParamId>(i)).name, value);
+  }
+}
+
+int run_make(const std::vector<std::string>& assignments, const std::string& output) {
+  Settings settings = ebug::firmware::default_settings();
+  for (const std::string& a : assignments) {
+    const std::string error = apply_assignment(&settings, a);
+    if (!error.empty()) {
+      std::cerr << "ebug-eeprom: --set " << a << ": " << error << "\n";
+      return 1;
+    }
+  }
+  if (ebug::firmware::settings_validate(settings) != Status::kOk) {
+    std::cerr << "ebug-eeprom: the settings contradict each other (needs min_step_hz <= max_step_hz, "
+                 "r_stop_mm < r_wf_mm < r_avoid_mm <= r_scan_mm, omega_min_rad_s <= omega_max_rad_s)\n";
+    return 1;
+  }
+  uint8_t image[ebug::firmware::kSettingsImageMax];
+  const uint16_t length = ebug::firmware::settings_image_encode(settings, image);
+  std::ofstream out(output, std::ios::binary);
+  out << ebug::firmware::intel_hex_encode({image, length});
+  if (!out) {
+    std::cerr << "ebug-eeprom: cannot write " << output << "\n";
+    return 1;
+  }
+  std::printf("wrote %s: %u bytes of settings for robot %u\n", output.c_str(), unsigned{length},
+              unsigned{settings.firmware.robot_id});
+  std::printf("write it with: avrdude -p x128a1 -c atmelice_pdi -P usb -U eeprom:w:%s:i\n", output.c_str());
+  return 0;
+}
+
+int run_show(const std::string& input) {
+  std::string text;
+  if (!read_file(input, &text)) {
+    std::cerr << "ebug-eeprom: cannot read " << input << "\n";
+    return 1;
+  }
+  const ebug::firmware::IntelHexResult hex = ebug::firmware::intel_hex_decode(text);
+  if (!hex.ok) {
+    std::cerr << "ebug-eeprom: " << input << ": " << hex.error << "\n";
+    return 1;
+  }
+  Settings settings;
+  const auto load = ebug::firmware::settings_image_decode(
+      hex.bytes.data(), static_cast<uint16_t>(std::min<std::size_t>(hex.bytes.size(), 0xFFFF)), &settings);
+  std::printf("%s: %s\n", input.c_str(), ebug::firmware::settings_load_name(load));
+  if (load != ebug::firmware::SettingsLoad::kLoaded) {
+    std::printf("the robot would run on default settings:\n");
+  }
+  print_settings(settings);
+  return load == ebug::firmware::SettingsLoad::kLoaded ? 0 : 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Writes and reads the eBug settings EEPROM image (Intel HEX, for avrdude -U eeprom:...:i)."};
+  app.require_subcommand(1);
+
+  std::vector<std::string> assignments;
+  std::string output;
+  CLI::App* make = app.add_subcommand("make", "Write an image: the default settings with the given changes");
+  make->add_option("--set", assignments,
+                   "NAME=VALUE, e.g. robot_id=3 or wheel_diameter_mm=41.5 (repeatable)");
+  make->add_option("-o,--output", output, "Intel HEX file to write")->required();
+
+  std::string input;
+  CLI::App* show = app.add_subcommand(
+      "show",
+      "Decode an image (e.g. read back with avrdude -U eeprom:r:dump.eep:i); exit 2 unless it is valid");
+  show->add_option("file", input, "Intel HEX file to read")->required();
+
+  CLI11_PARSE(app, argc, argv);
+  if (*make) return run_make(assignments, output);
+  return run_show(input);
+}
