@@ -1,20 +1,43 @@
-// simavr cycle bench of the core (atmega1284p proxy for the XMEGA). Segment ids:
-//   1 = building one 16-object observation
-#include "core_workload.h"
+// simavr cycle bench of the core's control step (atmega1284p proxy for the XMEGA, FACTS.md).
+// Rerun: cmake --preset ebug && cmake --build --preset ebug --target bench-ebug-core-bench
+// Segment ids (the follower of core_scenario.h, 3 robots in formation behind a leader at 70 mm/s):
+//   1  step with only the two other robots in view (open field)
+//   2  normal step: 3 robots + 13 obstacles (16 objects) in R_scan, outside R_avoid (scaling)
+//   3  step among obstacles: 16 objects, the 13 obstacles within R_avoid (avoidance, morph rounds)
+//   4  worst case: 32 objects all round within R_stop, 60 steps (trap, escape search, morph
+//      evaluation); the budget applies to the slowest step
+#include "core_scenario.h"
 #include "cycle_mark.h"
 
 namespace {
-ebug::core::Observation g_observation;
-volatile float g_sink;
-constexpr int kRepeats = 20;
+
+ebug::bench::Scenario g_scenario;
+volatile uint8_t g_status_sink;
+
+struct Mark {
+  uint8_t id;
+  void begin() const { cycle_mark_begin(id); }
+  void end() const { cycle_mark_end(); }
+};
+
+void run(uint8_t segment, uint8_t obstacles, float range_mm, int steps) {
+  g_scenario.extra_obstacles = obstacles;
+  g_scenario.obstacle_range_mm = range_mm;
+  for (int i = 0; i < steps; ++i) {
+    g_status_sink = static_cast<uint8_t>(ebug::bench::scenario_tick(&g_scenario, Mark{segment}));
+  }
+}
+
 }  // namespace
 
 int main() {
-  for (int i = 0; i < kRepeats; ++i) {
-    cycle_mark_begin(1);
-    ebug::bench::fill_observation(&g_observation, 16, static_cast<uint32_t>(i) * 50u);
-    cycle_mark_end();
-    g_sink = g_observation.objects[3].bearing_rad;
+  if (!ebug::bench::scenario_setup(&g_scenario)) {
+    cycle_bench_done();  // no segment recorded: the runner fails the test
   }
+  run(1, 0, 0.0f, 10);
+  run(2, 13, 300.0f, 10);
+  run(3, 13, 60.0f, 20);
+  g_scenario.obstacle_arc_rad = ebug::bench::kTrappedArcRad;
+  run(4, 30, 3.0f, 60);
   cycle_bench_done();
 }
