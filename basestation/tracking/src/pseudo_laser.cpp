@@ -115,6 +115,9 @@ Scan PseudoLaser::scan(int robot_index) {
   }
   collect_objects(&out);
 
+  if (settings_.eta == 0.0) {
+    return out;  // seeding the engine costs more than the whole noiseless scan of a small world
+  }
   RangeNoise noise(settings_.eta, derive_noise_seed(settings_.seed, frame_index_, robot.robot_id));
   for (float& range : out.range_mm) {
     if (!std::isinf(range)) {

@@ -55,6 +55,14 @@ void BM_Crowd100QuarterDegree(benchmark::State& state) {
 }
 BENCHMARK(BM_Crowd100QuarterDegree)->Unit(benchmark::kMicrosecond);
 
+// The same with eq. 18 noise on every range (eta = 0.2).
+void BM_Crowd100Noise(benchmark::State& state) {
+  ScanSettings settings;
+  settings.eta = 0.2;
+  scan_every_robot(state, testing::random_world(100, 50, 1), settings);
+}
+BENCHMARK(BM_Crowd100Noise)->Unit(benchmark::kMicrosecond);
+
 // Without the grid (one cell holds everything): what the broad phase saves.
 void BM_Crowd100OneCell(benchmark::State& state) {
   ScanSettings settings;
