@@ -230,7 +230,7 @@ void follower_motion(const ControllerInput& in, const Params& params, Controller
   for (uint8_t i = 0; i < s->links.count; ++i) {
     const SensedObject* leader = visible_robot(*in.obs, s->links.leader_id[i], params);
     if (leader != nullptr) {
-      errors[seen++] = error_to_leader(s->links.target[i], s->scaling.l_mm, *leader, params);
+      errors[seen++] = error_components_to_leader(s->links.target[i], s->scaling.l_mm, *leader, params);
     }
   }
   if (seen == 0) {
@@ -246,6 +246,7 @@ void follower_motion(const ControllerInput& in, const Params& params, Controller
   motion_in.theta_heading_rad = formation_frame_heading_rad(out->error.heading_bearing_rad);
   motion_in.obs = in.obs;
   const MotionCommand command = motion_step(motion_in, &s->motion, params);
+  out->error.d_error_mm = command.d_error_mm;  // eq. 4, computed once, by the motion step
   out->v_mm_s = command.v_mm_s;
   out->omega_rad_s = command.omega_rad_s;
   out->mode = control_mode_of(command.mode);

@@ -13,6 +13,9 @@ float scale_shrink_mm(float l_mm, const Params& params) {
 }
 
 float scale_recover_mm(float l_mm, const Params& params) {
+  if (l_mm >= params.l_constraint0_mm) {
+    return params.l_constraint0_mm;  // the usual case, without the division
+  }
   const float grown_mm = l_mm / params.k_scale;
   return grown_mm < params.l_constraint0_mm ? grown_mm : params.l_constraint0_mm;  // eq. 17
 }

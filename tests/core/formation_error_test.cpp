@@ -129,7 +129,7 @@ TEST(TwoLeaderCombination, SameHeadingAveragesTheTwoFpEstimates) {
   const FormationError e = combine_leader_errors(a, b);
   EXPECT_NEAR(e.e_forward_mm, 50.0f, kTol);
   EXPECT_NEAR(e.e_normal_mm, 30.0f, kTol);
-  EXPECT_NEAR(e.d_error_mm, std::hypot(50.0f, 30.0f), kTol);
+  EXPECT_EQ(e.d_error_mm, 0.0f);  // eq. 4 is left to the motion step
 }
 
 TEST(TwoLeaderCombination, DifferentHeadingsMeetInTheMeanFrame) {

@@ -51,9 +51,15 @@ const SensedObject* visible_robot(const Observation& obs, uint8_t robot_id, cons
 FormationError error_to_leader(const LeaderTarget& target, float l_scale_mm, const SensedObject& leader,
                                const Params& params);
 
+// Eqs. 2-3 only (d_error_mm left 0): for a two-LL follower, whose eq. 4 comes after the combination.
+FormationError error_components_to_leader(const LeaderTarget& target, float l_scale_mm,
+                                          const SensedObject& leader, const Params& params);
+
 // A two-LL follower's control error (the paper leaves it open; docs/algorithm.md): each LL gives an
 // estimate of where the FP is; the robot steers to the midpoint of the two estimates, in the frame of
-// the mean of the two LL headings. Equal to either input when the two agree.
+// the mean of the two LL headings. Equal to either input when the two agree. Like
+// error_components_to_leader() it leaves d_error_mm 0 (motion_step() takes eq. 4 from the result),
+// and the mean heading is within (-3pi/2, 3pi/2): wrap it before comparing it with an angle.
 FormationError combine_leader_errors(const FormationError& a, const FormationError& b);
 
 }  // namespace core
