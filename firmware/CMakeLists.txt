@@ -6,8 +6,9 @@ ebug_portable_library(ebug_firmware_app
   SOURCES ${EBUG_FIRMWARE_APP_SOURCES}
   DEPENDS ebug_protocol ebug_core)
 
-if(EBUG_AVR AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/xmega/image.cmake)
+if(EBUG_AVR)
   include(${CMAKE_CURRENT_SOURCE_DIR}/xmega/image.cmake)
+  include(${CMAKE_SOURCE_DIR}/tests/firmware/avr/firmware_bench.cmake)
 elseif(NOT EBUG_AVR)
   file(GLOB EBUG_FIRMWARE_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/src/*.cpp)
   add_library(ebug_firmware_host STATIC ${EBUG_FIRMWARE_HOST_SOURCES})

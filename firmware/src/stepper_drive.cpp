@@ -42,15 +42,18 @@ void ramp_and_integrate(WheelDrive* w, int32_t accel_step_mhz, uint32_t dt_ms) {
     w->ramp_mhz =
         (w->ramp_mhz - w->target_mhz > accel_step_mhz) ? w->ramp_mhz - accel_step_mhz : w->target_mhz;
   }
-  const int32_t total = w->commanded_micro + w->ramp_mhz * static_cast<int32_t>(dt_ms);
-  int32_t whole = total / kMicroPerStep;
-  int32_t rest = total % kMicroPerStep;
-  if (rest < 0) {
-    rest += kMicroPerStep;
-    whole -= 1;
+  // Carry whole steps out by subtraction: at most a few per millisecond, and 32-bit division is
+  // the most expensive thing an AVR does here.
+  int32_t total = w->commanded_micro + w->ramp_mhz * static_cast<int32_t>(dt_ms);
+  while (total >= kMicroPerStep) {
+    total -= kMicroPerStep;
+    ++w->commanded_steps;
   }
-  w->commanded_steps += whole;
-  w->commanded_micro = rest;
+  while (total < 0) {
+    total += kMicroPerStep;
+    --w->commanded_steps;
+  }
+  w->commanded_micro = total;
 }
 
 // Signed pulse rate (mHz) that makes the counted position follow the commanded one; 0 = no pulses.
@@ -110,6 +113,8 @@ void stepper_init(StepperDrive* drive, const Hal* hal, const StepperLimits& limi
     w.commanded_micro = 0;
     w.period_ticks = 0;
     w.forward = true;
+    w.period_rate_mhz = 0;
+    w.period_for_rate = 0;
   }
 }
 
@@ -160,8 +165,12 @@ void stepper_update(StepperDrive* drive, uint32_t dt_ms) {
     const Wheel wheel = static_cast<Wheel>(i);
     w.counted_steps = hal.stepper_steps(hal.context, wheel);
     const int32_t rate_mhz = pulse_rate_mhz(w, drive->limits);
-    program(hal, wheel, &w, period_for(hal.step_timer_hz, rate_mhz),
-            rate_mhz != 0 ? rate_mhz > 0 : w.forward);
+    // Steady driving reuses the period: 32-bit division is the dearest thing an AVR does here.
+    if (rate_mhz != w.period_rate_mhz) {
+      w.period_rate_mhz = rate_mhz;
+      w.period_for_rate = period_for(hal.step_timer_hz, rate_mhz);
+    }
+    program(hal, wheel, &w, w.period_for_rate, rate_mhz != 0 ? rate_mhz > 0 : w.forward);
   }
 }
 

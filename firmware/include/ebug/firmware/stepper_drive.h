@@ -29,13 +29,15 @@ StepperLimits default_stepper_limits();
 bool stepper_limits_valid(const StepperLimits& limits);
 
 struct WheelDrive {
-  int32_t target_mhz;       // requested rate, milli-steps per second, forward positive
-  int32_t ramp_mhz;         // the rate after the acceleration limit
-  int32_t commanded_steps;  // integral of ramp_mhz, whole steps (same origin as the Hal's count)
-  int32_t commanded_micro;  // its fraction, in millionths of a step, 0 <= x < 1e6
-  int32_t counted_steps;    // last value read from the Hal
-  uint16_t period_ticks;    // what the Hal was last told; 0 = no pulses
-  bool forward;             // DIR last told to the Hal
+  int32_t target_mhz;        // requested rate, milli-steps per second, forward positive
+  int32_t ramp_mhz;          // the rate after the acceleration limit
+  int32_t commanded_steps;   // integral of ramp_mhz, whole steps (same origin as the Hal's count)
+  int32_t commanded_micro;   // its fraction, in millionths of a step, 0 <= x < 1e6
+  int32_t counted_steps;     // last value read from the Hal
+  uint16_t period_ticks;     // what the Hal was last told; 0 = no pulses
+  int32_t period_rate_mhz;   // the rate period_for_rate was computed for
+  uint16_t period_for_rate;  // timer period of that rate
+  bool forward;              // DIR last told to the Hal
 };
 
 struct StepperDrive {
