@@ -1,0 +1,97 @@
+// ebug-markers: printable BCH / AprilTag marker images for eBugs, obstacles and reference points.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "ebug/vision/marker_cells.h"
+#include "ebug/vision/marker_image.h"
+
+namespace vision = ebug::basestation::vision;
+
+namespace {
+
+struct Options {
+  std::string family = "bch";
+  std::string border = "thin";
+  std::string ids;
+  std::string format = "png";
+  int cell_px = 20;
+  double size_mm = 60.0;
+  int margin_cells = 1;
+  bool caption = true;
+  std::filesystem::path out_dir = ".";
+};
+
+std::filesystem::path file_for(const Options& o, const vision::MarkerKind& kind, int id) {
+  char number[8];
+  std::snprintf(number, sizeof number, "%04d", id);
+  std::string name = std::string(vision::family_name(kind.family));
+  if (kind.family == vision::MarkerFamily::kBch) name += "-" + std::string(vision::border_name(kind.border));
+  return o.out_dir / (name + "-" + number + "." + o.format);
+}
+
+void write_markers(const Options& o) {
+  const vision::MarkerKind kind{vision::parse_family(o.family), vision::parse_border(o.border)};
+  const std::vector<int> ids = vision::parse_id_list(o.ids, vision::id_count(kind.family));
+  std::filesystem::create_directories(o.out_dir);
+  for (int id : ids) {
+    const cv::Mat1b cells = vision::marker_cells(kind, id, o.margin_cells);
+    const std::filesystem::path path = file_for(o, kind, id);
+    if (o.format == "png") {
+      if (!cv::imwrite(path.string(), vision::marker_raster(cells, o.cell_px))) {
+        throw std::runtime_error("cannot write " + path.string());
+      }
+    } else {
+      const int across = cells.cols - 2 * o.margin_cells;
+      const std::string caption =
+          o.caption ? std::string(vision::family_name(kind.family)) + " " + std::to_string(id)
+                    : std::string();
+      std::ofstream out(path);
+      out << vision::marker_svg(cells, o.size_mm / across, caption);
+      if (!out) throw std::runtime_error("cannot write " + path.string());
+    }
+    std::cout << path.string() << "\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "ebug-markers: writes printable marker images, one file per ID, and prints the paths written.\n"
+      "BCH markers are bit-compatible with ARToolKitPlus (IDs 0-4095); AprilTag 36h11 IDs are 0-586."};
+  Options o;
+  app.add_option("--ids", o.ids, "IDs to write, e.g. 0,1,40-45")->required();
+  app.add_option("--family", o.family, "bch or apriltag36h11")->capture_default_str();
+  app.add_option("--border", o.border, "BCH border: thin (1 cell) or standard (3 cells)")
+      ->capture_default_str();
+  app.add_option("--format", o.format, "png or svg")
+      ->check(CLI::IsMember({"png", "svg"}))
+      ->capture_default_str();
+  app.add_option("--cell-px", o.cell_px, "PNG: pixels per cell")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  app.add_option("--size-mm", o.size_mm, "SVG: printed side of the black square in mm")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--margin-cells", o.margin_cells, "white quiet zone around the black square, in cells")
+      ->check(CLI::Range(0, 20))
+      ->capture_default_str();
+  app.add_flag("!--no-caption", o.caption, "SVG: leave out the family and ID printed under the marker");
+  app.add_option("--out-dir", o.out_dir, "folder for the files (created if missing)")->capture_default_str();
+  try {
+    app.parse(argc, argv);
+    write_markers(o);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const std::exception& e) {
+    std::cerr << "ebug-markers: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,82 @@
+// `ebug-track calibrate`: camera intrinsics from images of a chessboard or ChArUco board.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "ebug/vision/calibration.h"
+#include "ebug_track_commands.h"
+
+namespace ebug::basestation::tools {
+namespace {
+
+struct CalibrateOptions {
+  std::vector<std::string> images;
+  std::string board = "chessboard";
+  std::string squares = "10x7";
+  double square_mm = 25.0;
+  double marker_mm = 18.0;
+  std::string output;
+};
+
+vision::CalibrationBoard board_of(const CalibrateOptions& o) {
+  vision::CalibrationBoard board;
+  board.kind = o.board == "charuco" ? vision::CalibrationBoard::Kind::kCharuco
+                                    : vision::CalibrationBoard::Kind::kChessboard;
+  char x = 0;
+  if (std::sscanf(o.squares.c_str(), "%dx%d%c", &board.squares_x, &board.squares_y, &x) != 2) {
+    throw std::runtime_error("--squares: expected COLSxROWS such as 10x7, got '" + o.squares + "'");
+  }
+  board.square_mm = o.square_mm;
+  board.marker_mm = o.marker_mm;
+  return board;
+}
+
+void run_calibrate(const CalibrateOptions& o) {
+  std::vector<vision::CalibrationView> views;
+  for (const std::string& path : o.images) {
+    std::error_code ignored;
+    cv::Mat image =
+        std::filesystem::is_regular_file(path, ignored) ? cv::imread(path, cv::IMREAD_GRAYSCALE) : cv::Mat();
+    if (image.empty()) throw std::runtime_error("image " + path + ": missing or not a readable image");
+    views.push_back({path, image});
+  }
+  const vision::CalibrationResult result = vision::calibrate_camera(views, board_of(o));
+  vision::save_intrinsics(o.output, result.intrinsics, result.rms_reprojection_px);
+  std::cout << "wrote " << o.output << ": " << result.used.size() << " view(s), RMS reprojection error "
+            << result.rms_reprojection_px << " px\n";
+  for (const auto& name : result.rejected) std::cout << "board not found in " << name << "\n";
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app) {
+  auto options = std::make_shared<CalibrateOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "calibrate",
+      "Estimate camera intrinsics and lens distortion from 3 or more images of a calibration board and "
+      "write them as an OpenCV calibration file (camera_matrix, distortion_coefficients, image_width, "
+      "image_height) that the tracker loads.");
+  cmd->add_option("images", options->images, "board images, all of one size")->required();
+  cmd->add_option("--board", options->board, "chessboard or charuco (ChArUco uses DICT_5X5_1000)")
+      ->check(CLI::IsMember({"chessboard", "charuco"}))
+      ->capture_default_str();
+  cmd->add_option("--squares", options->squares, "squares across x down, e.g. 10x7 (9x6 inner corners)")
+      ->capture_default_str();
+  cmd->add_option("--square-mm", options->square_mm, "side of one square")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--marker-mm", options->marker_mm, "ChArUco: side of the ArUco markers")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("-o,--output", options->output, "calibration file to write (.yml, .xml or .json)")
+      ->required();
+  cmd->callback([options] { run_calibrate(*options); });
+}
+
+}  // namespace ebug::basestation::tools
