@@ -110,32 +110,35 @@ std::vector<uint8_t> encode_frame_json(const Json& json, ApiMode mode) {
   XbeeFrame frame = frame_from_json(json, &data);
   const bool has_message = json.contains("message");
   const bool has_stock = json.contains("stock");
-  if ((has_message || has_stock) && (json.contains("data") || (has_message && has_stock))) {
-    throw std::invalid_argument("give only one of 'data', 'message' and 'stock'");
+  if (has_message && has_stock) {
+    throw std::invalid_argument("give either 'message' or 'stock', not both");
   }
-  if ((has_message || has_stock) && !frame_carries_rf_data(frame.type)) {
-    throw std::invalid_argument("frame type " + std::to_string(static_cast<int>(frame.type)) +
-                                " carries no RF data for a message");
-  }
-  data.resize(1024);
+  std::vector<uint8_t> payload(1024);
   size_t size = 0;
   Error error = Error::kOk;
   if (has_message) {
     static AnyMessage message;
     message_from_json(json["message"], &message);
-    error = message_encode_any(message, data.data(), data.size(), &size);
+    error = message_encode_any(message, payload.data(), payload.size(), &size);
   } else if (has_stock) {
     StockPacket stock;
     stock_from_json(json["stock"], &stock);
-    error = stock_encode(stock, kStockStartXbee, data.data(), data.size(), &size);
+    error = stock_encode(stock, kStockStartXbee, payload.data(), payload.size(), &size);
   }
   if (error != Error::kOk) {
     throw std::invalid_argument(std::string(has_message ? "message" : "stock") + ": " + error_name(error));
   }
   if (has_message || has_stock) {
-    data.resize(size);
+    payload.resize(size);
+    // decode prints both the data and what it holds; both may come back, but they must agree.
+    if (json.contains("data") && payload != data) {
+      throw std::invalid_argument("field 'data' disagrees with the encoded " +
+                                  std::string(has_message ? "message" : "stock packet") + " (" +
+                                  to_hex(payload) + ")");
+    }
+    data = payload;
     frame.data = data.data();
-    frame.data_length = static_cast<uint16_t>(size);
+    frame.data_length = static_cast<uint16_t>(data.size());
   }
   std::vector<uint8_t> out(2 * (kMaxFrameData + 4) + 2 * data.size());
   const Error encoded = frame_encode(frame, mode, RadioSettings{false}, out.data(), out.size(), &size);

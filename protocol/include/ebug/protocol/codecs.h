@@ -97,8 +97,10 @@ struct Bool {
   }
 };
 
-// A u8 that must be below `kEnd`, or equal to `kNone` (pass kEnd to allow no "none" value).
-template <uint8_t kEnd, uint8_t kNone>
+constexpr uint16_t kNoNoneValue = 0x100;  // no u8 equals it: a BoundedU8 without a "none" value
+
+// A u8 that must be below `kEnd`, or equal to `kNone`.
+template <uint8_t kEnd, uint16_t kNone>
 struct BoundedU8 {
   typedef uint8_t Value;
   static constexpr uint8_t kSize = 1;
@@ -121,7 +123,7 @@ struct BoundedU8 {
   }
 };
 
-typedef BoundedU8<core::kMaxRobots, core::kMaxRobots> RobotId;  // a robot, never "none"
+typedef BoundedU8<core::kMaxRobots, kNoNoneValue> RobotId;  // a robot, never "none"
 typedef BoundedU8<core::kMaxRobots, core::kNoRobot> RobotIdOrNone;
 typedef BoundedU8<core::kMaxFps, core::kNoFp> FpIndex;
 typedef BoundedU8<core::kMaxShapes, 0xFF> ShapeIndex;

@@ -1,0 +1,9 @@
+# protocol/: frames, parser, messages, fragmentation, stock packets and the ebug-frame tool.
+file(GLOB EBUG_PROTOCOL_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+ebug_gtest(protocol_test SOURCES ${EBUG_PROTOCOL_TEST_SOURCES} LIBS ebug_protocol ebug_frame_tool)
+target_include_directories(protocol_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# The ebug-frame binary itself: decode, encode, round trip and bad input, through a shell.
+add_test(NAME protocol_ebug_frame_cli
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ebug_frame_cli_test.sh $<TARGET_FILE:ebug-frame>)
+set_tests_properties(protocol_ebug_frame_cli PROPERTIES LABELS "protocol_test")

@@ -1,0 +1,230 @@
+// Digi's documented example frames (FACTS.md) decode to the right fields and encode back to the
+// same bytes, in API mode 1 and 2; payload limits per frame type and mode.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "ebug/protocol/xbee_frame.h"
+#include "test_support.h"
+
+namespace ebug::protocol {
+namespace {
+
+using testing::Bytes;
+using testing::hex;
+
+Bytes encode(const XbeeFrame& frame, ApiMode mode, RadioSettings settings = {false}) {
+  Bytes out(512);
+  size_t size = 0;
+  EXPECT_EQ(frame_encode(frame, mode, settings, out.data(), out.size(), &size), Error::kOk);
+  out.resize(size);
+  return out;
+}
+
+// Decodes a documented frame through the streaming parser, in its own mode.
+XbeeFrame parse_one(const Bytes& wire, ApiMode mode, Bytes* storage) {
+  testing::Collector c(mode);
+  c.feed(wire);
+  EXPECT_TRUE(c.errors.empty());
+  EXPECT_EQ(c.frames.size(), 1u);
+  *storage = c.frames.empty() ? Bytes{} : c.frames[0];
+  XbeeFrame frame;
+  EXPECT_EQ(frame_decode(storage->data(), storage->size(), &frame), Error::kOk);
+  return frame;
+}
+
+std::string data_text(const XbeeFrame& f) {
+  return std::string(reinterpret_cast<const char*>(f.data), f.data_length);
+}
+
+const char* kTxRequestAp1 = "7E 00 16 10 01 00 13 A2 00 40 0A 01 27 FF FE 00 00 54 78 44 61 74 61 30 41 13";
+const char* kTxRequestAp2 =
+    "7E 00 16 10 01 00 7D 33 A2 00 40 0A 01 27 FF FE 00 00 54 78 44 61 74 61 30 41 7D 33";
+const char* kRxAp1 = "7E 00 12 90 00 13 A2 00 40 52 2B AA 7D 84 01 52 78 44 61 74 61 0D";
+const char* kRxAp2 = "7E 00 12 90 00 7D 33 A2 00 40 52 2B AA 7D 5D 84 01 52 78 44 61 74 61 0D";
+
+TEST(XbeeFrame, DocumentedTxRequestBothModes) {
+  for (ApiMode mode : {ApiMode::kUnescaped, ApiMode::kEscaped}) {
+    const Bytes wire = hex(mode == ApiMode::kUnescaped ? kTxRequestAp1 : kTxRequestAp2);
+    Bytes storage;
+    const XbeeFrame f = parse_one(wire, mode, &storage);
+    EXPECT_EQ(f.type, FrameType::kZbTxRequest);
+    EXPECT_EQ(f.frame_id, 0x01);
+    const Address64 dest = address64_from_u32(0x0013A200, 0x400A0127);
+    EXPECT_EQ(std::memcmp(f.address64.bytes, dest.bytes, 8), 0);
+    EXPECT_EQ(f.address16, 0xFFFE);
+    EXPECT_EQ(f.radius, 0);
+    EXPECT_EQ(f.options, 0);
+    EXPECT_EQ(data_text(f), "TxData0A");
+    EXPECT_EQ(encode(f, mode), wire);
+  }
+}
+
+TEST(XbeeFrame, DocumentedRxBothModes) {
+  for (ApiMode mode : {ApiMode::kUnescaped, ApiMode::kEscaped}) {
+    const Bytes wire = hex(mode == ApiMode::kUnescaped ? kRxAp1 : kRxAp2);
+    Bytes storage;
+    const XbeeFrame f = parse_one(wire, mode, &storage);
+    EXPECT_EQ(f.type, FrameType::kZbRx);
+    const Address64 src = address64_from_u32(0x0013A200, 0x40522BAA);
+    EXPECT_EQ(std::memcmp(f.address64.bytes, src.bytes, 8), 0);
+    EXPECT_EQ(f.address16, 0x7D84);
+    EXPECT_EQ(f.options, kRxOptionAcknowledged);
+    EXPECT_EQ(data_text(f), "RxData");
+    EXPECT_EQ(encode(f, mode), wire);
+  }
+}
+
+struct Documented {
+  const char* ap1;
+  const char* ap2;  // escaped form: 0x7D inside must become 7D 5D
+};
+
+TEST(XbeeFrame, DocumentedStatusAndAtFrames) {
+  const Documented frames[] = {
+      {"7E 00 07 8B 01 7D 84 00 00 01 71", "7E 00 07 8B 01 7D 5D 84 00 00 01 71"},
+      {"7E 00 04 08 52 4E 48 0F", "7E 00 04 08 52 4E 48 0F"},
+      {"7E 00 05 88 01 42 44 00 F0", "7E 00 05 88 01 42 44 00 F0"},
+      {"7E 00 03 89 01 00 75", "7E 00 03 89 01 00 75"},
+  };
+  for (const Documented& d : frames) {
+    for (ApiMode mode : {ApiMode::kUnescaped, ApiMode::kEscaped}) {
+      const Bytes wire = hex(mode == ApiMode::kUnescaped ? d.ap1 : d.ap2);
+      Bytes storage;
+      const XbeeFrame f = parse_one(wire, mode, &storage);
+      EXPECT_EQ(encode(f, mode), wire) << d.ap1;
+    }
+  }
+  Bytes storage;
+  const XbeeFrame status = parse_one(hex(frames[0].ap1), ApiMode::kUnescaped, &storage);
+  EXPECT_EQ(status.type, FrameType::kZbTxStatus);
+  EXPECT_EQ(status.frame_id, 1);
+  EXPECT_EQ(status.address16, 0x7D84);
+  EXPECT_EQ(status.retries, 0);
+  EXPECT_EQ(status.status, 0);
+  EXPECT_EQ(status.discovery, 1);
+
+  const XbeeFrame at = parse_one(hex(frames[1].ap1), ApiMode::kUnescaped, &storage);
+  EXPECT_EQ(at.type, FrameType::kAtCommand);
+  EXPECT_EQ(at.frame_id, 0x52);
+  EXPECT_EQ(std::string(at.command, 2), "NH");
+  EXPECT_EQ(at.data_length, 0);
+
+  const XbeeFrame response = parse_one(hex(frames[2].ap1), ApiMode::kUnescaped, &storage);
+  EXPECT_EQ(response.type, FrameType::kAtResponse);
+  EXPECT_EQ(std::string(response.command, 2), "BD");
+  EXPECT_EQ(response.status, 0);
+
+  const XbeeFrame tx_status = parse_one(hex(frames[3].ap1), ApiMode::kUnescaped, &storage);
+  EXPECT_EQ(tx_status.type, FrameType::kTxStatus);
+  EXPECT_EQ(tx_status.frame_id, 1);
+  EXPECT_EQ(tx_status.status, 0);
+}
+
+TEST(XbeeFrame, Ieee802154FramesRoundTrip) {
+  const uint8_t payload[] = {0x7E, 0x7D, 0x11, 0x13, 0x42};
+  for (FrameType type : {FrameType::kTx64Request, FrameType::kTx16Request, FrameType::kRx64, FrameType::kRx16,
+                         FrameType::kModemStatus}) {
+    XbeeFrame f = frame_make(type);
+    f.frame_id = 7;
+    f.address64 = address64_from_u32(0x0013A200, 0x11223344);
+    f.address16 = 0x1234;
+    f.rssi = 0x28;
+    f.options = 0x01;
+    f.status = 2;
+    f.data = payload;
+    f.data_length = sizeof(payload);
+    for (ApiMode mode : {ApiMode::kUnescaped, ApiMode::kEscaped}) {
+      const Bytes wire = encode(f, mode);
+      testing::Collector c(mode);
+      c.feed(wire);
+      ASSERT_EQ(c.frames.size(), 1u);
+      EXPECT_TRUE(c.errors.empty());
+      XbeeFrame back;
+      ASSERT_EQ(frame_decode(c.frames[0].data(), c.frames[0].size(), &back), Error::kOk);
+      EXPECT_EQ(encode(back, mode), wire);
+      EXPECT_EQ(back.data_length, sizeof(payload));
+      if (mode == ApiMode::kEscaped) {
+        // Nothing special may appear raw after the delimiter.
+        for (size_t i = 1; i < wire.size(); ++i) {
+          EXPECT_NE(wire[i], kStartDelimiter);
+          EXPECT_NE(wire[i], kXon);
+          EXPECT_NE(wire[i], kXoff);
+        }
+      }
+    }
+  }
+}
+
+TEST(XbeeFrame, PayloadLimitsPerTypeAndMode) {
+  Bytes payload(120, 0x55);
+  struct Case {
+    FrameType type;
+    bool broadcast;
+    uint8_t options;
+    bool encryption;
+    uint16_t limit;
+  };
+  const Case cases[] = {
+      {FrameType::kZbTxRequest, false, 0, false, 84},
+      {FrameType::kZbTxRequest, true, 0, false, 92},
+      {FrameType::kZbTxRequest, false, 0, true, 66},
+      {FrameType::kZbTxRequest, true, 0, true, 74},
+      {FrameType::kZbTxRequest, false, kTxOptionApsEncryption, false, 66},
+      {FrameType::kZbRx, false, kRxOptionBroadcast, false, 92},
+      {FrameType::kTx64Request, false, 0, false, 100},
+      {FrameType::kTx16Request, false, 0, false, 100},
+      {FrameType::kRx16, false, 0, false, 100},
+  };
+  for (const Case& c : cases) {
+    XbeeFrame f = frame_make(c.type);
+    f.address64 = c.broadcast ? address64_broadcast() : address64_from_u32(0x0013A200, 1);
+    f.options = c.options;
+    f.data = payload.data();
+    const RadioSettings settings{c.encryption};
+    EXPECT_EQ(max_payload(f, settings), c.limit);
+    Bytes out(512);
+    size_t size = 0;
+    f.data_length = c.limit;
+    EXPECT_EQ(frame_encode(f, ApiMode::kEscaped, settings, out.data(), out.size(), &size), Error::kOk);
+    f.data_length = static_cast<uint16_t>(c.limit + 1);
+    EXPECT_EQ(frame_encode(f, ApiMode::kEscaped, settings, out.data(), out.size(), &size),
+              Error::kPayloadTooLarge);
+  }
+}
+
+TEST(XbeeFrame, EncoderReportsSmallBufferAndBadFields) {
+  XbeeFrame f = frame_make(FrameType::kAtCommand);
+  f.command[0] = 'N';
+  f.command[1] = 'H';
+  uint8_t out[7];
+  size_t size = 12345;
+  EXPECT_EQ(frame_encode(f, ApiMode::kUnescaped, {false}, out, sizeof(out), &size), Error::kBufferTooSmall);
+  EXPECT_EQ(size, 12345u);  // untouched on failure
+  uint8_t exact[8];
+  EXPECT_EQ(frame_encode(f, ApiMode::kUnescaped, {false}, exact, sizeof(exact), &size), Error::kOk);
+  EXPECT_EQ(size, 8u);
+
+  f.data_length = 3;  // data without bytes
+  EXPECT_EQ(frame_encode(f, ApiMode::kUnescaped, {false}, exact, sizeof(exact), &size),
+            Error::kFieldOutOfRange);
+
+  XbeeFrame unknown = frame_make(FrameType::kAtCommand);
+  unknown.type = static_cast<FrameType>(0x42);
+  EXPECT_EQ(frame_encode(unknown, ApiMode::kUnescaped, {false}, exact, sizeof(exact), &size),
+            Error::kUnknownFrameType);
+}
+
+TEST(XbeeFrame, DecoderRejectsUnknownTypeAndShortFrames) {
+  XbeeFrame f;
+  const Bytes unknown = hex("42 01 02");
+  EXPECT_EQ(frame_decode(unknown.data(), unknown.size(), &f), Error::kUnknownFrameType);
+  const Bytes short_tx = hex("10 01 00 13 A2");  // 0x10 needs 13 bytes of fixed fields
+  EXPECT_EQ(frame_decode(short_tx.data(), short_tx.size(), &f), Error::kFrameTooShort);
+  EXPECT_EQ(frame_decode(short_tx.data(), 0, &f), Error::kFrameTooShort);
+  EXPECT_EQ(frame_fixed_size(FrameType::kZbTxRequest), 13);
+  EXPECT_EQ(frame_fixed_size(FrameType::kZbRx), 11);
+}
+
+}  // namespace
+}  // namespace ebug::protocol
