@@ -173,14 +173,8 @@ TEST(Controller, OneRobotSeeingAnObstacleScalesTheWholeFormationAndItRecovers) {
   Swarm swarm;
   swarm.shapes.count = 1;
   swarm.shapes.shapes[0] = shape_line3();
-  swarm.move = false;
   const uint8_t ids[] = {1, 2, 3};
-  for (uint8_t id : ids) {
-    swarm.add(id, Pose{0.0f, 0.0f, 0.0f});
-  }
-  swarm.place_on_shape(shape_line3(), Pose{0.0f, 0.0f, 0.0f});
-  swarm.pending[0] = FormationCommand{FormationCommandKind::kAssign, 0, 1};
-  swarm.run(5);
+  testing::form_still(&swarm, shape_line3(), ids, 3, 3);
   // An obstacle 500 mm behind the last robot: only it has it within R_scan.
   swarm.obstacles[0] = testing::PointObstacle{-1300.0f, 0.0f};
   swarm.obstacle_count = 1;
@@ -203,15 +197,8 @@ TEST(Controller, AnObjectWithinRAvoidMorphsToTheShapeTheRobotsAreInAndStaysThere
   swarm.shapes.count = 2;
   swarm.shapes.shapes[0] = shape_line3();
   swarm.shapes.shapes[1] = shape_equilateral_triangle();
-  swarm.move = false;
   const uint8_t ids[] = {1, 2, 3};
-  for (uint8_t id : ids) {
-    swarm.add(id, Pose{0.0f, 0.0f, 0.0f});
-  }
-  swarm.place_on_shape(shape_line3(), Pose{0.0f, 0.0f, 0.0f});
-  swarm.pending[0] = FormationCommand{FormationCommandKind::kAssign, 0, 1};
-  swarm.run(5);
-  ASSERT_EQ(swarm.outputs[2].fp_index, 2);
+  testing::form_still(&swarm, shape_line3(), ids, 3, 3);
   // The followers are pushed onto the triangle's FPs, and the FL meets an obstacle within R_avoid.
   swarm.place_on_shape(shape_equilateral_triangle(), Pose{0.0f, 0.0f, 0.0f});
   swarm.obstacles[0] = testing::PointObstacle{140.0f, 0.0f};  // 80 mm from the FL's edge

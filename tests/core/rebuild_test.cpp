@@ -9,21 +9,12 @@ namespace {
 using testing::Pose;
 using testing::Swarm;
 
-// Three (or more) robots standing on their FPs of `shape`, assigned through the protocol with robot
-// `ids[0]` as FL. Nobody moves in these tests: only the bookkeeping of §4 is under test.
+// Three (or more) robots standing on their FPs; nobody moves in these tests: only the bookkeeping
+// of §4 is under test.
 void form(Swarm* swarm, const ShapeRef& shape, const uint8_t* ids, int count, int present_count) {
   swarm->shapes.count = 1;
   swarm->shapes.shapes[0] = shape;
-  swarm->move = false;
-  for (int r = 0; r < count; ++r) {
-    swarm->add(ids[r], Pose{0.0f, 0.0f, 0.0f}, r < present_count);
-  }
-  swarm->place_on_shape(shape, Pose{0.0f, 0.0f, 0.0f});
-  swarm->pending[0] = FormationCommand{FormationCommandKind::kAssign, 0, ids[0]};
-  swarm->run(count + 3);
-  for (int r = 0; r < present_count; ++r) {
-    ASSERT_EQ(swarm->outputs[r].fp_index, r) << "robot " << int(ids[r]);
-  }
+  testing::form_still(swarm, shape, ids, count, present_count);
 }
 
 TEST(RebuildLost, FollowersDetectALostLeaderAndRebuildFromItsFp) {

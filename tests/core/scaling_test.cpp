@@ -29,6 +29,13 @@ TEST(Eq17, GrowsByOneOverKScaleUpToL0) {
   EXPECT_FLOAT_EQ(scale_recover_mm(360.0f, p), 360.0f);
 }
 
+float run_steps(ScalingState* state, const Params& p, int steps) {
+  for (int i = 0; i < steps; ++i) {
+    scaling_step(state, p);
+  }
+  return state->l_mm;
+}
+
 TEST(Scaling, ShrinksToKScaleMinTimesL0AndRecoversToL0) {
   const Params p = default_params();
   ScalingState state;
@@ -41,25 +48,13 @@ TEST(Scaling, ShrinksToKScaleMinTimesL0AndRecoversToL0) {
   EXPECT_FLOAT_EQ(trigger.value, 1.0f);
   scaling_receive(&state, trigger);  // the controller echoes it back
   // ln(0.5) / ln(0.999) = 693 steps to the floor.
-  for (int i = 0; i < 692; ++i) {
-    scaling_step(&state, p);
-  }
-  EXPECT_GT(state.l_mm, 180.0f);
-  for (int i = 0; i < 100; ++i) {
-    scaling_step(&state, p);
-  }
-  EXPECT_FLOAT_EQ(state.l_mm, 180.0f);
+  EXPECT_GT(run_steps(&state, p, 692), 180.0f);
+  EXPECT_FLOAT_EQ(run_steps(&state, p, 100), 180.0f);
   ASSERT_TRUE(scaling_observe(&state, 1, false, &trigger));
   EXPECT_FLOAT_EQ(trigger.value, 0.0f);
   scaling_receive(&state, trigger);
-  for (int i = 0; i < 692; ++i) {
-    scaling_step(&state, p);
-  }
-  EXPECT_LT(state.l_mm, 360.0f);
-  for (int i = 0; i < 100; ++i) {
-    scaling_step(&state, p);
-  }
-  EXPECT_FLOAT_EQ(state.l_mm, 360.0f);
+  EXPECT_LT(run_steps(&state, p, 692), 360.0f);
+  EXPECT_FLOAT_EQ(run_steps(&state, p, 100), 360.0f);
 }
 
 TEST(Scaling, AnyRobotsReportTriggersAndOnlyItsOwnClearReleasesIt) {

@@ -157,6 +157,23 @@ struct Swarm {
   }
 };
 
+// Robots `ids` standing still on their FPs of `placed` (the FL, ids[0], at the origin heading +x) and
+// assigned through the protocol with ids[0] as FL; set the shape table first. Only the first
+// `present_count` robots are switched on.
+inline void form_still(Swarm* swarm, const ShapeRef& placed, const uint8_t* ids, int count,
+                       int present_count) {
+  swarm->move = false;
+  for (int r = 0; r < count; ++r) {
+    swarm->add(ids[r], Pose{0.0f, 0.0f, 0.0f}, r < present_count);
+  }
+  swarm->place_on_shape(placed, Pose{0.0f, 0.0f, 0.0f});
+  swarm->pending[0] = FormationCommand{FormationCommandKind::kAssign, 0, ids[0]};
+  swarm->run(count + 3);
+  for (int r = 0; r < present_count; ++r) {
+    ASSERT_EQ(swarm->outputs[r].fp_index, r) << "robot " << int(ids[r]);
+  }
+}
+
 }  // namespace ebug::core::testing
 
 #endif
