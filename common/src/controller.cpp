@@ -121,6 +121,10 @@ void apply_requests(const Requests& requests, const ShapeTable& shapes, uint32_t
   }
   if (s->join.collecting && !requests.join_request_seen) {
     const bool learning = s->join.learning;
+    if (learning && s->join.replies == 0) {
+      s->join.collecting = false;  // nobody holding an FP answered (busy or absent): stay without an FP
+      return;
+    }
     const uint16_t replies_epoch = s->join.epoch;
     const uint8_t replies_shape = s->join.shape_index;
     const uint8_t from_fp = join_finish(&s->join, &s->assignment);

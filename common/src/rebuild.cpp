@@ -106,6 +106,7 @@ void join_init(JoinState* state) {
   state->best_range_mm = 0.0f;
   state->epoch = 0;
   state->shape_index = 0;
+  state->replies = 0;
 }
 
 void join_begin(JoinState* state, uint8_t joiner_id, bool is_self) {
@@ -120,6 +121,7 @@ void join_receive_reply(JoinState* state, const PeerMessage& message, Assignment
       message.fp_index >= kMaxFps) {
     return;
   }
+  ++state->replies;
   if (static_cast<int16_t>(message.round - state->epoch) > 0) {
     state->epoch = message.round;
     state->shape_index = message.shape_index;

@@ -92,6 +92,19 @@ TEST(RebuildAdded, ANewRobotJoinsFromItsNearestNonLeaderFp) {
   }
 }
 
+TEST(RebuildAdded, ANewRobotNobodyAnswersStaysWithoutAnFp) {
+  Swarm swarm;
+  swarm.shapes.count = 1;
+  swarm.shapes.shapes[0] = shape_line3();
+  swarm.move = false;
+  swarm.add(9, Pose{0.0f, 0.0f, 0.0f});
+  swarm.pending[0] = FormationCommand{FormationCommandKind::kJoin, 0, kNoRobot};
+  swarm.run(5);
+  EXPECT_EQ(swarm.outputs[0].fp_index, kNoFp);
+  EXPECT_FALSE(swarm.outputs[0].assigning);
+  EXPECT_EQ(swarm.outputs[0].mode, ControlMode::kUnassigned);
+}
+
 TEST(RebuildAdded, TheLeadersFpIsNeverTheStartingPoint) {
   JoinState join;
   join_begin(&join, 9, false);

@@ -56,7 +56,8 @@ struct LeaderCommand {
 enum class FormationCommandKind : uint8_t {
   kNone = 0,
   kAssign = 1,  // start the formation: shape_index, leader_id (kNoRobot: closest to the destination)
-  kJoin = 2,    // this robot was added to a running formation (§4)
+  kJoin = 2,    // this robot was added to a running formation (§4); if no FP holder answers (none
+                // in radio range, or an assignment running) it stays without an FP: send it again
 };
 
 struct FormationCommand {

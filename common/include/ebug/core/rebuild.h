@@ -74,6 +74,7 @@ struct JoinState {
   float best_range_mm;
   uint16_t epoch;  // the newest epoch among replies
   uint8_t shape_index;
+  uint8_t replies;  // replies received
 };
 
 void join_init(JoinState* state);
