@@ -42,7 +42,9 @@ size_t bench_write(void*, const uint8_t* data, size_t length) {
 }
 
 // The bench has no timer: the drive's own commanded position stands in for the counted steps.
-int32_t bench_steps(void*, Wheel wheel) { return g_app.drive.wheels[static_cast<uint8_t>(wheel)].commanded_steps; }
+int32_t bench_steps(void*, Wheel wheel) {
+  return g_app.drive.wheels[static_cast<uint8_t>(wheel)].commanded_steps;
+}
 
 bool bench_eeprom_read(void*, uint16_t address, uint8_t* data, uint16_t length) {
   if (static_cast<uint32_t>(address) + length > sizeof(g_eeprom)) return false;
@@ -82,14 +84,16 @@ template <class Record>
 void receive(const Record& body) {
   uint8_t payload[ebug::protocol::kMaxFrameData];
   size_t size = 0;
-  ebug::protocol::message_encode(ebug::protocol::kBaseStationId, g_sequence++, body, payload, sizeof(payload), &size);
+  ebug::protocol::message_encode(ebug::protocol::kBaseStationId, g_sequence++, body, payload, sizeof(payload),
+                                 &size);
   ebug::protocol::XbeeFrame frame = ebug::protocol::frame_make(ebug::protocol::FrameType::kZbRx);
   frame.address64 = ebug::protocol::address64_from_u32(0, 0);
   frame.options = ebug::protocol::kRxOptionAcknowledged;
   frame.data = payload;
   frame.data_length = static_cast<uint16_t>(size);
   const ebug::protocol::RadioSettings radio = {false};
-  ebug::protocol::frame_encode(frame, ebug::protocol::ApiMode::kEscaped, radio, g_rx, sizeof(g_rx), &g_rx_length);
+  ebug::protocol::frame_encode(frame, ebug::protocol::ApiMode::kEscaped, radio, g_rx, sizeof(g_rx),
+                               &g_rx_length);
   g_rx_at = 0;
 }
 
@@ -105,7 +109,8 @@ ebug::protocol::Sense busy_sense() {
   memset(&sense, 0, sizeof(sense));
   sense.capture_time_ms = g_now_ms;
   sense.robot_count = 3;
-  for (uint8_t i = 0; i < 3; ++i) sense.robots[i] = {static_cast<uint8_t>(i + 1), 300.0f + 40.0f * i, 0.6f * i - 0.6f, 0.1f};
+  for (uint8_t i = 0; i < 3; ++i)
+    sense.robots[i] = {static_cast<uint8_t>(i + 1), 300.0f + 40.0f * i, 0.6f * i - 0.6f, 0.1f};
   sense.obstacle_count = 16;
   for (uint8_t i = 0; i < 16; ++i) sense.obstacles[i] = {150.0f + 20.0f * i, -1.5f + 0.2f * i};
   return sense;
