@@ -36,6 +36,7 @@ enum class Destination : uint8_t { kBaseStation, kBroadcast };
 // Wraps an encoded message in an XBee TX frame and queues it whole, or counts a failure.
 bool app_send_payload(App* app, const uint8_t* payload, size_t length, Destination destination);
 void app_send_hello(App* app);
+void app_send_pong(App* app, uint32_t token);
 void app_send_telemetry(App* app);
 void app_send_peer_messages(App* app, const core::PeerMessageList& outbox);
 
@@ -54,6 +55,11 @@ bool app_send(App* app, const Record& body, Destination destination) {
   }
   return app_send_payload(app, payload, size, destination);
 }
+
+// app_params.cpp: PARAM get / set / block and their replies.
+void app_on_param_get(App* app, const protocol::ParamGet& get);
+void app_on_param_set(App* app, const protocol::ParamSet& set);
+void app_on_param_block(App* app, const protocol::ParamBlock& block);
 
 // app_onboard.cpp: one control step of the core on the latest SENSE and PEER messages.
 void app_onboard_init(App* app);

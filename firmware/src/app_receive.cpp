@@ -94,53 +94,6 @@ void on_config(App* app, const protocol::Config& config) {
   }
 }
 
-protocol::ParamValue param_reply(const App& app, core::ParamId id, protocol::ParamResult result) {
-  protocol::ParamValue reply;
-  reply.id = id;
-  reply.value = 0.0f;
-  core::param_get(app.settings.core, id, &reply.value);
-  reply.result = result;
-  return reply;
-}
-
-void store_settings(App* app) {
-  if (!settings_save(*app->hal, app->settings)) {
-    app->fault_flags |= kFaultEepromWrite;
-    return;
-  }
-  app->fault_flags &=
-      static_cast<uint16_t>(~(kFaultSettingsDefault | kFaultSettingsCorrupt | kFaultEepromWrite));
-}
-
-void on_param_set(App* app, const protocol::ParamSet& set) {
-  Settings candidate = app->settings;
-  protocol::ParamResult result = protocol::ParamResult::kOk;
-  const core::Status status = core::param_set(&candidate.core, set.id, set.value);
-  if (status == core::Status::kNotFound) {
-    result = protocol::ParamResult::kNotFound;
-  } else if (status != core::Status::kOk || settings_validate(candidate) != core::Status::kOk) {
-    result = protocol::ParamResult::kOutOfRange;
-  } else {
-    app->settings = candidate;
-    app_apply_settings(app);
-    store_settings(app);
-  }
-  app_send(app, param_reply(*app, set.id, result), Destination::kBaseStation);
-}
-
-void on_param_block(App* app, const protocol::ParamBlock& block) {
-  Settings candidate = app->settings;
-  candidate.core = block.params;  // each value was range-checked by the decoder
-  if (settings_validate(candidate) == core::Status::kOk) {
-    app->settings = candidate;
-    app_apply_settings(app);
-    store_settings(app);
-  }
-  protocol::ParamBlock reply;
-  reply.params = app->settings.core;  // what is in force now: the base station sees whether it took
-  app_send(app, reply, Destination::kBaseStation);
-}
-
 void handle_message(App* app, const uint8_t* bytes, size_t length, bool reassembled);
 
 void on_fragment(App* app, uint8_t sender_id, const protocol::Fragment& fragment) {
@@ -164,14 +117,32 @@ void handle_message(App* app, const uint8_t* bytes, size_t length, bool reassemb
   if (header.sender_id == protocol::kBaseStationId && !reassembled) {
     protocol::sequence_tracker_add(&app->base_station_rx, header.sequence);
   }
+  // One decode buffer for whichever message this is: a stack frame the size of the largest
+  // (SENSE, ~470 bytes on the AVR), not of all of them together.
+  union Scratch {
+    protocol::Drive drive;
+    protocol::DriveBatch batch;
+    protocol::Sense sense;
+    protocol::CorePeerMessageList list;
+    protocol::Stop stop;
+    protocol::Ping ping;
+    protocol::Hello hello;
+    protocol::Config config;
+    protocol::FormationShape shape;
+    protocol::Goal goal;
+    protocol::ParamGet get;
+    protocol::ParamSet set;
+    protocol::ParamBlock block;
+    protocol::Fragment fragment;
+  } scratch;
   switch (header.type) {
     case protocol::MessageType::kDrive: {
-      protocol::Drive drive;
+      protocol::Drive& drive = scratch.drive;
       if (decode(app, bytes, length, &drive)) on_drive(app, drive.v_mm_s, drive.omega_rad_s, drive.ttl_ms);
       break;
     }
     case protocol::MessageType::kDriveBatch: {
-      protocol::DriveBatch batch;
+      protocol::DriveBatch& batch = scratch.batch;
       if (!decode(app, bytes, length, &batch)) break;
       for (uint8_t i = 0; i < batch.count; ++i) {
         if (is_self(*app, batch.entries[i].robot_id)) {
@@ -182,69 +153,63 @@ void handle_message(App* app, const uint8_t* bytes, size_t length, bool reassemb
       break;
     }
     case protocol::MessageType::kSense: {
-      protocol::Sense sense;
+      protocol::Sense& sense = scratch.sense;
       if (decode(app, bytes, length, &sense)) on_sense(app, sense);
       break;
     }
     case protocol::MessageType::kPeer: {
-      protocol::CorePeerMessageList list;
+      protocol::CorePeerMessageList& list = scratch.list;
       if (decode(app, bytes, length, &list)) on_peer(app, list);
       break;
     }
     case protocol::MessageType::kStop: {
-      protocol::Stop stop;
+      protocol::Stop& stop = scratch.stop;
       if (decode(app, bytes, length, &stop)) on_stop(app, stop);
       break;
     }
     case protocol::MessageType::kPing: {
-      protocol::Ping ping;
-      if (!decode(app, bytes, length, &ping)) break;
-      protocol::Pong pong;
-      pong.token = ping.token;
-      pong.responder_time_ms = app_now(*app);
-      app_send(app, pong, Destination::kBaseStation);
+      protocol::Ping& ping = scratch.ping;
+      if (decode(app, bytes, length, &ping)) app_send_pong(app, ping.token);
       break;
     }
     case protocol::MessageType::kHello: {
-      protocol::Hello hello;
+      protocol::Hello& hello = scratch.hello;
       if (decode(app, bytes, length, &hello) && hello.role != protocol::NodeRole::kRobot) app_send_hello(app);
       break;
     }
     case protocol::MessageType::kConfig: {
-      protocol::Config config;
+      protocol::Config& config = scratch.config;
       if (decode(app, bytes, length, &config)) on_config(app, config);
       break;
     }
     case protocol::MessageType::kFormationShape: {
-      protocol::FormationShape shape;
+      protocol::FormationShape& shape = scratch.shape;
       if (decode(app, bytes, length, &shape) && !app_store_shape(app, shape))
         app->fault_flags |= kFaultShapeRejected;
       break;
     }
     case protocol::MessageType::kGoal: {
-      protocol::Goal goal;
+      protocol::Goal& goal = scratch.goal;
       if (decode(app, bytes, length, &goal)) app_set_goal(app, goal);
       break;
     }
     case protocol::MessageType::kParamGet: {
-      protocol::ParamGet get;
-      if (decode(app, bytes, length, &get)) {
-        app_send(app, param_reply(*app, get.id, protocol::ParamResult::kOk), Destination::kBaseStation);
-      }
+      protocol::ParamGet& get = scratch.get;
+      if (decode(app, bytes, length, &get)) app_on_param_get(app, get);
       break;
     }
     case protocol::MessageType::kParamSet: {
-      protocol::ParamSet set;
-      if (decode(app, bytes, length, &set)) on_param_set(app, set);
+      protocol::ParamSet& set = scratch.set;
+      if (decode(app, bytes, length, &set)) app_on_param_set(app, set);
       break;
     }
     case protocol::MessageType::kParamBlock: {
-      protocol::ParamBlock block;
-      if (decode(app, bytes, length, &block)) on_param_block(app, block);
+      protocol::ParamBlock& block = scratch.block;
+      if (decode(app, bytes, length, &block)) app_on_param_block(app, block);
       break;
     }
     case protocol::MessageType::kFragment: {
-      protocol::Fragment fragment;
+      protocol::Fragment& fragment = scratch.fragment;
       if (reassembled) {
         count_rx_error(app);  // a fragment inside a fragment is never sent
       } else if (decode(app, bytes, length, &fragment)) {

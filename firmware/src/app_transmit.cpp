@@ -105,6 +105,13 @@ void app_send_hello(App* app) {
   app_send(app, hello, Destination::kBaseStation);
 }
 
+void app_send_pong(App* app, uint32_t token) {
+  protocol::Pong pong;
+  pong.token = token;
+  pong.responder_time_ms = app_now(*app);
+  app_send(app, pong, Destination::kBaseStation);
+}
+
 void app_send_telemetry(App* app) {
   const Hal& hal = *app->hal;
   protocol::Telemetry t;
