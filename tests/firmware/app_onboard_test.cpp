@@ -173,5 +173,40 @@ TEST_F(AppOnboard, ShapesAreStoredAndBadOnesRejected) {
   EXPECT_EQ(h.app().custom_shapes[0].fp_count, 4);
 }
 
+TEST_F(AppOnboard, StopAndResumeOnboard) {
+  sense_for(200);
+  h.send(stop_for(core::kNoRobot), protocol::kBaseStationId, true);
+  h.run_ms(1);
+  EXPECT_EQ(h.state(), AppState::kStopped);
+  sense_for(100);  // the requested mode is still onboard: a SENSE takes it up again
+  EXPECT_EQ(h.state(), AppState::kOnboard);
+}
+
+TEST_F(AppOnboard, ConfigSwitchesBetweenOnboardAndOffboard) {
+  sense_for(200);
+  h.send(config(RobotMode::kOffboard));
+  h.run_ms(1);
+  EXPECT_EQ(h.state(), AppState::kOffboard);
+  EXPECT_EQ(h.last_telemetry()->mode, RobotMode::kOffboard);
+  h.send(drive(100.0f, 0.0f, 300));  // offboard now: DRIVE moves the wheels directly
+  h.run_ms(150);
+  EXPECT_GT(stepper_rate_hz(h.app().drive, Wheel::kLeft), 2000.0f);
+  h.send(config(RobotMode::kOnboard));
+  h.run_ms(1);
+  EXPECT_EQ(h.state(), AppState::kOnboard);
+  h.send(sense_with_robot(1, 300.0f, 0.0f, h.board().now_ms()));
+  h.run_ms(60);
+  EXPECT_GT(h.app().counters.control_steps, 0u);
+}
+
+TEST_F(AppOnboard, SenseWhileOffboardIsStoredButMovesNothing) {
+  h.send(config(RobotMode::kOffboard));
+  h.run_ms(1);
+  h.send(sense_with_robot(1, 300.0f, 0.0f, 0));
+  h.run_ms(2);
+  EXPECT_EQ(h.state(), AppState::kIdle);
+  EXPECT_TRUE(h.app().have_observation);
+}
+
 }  // namespace
 }  // namespace ebug::firmware::testing
