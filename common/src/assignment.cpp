@@ -39,7 +39,7 @@ uint8_t assignment_fp_of(const Assignment& assignment, uint8_t robot_id) {
 
 bool fp_bid_mm(const ShapeRef& shape, uint8_t fp_index, const Assignment& assignment, const Observation& obs,
                float l_scale_mm, const Params& params, float* d_error_mm) {
-  FpSpec spec;
+  FpSpec spec{};
   if (fp_index == 0 || shape_fp(shape, fp_index, &spec) != Status::kOk) {
     return false;
   }
@@ -155,7 +155,7 @@ Status formation_adjacency(const ShapeRef& shape, uint8_t fp_count, AdjacencyMat
     matrix->rows[fp] = 0;
   }
   for (uint8_t fp = 0; fp < fp_count; ++fp) {
-    FpSpec spec;
+    FpSpec spec{};
     const Status status = shape_fp(shape, fp, &spec);
     if (status != Status::kOk) {
       return status;
@@ -169,7 +169,7 @@ Status formation_adjacency(const ShapeRef& shape, uint8_t fp_count, AdjacencyMat
 
 Status formation_parameter(const ShapeRef& shape, uint8_t follower_fp, uint8_t leader_fp, float l_scale_mm,
                            float* l_constraint_mm, float* theta_constraint_rad) {
-  FpSpec spec;
+  FpSpec spec{};
   const Status status = shape_fp(shape, follower_fp, &spec);
   if (status != Status::kOk) {
     return status;

@@ -16,7 +16,7 @@ bool same_assignment(const Assignment& a, const Assignment& b) {
 LocalAssignmentResult assignment_run_local(const ShapeRef& shape, const LocalRobot* robots,
                                            uint8_t robot_count, const Assignment& start, uint8_t from_fp,
                                            uint8_t chosen_leader, float l_scale_mm, const Params& params) {
-  LocalAssignmentResult result;
+  LocalAssignmentResult result{};
   result.status = Status::kOk;
   result.rounds = 0;
   result.assignment = start;
@@ -36,7 +36,7 @@ LocalAssignmentResult assignment_run_local(const ShapeRef& shape, const LocalRob
     assignment_session_start(&sessions[r], &assignments[r], 1, from_fp, chosen_leader);
   }
   // One bid per robot per round; every robot hears every bid (its own included) before its next step.
-  PeerMessageList air;
+  PeerMessageList air{};
   peer_list_clear(&air);
   bool any_active = true;
   bool full = false;
@@ -50,7 +50,7 @@ LocalAssignmentResult assignment_run_local(const ShapeRef& shape, const LocalRob
     peer_list_clear(&air);
     any_active = false;
     for (uint8_t r = 0; r < robot_count; ++r) {
-      PeerMessage bid;
+      PeerMessage bid{};
       const AssignmentRound round =
           assignment_session_step(&sessions[r], &assignments[r], robots[r].robot_id, shape, *robots[r].obs,
                                   l_scale_mm, robots[r].destination_range_mm, params, &bid);

@@ -157,7 +157,7 @@ void refresh_links(const ShapeRef& shape, uint32_t now_ms, ControllerState* s) {
   links.for_shape = s->shape_index;
   links.for_epoch = s->session.epoch;
   links.count = 0;
-  FpSpec spec;
+  FpSpec spec{};
   if (s->fp == kNoFp || shape_fp(shape, s->fp, &spec) != Status::kOk) {
     leader_watch_reset(&s->watch, 0, links.leader_id, links.leader_fp, now_ms);
     return;
@@ -243,7 +243,7 @@ void follower_motion(const ControllerInput& in, const Params& params, Controller
     return;
   }
   out->error = seen == 2 ? combine_leader_errors(errors[0], errors[1]) : errors[0];
-  MotionInput motion_in;
+  MotionInput motion_in{};
   motion_in.now_ms = in.now_ms;
   motion_in.e_forward_mm = out->error.e_forward_mm;
   motion_in.e_normal_mm = out->error.e_normal_mm;
@@ -362,7 +362,7 @@ Status controller_step(const Params& params, const ShapeTable& shapes, const Con
     echo[i] = s->echo[i];
   }
   s->echo_count = 0;
-  Requests requests;
+  Requests requests{};
   rebuild_pick_init(&requests.pick);
   requests.join_request_seen = false;
   requests.decision_seen = false;
@@ -383,7 +383,7 @@ Status controller_step(const Params& params, const ShapeTable& shapes, const Con
   // (4) The assignment round.
   const ShapeRef& shape = shapes.shapes[s->shape_index];
   if (s->session.active) {
-    PeerMessage bid;
+    PeerMessage bid{};
     const AssignmentRound round =
         assignment_session_step(&s->session, &s->assignment, in.self_id, shape, obs, s->scaling.l_mm,
                                 in.leader.destination_range_mm, params, &bid);
@@ -398,7 +398,7 @@ Status controller_step(const Params& params, const ShapeTable& shapes, const Con
     s->fp = assignment_fp_of(s->assignment, in.self_id);
   }
   // (5) Scaling: only formation members report obstacles.
-  PeerMessage trigger;
+  PeerMessage trigger{};
   if (scaling_observe(&s->scaling, in.self_id, s->fp != kNoFp && obstacle_within_scan(obs, params),
                       &trigger)) {
     send(s, out, trigger);

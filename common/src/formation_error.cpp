@@ -32,7 +32,7 @@ FormationError error_components_to_leader(const LeaderTarget& target, float l_sc
   const float phi_rad = leader.relative_heading_rad;
   // Only its cosine and sine are used, so theta_actual needs no wrapping into (-pi, pi].
   const float theta_actual_rad = leader.bearing_rad - phi_rad - kPi;
-  FormationError e;
+  FormationError e{};
   e.e_forward_mm = l_constraint_mm * target.cos_theta - l_actual_mm * cosf(theta_actual_rad);  // eq. 2
   e.e_normal_mm = l_constraint_mm * target.sin_theta - l_actual_mm * sinf(theta_actual_rad);   // eq. 3
   e.d_error_mm = 0.0f;
@@ -72,7 +72,7 @@ FormationError combine_leader_errors(const FormationError& a, const FormationErr
   float c = 1.0f;
   float s = 0.0f;
   cos_sin_of_small_angle(half_rad, &c, &s);
-  FormationError e;
+  FormationError e{};
   e.e_forward_mm = 0.5f * (c * (a.e_forward_mm + b.e_forward_mm) + s * (a.e_normal_mm - b.e_normal_mm));
   e.e_normal_mm = 0.5f * (c * (a.e_normal_mm + b.e_normal_mm) + s * (b.e_forward_mm - a.e_forward_mm));
   e.d_error_mm = 0.0f;

@@ -25,12 +25,14 @@ GridPoint builtin_position(ShapeKind kind, uint8_t fp) {
     case ShapeKind::kLine:
       return GridPoint{static_cast<float>(fp), 0.0f};
     case ShapeKind::kWedge: {
-      const float row = static_cast<float>((fp + 1) / 2);
-      const float side = (fp % 2 == 1) ? -0.5f : 0.5f;  // odd FPs on the left arm, even on the right
-      return GridPoint{row * kCos30, fp == 0 ? 0.0f : row * side};
+      const uint8_t row = static_cast<uint8_t>((fp + 1) / 2);  // FPs 1 and 2 in row 1, 3 and 4 in row 2...
+      const float side = (fp % 2 == 1) ? -0.5f : 0.5f;         // odd FPs on the left arm, even on the right
+      return GridPoint{static_cast<float>(row) * kCos30, static_cast<float>(row) * side};
     }
-    case ShapeKind::kColumnOfPairs:
-      return GridPoint{static_cast<float>(fp / 2), (fp % 2 == 1) ? 1.0f : 0.0f};
+    case ShapeKind::kColumnOfPairs: {
+      const uint8_t row = static_cast<uint8_t>(fp / 2);  // FPs 0 and 1 side by side, then 2 and 3...
+      return GridPoint{static_cast<float>(row), (fp % 2 == 1) ? 1.0f : 0.0f};
+    }
     case ShapeKind::kCustom:
       break;
   }
@@ -152,7 +154,7 @@ Status shape_append(Shape* shape, const FpSpec& spec) {
 }
 
 FpSpec fp_spec_one_leader(uint8_t leader_fp, float distance_factor, float angle_rad) {
-  FpSpec spec;
+  FpSpec spec{};
   spec.leader_count = 1;
   spec.leaders[0] = LeaderConstraint{leader_fp, distance_factor, angle_rad};
   spec.leaders[1] = LeaderConstraint{kNoFp, 0.0f, 0.0f};
@@ -265,7 +267,7 @@ Status shape_fp_position(const ShapeRef& shape, uint8_t fp_index, float* back, f
   uint8_t fp = fp_index;
   // At most kMaxFps links: a bad custom shape cannot loop forever.
   for (uint8_t hops = 0; fp != 0; ++hops) {
-    FpSpec spec;
+    FpSpec spec{};
     const Status status = shape_fp(shape, fp, &spec);
     if (status != Status::kOk) {
       return status;
