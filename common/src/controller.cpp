@@ -243,12 +243,8 @@ void follower_motion(const ControllerInput& in, const Params& params, Controller
     return;
   }
   out->error = seen == 2 ? combine_leader_errors(errors[0], errors[1]) : errors[0];
-  MotionInput motion_in{};
-  motion_in.now_ms = in.now_ms;
-  motion_in.e_forward_mm = out->error.e_forward_mm;
-  motion_in.e_normal_mm = out->error.e_normal_mm;
-  motion_in.theta_heading_rad = formation_frame_heading_rad(out->error.heading_bearing_rad);
-  motion_in.obs = in.obs;
+  const MotionInput motion_in{in.now_ms, out->error.e_forward_mm, out->error.e_normal_mm,
+                              formation_frame_heading_rad(out->error.heading_bearing_rad), in.obs};
   const MotionCommand command = motion_step(motion_in, &s->motion, params);
   out->error.d_error_mm = command.d_error_mm;  // eq. 4, computed once, by the motion step
   out->v_mm_s = command.v_mm_s;
@@ -364,9 +360,6 @@ Status controller_step(const Params& params, const ShapeTable& shapes, const Con
   s->echo_count = 0;
   Requests requests{};
   rebuild_pick_init(&requests.pick);
-  requests.join_request_seen = false;
-  requests.decision_seen = false;
-  requests.decided_shape = 0;
   for (uint8_t i = 0; i < echo_count; ++i) {
     dispatch(echo[i], in, s, out, &requests);
   }
