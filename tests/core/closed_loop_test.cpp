@@ -86,3 +86,34 @@ INSTANTIATE_TEST_SUITE_P(
 
 }  // namespace
 }  // namespace ebug::core
+
+namespace ebug::core {
+namespace {
+
+// §4 in motion: the robot on FP 1 of the moving triangle fails; the robot on FP 2 still sees the FL,
+// notices the loss after t_lost_ms, the formation rebuilds from FP 1 and the survivor closes up there.
+TEST(ClosedLoopRebuild, ASurvivorTakesOverTheFpOfAFailedRobotWhileMoving) {
+  testing::Swarm swarm;
+  swarm.shapes.count = 1;
+  swarm.shapes.shapes[0] = shape_equilateral_triangle();
+  swarm.add(1, testing::Pose{0.0f, 0.0f, 0.0f});
+  swarm.add(2, testing::Pose{0.0f, 0.0f, 0.0f});
+  swarm.add(3, testing::Pose{0.0f, 0.0f, 0.0f});
+  swarm.place_on_shape(shape_equilateral_triangle(), testing::Pose{0.0f, 0.0f, 0.0f});
+  swarm.pending[0] = FormationCommand{FormationCommandKind::kAssign, 0, 1};
+  swarm.leader = LeaderCommand{LeaderCommandKind::kVelocity, 70.0f, 0.0f, 0.0f, -1.0f, 0.0f};
+  swarm.run(200);  // 10 s in formation
+  ASSERT_EQ(swarm.outputs[2].fp_index, 2);
+  swarm.present[1] = false;
+  swarm.run(60);  // 3 s: the loss is noticed (1 s) and the rebuild takes a few steps
+  EXPECT_EQ(swarm.outputs[2].fp_index, 1);
+  EXPECT_EQ(swarm.states[0].assignment.fp_count, 2);
+  swarm.run(600);  // 30 s more
+  EXPECT_EQ(swarm.outputs[2].mode, ControlMode::kFormation);
+  // Eq. 5's steady lag at 70 mm/s (214 mm, see above) plus a margin: the survivor is in its new place.
+  EXPECT_LT(swarm.true_fp_error_mm(1), 260.0f);
+  EXPECT_NEAR(swarm.outputs[2].error.e_normal_mm, 0.0f, 40.0f);
+}
+
+}  // namespace
+}  // namespace ebug::core
