@@ -42,7 +42,7 @@ nlohmann::json scan_report(const TrackingConfig& config, uint8_t robot_id,
   PseudoLaser laser(config.scan);
   laser.set_world(world);
   const Scan scan = laser.scan(index);
-  core::Observation observation;
+  core::Observation observation{};
   const core::Status status = fill_observation(scan, 0, &observation);
   report.update(scan_to_json(scan, world, config, config.scan));
   report["observation_overflowed"] = status == core::Status::kOverflow;

@@ -28,13 +28,13 @@ void SpatialGrid::build(const std::vector<Box>& boxes, double cell_mm) {
   columns_ = std::min(kMaxCellsPerAxis, static_cast<int>(extent.x() / cell_mm_) + 1);
   rows_ = std::min(kMaxCellsPerAxis, static_cast<int>(extent.y() / cell_mm_) + 1);
 
-  std::vector<uint32_t> counts(static_cast<size_t>(columns_ * rows_) + 1, 0);
+  std::vector<uint32_t> counts(static_cast<size_t>(columns_) * static_cast<size_t>(rows_) + 1, 0);
   for (const Box& box : boxes) {
     int x0, y0, x1, y1;
     cell_range(box, &x0, &y0, &x1, &y1);
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
-        ++counts[static_cast<size_t>(y * columns_ + x) + 1];
+        ++counts[cell_index(x, y) + 1];
       }
     }
   }
@@ -50,10 +50,14 @@ void SpatialGrid::build(const std::vector<Box>& boxes, double cell_mm) {
     cell_range(boxes[item], &x0, &y0, &x1, &y1);
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
-        items_[fill[static_cast<size_t>(y * columns_ + x)]++] = item;
+        items_[fill[cell_index(x, y)]++] = item;
       }
     }
   }
+}
+
+size_t SpatialGrid::cell_index(int x, int y) const {
+  return static_cast<size_t>(y) * static_cast<size_t>(columns_) + static_cast<size_t>(x);
 }
 
 void SpatialGrid::cell_range(const Box& box, int* x0, int* y0, int* x1, int* y1) const {
@@ -84,7 +88,7 @@ void SpatialGrid::query(const Box& query, std::vector<uint32_t>* out) {
   cell_range(query, &x0, &y0, &x1, &y1);
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
-      const size_t cell = static_cast<size_t>(y * columns_ + x);
+      const size_t cell = cell_index(x, y);
       for (uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
         const uint32_t item = items_[k];
         if (seen_stamp_[item] != stamp_) {

@@ -19,7 +19,8 @@ const char* track_state_name(TrackState state) {
   return "?";
 }
 
-Tracker::Tracker(const TrackerSettings& settings, std::vector<TrackTarget> targets) : settings_(settings) {
+Tracker::Tracker(const TrackerSettings& settings, const std::vector<TrackTarget>& targets)
+    : settings_(settings) {
   for (const TrackTarget& target : targets) {
     if (track(target.marker_id) != nullptr) {
       throw std::invalid_argument("tracker: marker " + std::to_string(target.marker_id) + " is listed twice");

@@ -26,7 +26,7 @@ struct RayHit {
 };
 
 struct ScanObject {
-  core::SensedObject sensed;     // range_mm with noise when eta > 0
+  core::SensedObject sensed{};   // range_mm with noise when eta > 0
   float actual_range_mm = 0.0f;  // the same without noise
   int world_index = -1;          // into World::robots or World::obstacles, by sensed.kind
 };

@@ -3,6 +3,7 @@
 #ifndef EBUG_TRACKING_SPATIAL_GRID_H
 #define EBUG_TRACKING_SPATIAL_GRID_H
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -28,6 +29,7 @@ class SpatialGrid {
 
  private:
   void cell_range(const Box& box, int* x0, int* y0, int* x1, int* y1) const;
+  size_t cell_index(int x, int y) const;
 
   Vec2 origin_mm_{0.0, 0.0};
   double cell_mm_ = 1.0;

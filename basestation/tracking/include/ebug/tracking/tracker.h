@@ -51,7 +51,7 @@ struct FrameReport {
 
 class Tracker {
  public:
-  Tracker(const TrackerSettings& settings, std::vector<TrackTarget> targets);
+  Tracker(const TrackerSettings& settings, const std::vector<TrackTarget>& targets);
 
   // Tracks every robot marker (with its offset) and every marked obstacle of the configuration.
   explicit Tracker(const TrackingConfig& config);
