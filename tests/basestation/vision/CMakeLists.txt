@@ -7,3 +7,10 @@ target_link_libraries(ebug_vision_test_fixtures PUBLIC ebug_vision)
 ebug_host_warnings(ebug_vision_test_fixtures)
 
 ebug_gtest(test_vision_detection SOURCES detection_test.cpp LIBS ebug_vision_test_fixtures)
+ebug_gtest(test_vision_pose SOURCES pose_test.cpp LIBS ebug_vision_test_fixtures)
+
+# Benchmark, not a test: detection + pose of 20 markers per 1280x720 frame (docs/performance.md).
+find_package(benchmark REQUIRED)
+add_executable(bench_vision_detect detect_bench.cpp)
+target_link_libraries(bench_vision_detect PRIVATE ebug_vision_test_fixtures benchmark::benchmark)
+ebug_host_warnings(bench_vision_detect)
