@@ -6,6 +6,11 @@ ebug_portable_library(ebug_protocol
   SOURCES ${EBUG_PROTOCOL_SOURCES}
   DEPENDS ebug_core)
 
+# AVR: the proof image and the simavr cycle bench (tests/CMakeLists.txt adds only tests/avr there).
+if(EBUG_AVR)
+  add_subdirectory(${CMAKE_SOURCE_DIR}/tests/protocol/avr ${CMAKE_BINARY_DIR}/tests/protocol/avr)
+endif()
+
 # Host-only: the ebug-frame tool (C++20, JSON) and the throughput benchmark.
 if(NOT EBUG_AVR)
   add_subdirectory(tools)

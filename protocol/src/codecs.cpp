@@ -17,6 +17,20 @@ bool quantize(float value, float units, int32_t lo, int32_t hi, int32_t* out) {
   return true;
 }
 
+void fixed16_write(ByteWriter& w, float value, float units, int32_t lo, int32_t hi) {
+  int32_t q = 0;
+  if (!quantize(value, units, lo, hi, &q)) {
+    w.fail(Error::kFieldOutOfRange);
+  }
+  w.u16_le(static_cast<uint16_t>(q));
+}
+
+float fixed16_read(ByteReader& r, float units, bool is_signed) {
+  const uint16_t raw = r.u16_le();
+  const int32_t q = is_signed ? static_cast<int32_t>(static_cast<int16_t>(raw)) : static_cast<int32_t>(raw);
+  return static_cast<float>(q) / units;
+}
+
 void AngleQ15::write(ByteWriter& w, Value v) {
   int32_t q = 0;
   if (!quantize(core::wrap_rad(v), 32768.0f / core::kPi, -32768, 32768, &q)) {

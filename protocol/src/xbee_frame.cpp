@@ -96,9 +96,11 @@ bool frame_type_known(uint8_t type) {
 
 Address64 address64_from_u32(uint32_t high, uint32_t low) {
   Address64 a;
-  for (uint8_t i = 0; i < 4; ++i) {
-    a.bytes[i] = static_cast<uint8_t>(high >> (24 - 8 * i));
-    a.bytes[4 + i] = static_cast<uint8_t>(low >> (24 - 8 * i));
+  for (uint8_t i = 4; i-- > 0;) {  // shifts by 8 only: cheap on the AVR
+    a.bytes[i] = static_cast<uint8_t>(high);
+    a.bytes[4 + i] = static_cast<uint8_t>(low);
+    high >>= 8;
+    low >>= 8;
   }
   return a;
 }

@@ -7,3 +7,8 @@ target_include_directories(protocol_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_test(NAME protocol_ebug_frame_cli
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ebug_frame_cli_test.sh $<TARGET_FILE:ebug-frame>)
 set_tests_properties(protocol_ebug_frame_cli PROPERTIES LABELS "protocol_test")
+
+# The fuzz targets live in tests/fuzz; tests/CMakeLists.txt only walks the parts of the system.
+if(EBUG_FUZZ)
+  add_subdirectory(${CMAKE_SOURCE_DIR}/tests/fuzz ${CMAKE_BINARY_DIR}/tests/fuzz)
+endif()

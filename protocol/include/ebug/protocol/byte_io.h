@@ -7,7 +7,6 @@
 
 #include <stddef.h>
 #include <stdint.h>
-#include <string.h>
 
 #include "ebug/protocol/error.h"
 
@@ -31,41 +30,12 @@ struct ByteWriter {
     }
   }
 
-  void u8(uint8_t value) {
-    if (error != Error::kOk) {
-      return;
-    }
-    if (cursor == end) {
-      error = Error::kBufferTooSmall;
-      return;
-    }
-    *cursor++ = value;
-  }
-  void bytes(const uint8_t* data, size_t length) {
-    if (error != Error::kOk) {
-      return;
-    }
-    if (static_cast<size_t>(end - cursor) < length) {
-      error = Error::kBufferTooSmall;
-      return;
-    }
-    if (length > 0) {
-      memcpy(cursor, data, length);
-    }
-    cursor += length;
-  }
-  void u16_le(uint16_t v) {
-    u8(static_cast<uint8_t>(v));
-    u8(static_cast<uint8_t>(v >> 8));
-  }
-  void u32_le(uint32_t v) {
-    u16_le(static_cast<uint16_t>(v));
-    u16_le(static_cast<uint16_t>(v >> 16));
-  }
-  void u16_be(uint16_t v) {
-    u8(static_cast<uint8_t>(v >> 8));
-    u8(static_cast<uint8_t>(v));
-  }
+  // Out of line: inlined at every field they would cost the AVR several KiB of flash.
+  void u8(uint8_t value);
+  void bytes(const uint8_t* data, size_t length);
+  void u16_le(uint16_t value);
+  void u32_le(uint32_t value);
+  void u16_be(uint16_t value);
 };
 
 struct ByteReader {
@@ -85,44 +55,12 @@ struct ByteReader {
     }
   }
 
-  uint8_t u8() {
-    if (error != Error::kOk) {
-      return 0;
-    }
-    if (cursor == end) {
-      error = short_error;
-      return 0;
-    }
-    return *cursor++;
-  }
+  uint8_t u8();
   // Points at the next `length` bytes and skips them (nullptr when fewer are left).
-  const uint8_t* bytes(size_t length) {
-    if (error != Error::kOk) {
-      return nullptr;
-    }
-    if (remaining() < length) {
-      error = short_error;
-      return nullptr;
-    }
-    const uint8_t* start = cursor;
-    cursor += length;
-    return start;
-  }
-  uint16_t u16_le() {
-    const uint16_t lo = u8();
-    const uint16_t hi = u8();
-    return static_cast<uint16_t>(lo | (hi << 8));
-  }
-  uint32_t u32_le() {
-    const uint32_t lo = u16_le();
-    const uint32_t hi = u16_le();
-    return lo | (hi << 16);
-  }
-  uint16_t u16_be() {
-    const uint16_t hi = u8();
-    const uint16_t lo = u8();
-    return static_cast<uint16_t>((hi << 8) | lo);
-  }
+  const uint8_t* bytes(size_t length);
+  uint16_t u16_le();
+  uint32_t u32_le();
+  uint16_t u16_be();
 };
 
 }  // namespace protocol

@@ -19,6 +19,10 @@ namespace protocol {
 // Rounds `value * units` to an integer in [lo, hi]; false for NaN or out of range.
 bool quantize(float value, float units, int32_t lo, int32_t hi, int32_t* out);
 
+// The shared body of every Fixed16 codec (one copy on the AVR, not one per scale).
+void fixed16_write(ByteWriter& w, float value, float units, int32_t lo, int32_t hi);
+float fixed16_read(ByteReader& r, float units, bool is_signed);
+
 struct U8 {
   typedef uint8_t Value;
   static constexpr uint8_t kSize = 1;
@@ -164,16 +168,8 @@ struct Fixed16 {
   static constexpr const char* tag() { return kLo < 0 ? "i16le fixed" : "u16le fixed"; }
   static constexpr uint32_t schema_word() { return kUnits; }
   static constexpr float scale() { return static_cast<float>(kUnits); }
-  static void write(ByteWriter& w, Value v) {
-    int32_t q = 0;
-    if (!quantize(v, scale(), kLo, kHi, &q)) {
-      w.fail(Error::kFieldOutOfRange);
-    }
-    w.u16_le(static_cast<uint16_t>(static_cast<Int>(q)));
-  }
-  static void read(ByteReader& r, Value* v) {
-    *v = static_cast<float>(static_cast<Int>(r.u16_le())) / scale();
-  }
+  static void write(ByteWriter& w, Value v) { fixed16_write(w, v, scale(), kLo, kHi); }
+  static void read(ByteReader& r, Value* v) { *v = fixed16_read(r, scale(), kLo < 0); }
 };
 
 typedef Fixed16<uint16_t, 0, 65535, 1> MmU16;            // 1 mm, 0 .. 65.535 m

@@ -37,37 +37,32 @@ struct Nested {
   static void read(ByteReader& r, Value* v) { record_read(r, v); }
 };
 
-// Arrays: the count (u8, or u16le when the capacity exceeds 255), then the items.
+// Arrays: the count (u8, or u16le when the capacity exceeds 255), then the items. The loops are
+// shared by every array (items passed by address and size); only the per-item call is typed.
+typedef void (*ItemWriter)(ByteWriter& w, const void* item);
+typedef void (*ItemReader)(ByteReader& r, void* item);
+void write_items(ByteWriter& w, uint16_t count, const void* items, uint16_t item_size, uint16_t capacity,
+                 ItemWriter write);
+// Returns the count read (0 on error).
+uint16_t read_items(ByteReader& r, void* items, uint16_t item_size, uint16_t capacity, ItemReader read);
+
+template <class Item>
+void write_one(ByteWriter& w, const void* item) {
+  record_write(w, *static_cast<const Item*>(item));
+}
+template <class Item>
+void read_one(ByteReader& r, void* item) {
+  record_read(r, static_cast<Item*>(item));
+}
+
 template <class Count, class Item>
 void record_write_array(ByteWriter& w, Count count, const Item* items, uint16_t capacity) {
-  if (count > capacity) {
-    w.fail(Error::kFieldOutOfRange);
-    return;
-  }
-  if (capacity > 255) {
-    w.u16_le(count);
-  } else {
-    w.u8(static_cast<uint8_t>(count));
-  }
-  for (uint16_t i = 0; i < count && w.ok(); ++i) {
-    record_write(w, items[i]);
-  }
+  write_items(w, count, items, sizeof(Item), capacity, write_one<Item>);
 }
 
 template <class Count, class Item>
 void record_read_array(ByteReader& r, Count* count, Item* items, uint16_t capacity) {
-  const uint16_t n = capacity > 255 ? r.u16_le() : r.u8();
-  if (!r.ok()) {
-    return;
-  }
-  if (n > capacity) {
-    r.fail(Error::kFieldOutOfRange);
-    return;
-  }
-  *count = static_cast<Count>(n);
-  for (uint16_t i = 0; i < n && r.ok(); ++i) {
-    record_read(r, &items[i]);
-  }
+  *count = static_cast<Count>(read_items(r, items, sizeof(Item), capacity, read_one<Item>));
 }
 
 }  // namespace protocol

@@ -24,6 +24,7 @@ constexpr uint8_t kXoff = 0x13;
 #define EBUG_XBEE_MAX_FRAME_DATA 128
 #endif
 constexpr uint16_t kMaxFrameData = EBUG_XBEE_MAX_FRAME_DATA;
+static_assert(kMaxFrameData >= 112 && kMaxFrameData <= 255, "the parser counts frame data in one byte");
 
 // AP=1 sends bytes as they are; AP=2 escapes 0x7E 0x7D 0x11 0x13 after the start delimiter.
 enum class ApiMode : uint8_t { kUnescaped = 1, kEscaped = 2 };
@@ -110,69 +111,91 @@ struct XbeeFrame {
 // A frame of `type` with every field zero, no data.
 XbeeFrame frame_make(FrameType type);
 
-// The layout of each frame type after its type byte, in wire order. A visitor has
+// The layout of each frame type after its type byte, in wire order: one FrameField per nibble,
+// first field in the lowest nibble, stored as field + 1 so that 0 ends the list. Code rather than
+// a table: const data would be copied into the AVR's RAM.
+#define EBUG_XBEE_LAYOUT_FIELD(field, position) \
+  (static_cast<uint32_t>(static_cast<uint8_t>(FrameField::field) + 1) << (4 * (position)))
+constexpr uint32_t frame_layout(FrameType type) {
+  return type == FrameType::kZbTxRequest
+             ? EBUG_XBEE_LAYOUT_FIELD(kFrameId, 0) | EBUG_XBEE_LAYOUT_FIELD(kDest64, 1) |
+                   EBUG_XBEE_LAYOUT_FIELD(kDest16, 2) | EBUG_XBEE_LAYOUT_FIELD(kRadius, 3) |
+                   EBUG_XBEE_LAYOUT_FIELD(kOptions, 4)
+         : type == FrameType::kZbTxStatus
+             ? EBUG_XBEE_LAYOUT_FIELD(kFrameId, 0) | EBUG_XBEE_LAYOUT_FIELD(kDest16, 1) |
+                   EBUG_XBEE_LAYOUT_FIELD(kRetries, 2) | EBUG_XBEE_LAYOUT_FIELD(kStatus, 3) |
+                   EBUG_XBEE_LAYOUT_FIELD(kDiscovery, 4)
+         : type == FrameType::kZbRx ? EBUG_XBEE_LAYOUT_FIELD(kSrc64, 0) | EBUG_XBEE_LAYOUT_FIELD(kSrc16, 1) |
+                                          EBUG_XBEE_LAYOUT_FIELD(kOptions, 2)
+         : type == FrameType::kAtCommand
+             ? EBUG_XBEE_LAYOUT_FIELD(kFrameId, 0) | EBUG_XBEE_LAYOUT_FIELD(kCommand, 1)
+         : type == FrameType::kAtResponse
+             ? EBUG_XBEE_LAYOUT_FIELD(kFrameId, 0) | EBUG_XBEE_LAYOUT_FIELD(kCommand, 1) |
+                   EBUG_XBEE_LAYOUT_FIELD(kStatus, 2)
+         : type == FrameType::kModemStatus ? EBUG_XBEE_LAYOUT_FIELD(kStatus, 0)
+         : type == FrameType::kTx64Request
+             ? EBUG_XBEE_LAYOUT_FIELD(kFrameId, 0) | EBUG_XBEE_LAYOUT_FIELD(kDest64, 1) |
+                   EBUG_XBEE_LAYOUT_FIELD(kOptions, 2)
+         : type == FrameType::kTx16Request
+             ? EBUG_XBEE_LAYOUT_FIELD(kFrameId, 0) | EBUG_XBEE_LAYOUT_FIELD(kDest16, 1) |
+                   EBUG_XBEE_LAYOUT_FIELD(kOptions, 2)
+         : type == FrameType::kRx64 ? EBUG_XBEE_LAYOUT_FIELD(kSrc64, 0) | EBUG_XBEE_LAYOUT_FIELD(kRssi, 1) |
+                                          EBUG_XBEE_LAYOUT_FIELD(kOptions, 2)
+         : type == FrameType::kRx16 ? EBUG_XBEE_LAYOUT_FIELD(kSrc16, 0) | EBUG_XBEE_LAYOUT_FIELD(kRssi, 1) |
+                                          EBUG_XBEE_LAYOUT_FIELD(kOptions, 2)
+         : type == FrameType::kTxStatus
+             ? EBUG_XBEE_LAYOUT_FIELD(kFrameId, 0) | EBUG_XBEE_LAYOUT_FIELD(kStatus, 1)
+             : 0;
+}
+#undef EBUG_XBEE_LAYOUT_FIELD
+
+// Walks the fields of frame_layout(f.type), then the variable part. A visitor has
 //   void u8(FrameField, U8& value); void u16(FrameField, U16& value);
 //   void address64(FrameField, A64& value); void command(FrameField, C& chars);
 //   void data(FrameField, Frame& frame);      // the rest of the frame
-// where the references are const for visitors that only read the frame.
+// where the references are const for visitors that only read the frame. `address64`/`address16`
+// hold dest64/dest16 or src64/src16, whichever the type has.
 template <class Visitor, class Frame>
 void visit_frame_fields(Visitor& v, Frame& f) {
-  switch (f.type) {
-    case FrameType::kZbTxRequest:
-      v.u8(FrameField::kFrameId, f.frame_id);
-      v.address64(FrameField::kDest64, f.address64);
-      v.u16(FrameField::kDest16, f.address16);
-      v.u8(FrameField::kRadius, f.radius);
-      v.u8(FrameField::kOptions, f.options);
-      break;
-    case FrameType::kZbTxStatus:
-      v.u8(FrameField::kFrameId, f.frame_id);
-      v.u16(FrameField::kDest16, f.address16);
-      v.u8(FrameField::kRetries, f.retries);
-      v.u8(FrameField::kStatus, f.status);
-      v.u8(FrameField::kDiscovery, f.discovery);
-      break;
-    case FrameType::kZbRx:
-      v.address64(FrameField::kSrc64, f.address64);
-      v.u16(FrameField::kSrc16, f.address16);
-      v.u8(FrameField::kOptions, f.options);
-      break;
-    case FrameType::kAtCommand:
-      v.u8(FrameField::kFrameId, f.frame_id);
-      v.command(FrameField::kCommand, f.command);
-      break;
-    case FrameType::kAtResponse:
-      v.u8(FrameField::kFrameId, f.frame_id);
-      v.command(FrameField::kCommand, f.command);
-      v.u8(FrameField::kStatus, f.status);
-      break;
-    case FrameType::kModemStatus:
-      v.u8(FrameField::kStatus, f.status);
-      break;
-    case FrameType::kTx64Request:
-      v.u8(FrameField::kFrameId, f.frame_id);
-      v.address64(FrameField::kDest64, f.address64);
-      v.u8(FrameField::kOptions, f.options);
-      break;
-    case FrameType::kTx16Request:
-      v.u8(FrameField::kFrameId, f.frame_id);
-      v.u16(FrameField::kDest16, f.address16);
-      v.u8(FrameField::kOptions, f.options);
-      break;
-    case FrameType::kRx64:
-      v.address64(FrameField::kSrc64, f.address64);
-      v.u8(FrameField::kRssi, f.rssi);
-      v.u8(FrameField::kOptions, f.options);
-      break;
-    case FrameType::kRx16:
-      v.u16(FrameField::kSrc16, f.address16);
-      v.u8(FrameField::kRssi, f.rssi);
-      v.u8(FrameField::kOptions, f.options);
-      break;
-    case FrameType::kTxStatus:
-      v.u8(FrameField::kFrameId, f.frame_id);
-      v.u8(FrameField::kStatus, f.status);
-      break;
+  for (uint32_t layout = frame_layout(f.type); layout != 0; layout >>= 4) {
+    const FrameField field = static_cast<FrameField>((layout & 0x0F) - 1);
+    switch (field) {
+      case FrameField::kDest64:
+      case FrameField::kSrc64:
+        v.address64(field, f.address64);
+        break;
+      case FrameField::kDest16:
+      case FrameField::kSrc16:
+        v.u16(field, f.address16);
+        break;
+      case FrameField::kCommand:
+        v.command(field, f.command);
+        break;
+      case FrameField::kFrameId:
+        v.u8(field, f.frame_id);
+        break;
+      case FrameField::kRadius:
+        v.u8(field, f.radius);
+        break;
+      case FrameField::kOptions:
+        v.u8(field, f.options);
+        break;
+      case FrameField::kStatus:
+        v.u8(field, f.status);
+        break;
+      case FrameField::kRetries:
+        v.u8(field, f.retries);
+        break;
+      case FrameField::kDiscovery:
+        v.u8(field, f.discovery);
+        break;
+      case FrameField::kRssi:
+        v.u8(field, f.rssi);
+        break;
+      case FrameField::kData:
+      case FrameField::kCount:
+        break;
+    }
   }
   // Every type ends with its variable part; types without one normally leave it empty.
   v.data(FrameField::kData, f);

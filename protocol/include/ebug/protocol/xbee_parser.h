@@ -38,11 +38,14 @@ struct ParserCounters {
 struct XbeeParser {
   ApiMode mode;
   uint8_t state;
-  bool escaping;    // API mode 2: the previous byte was 0x7D
-  bool in_garbage;  // inside a run of garbage bytes (reported once)
-  bool abandoned;   // the frame in progress just failed
-  uint16_t length;  // frame data length announced by the frame
-  uint16_t stored;  // bytes in `buffer` after the delimiter: length (2), frame data, checksum
+  bool escaping;      // API mode 2: the previous byte was 0x7D
+  bool in_garbage;    // inside a run of garbage bytes (reported once)
+  bool abandoned;     // the frame in progress just failed
+  uint16_t length;    // frame data length announced by the frame
+  uint8_t* write;     // next free byte of `buffer`, which holds what followed the delimiter:
+                      // length (2 bytes), frame data, checksum
+  uint8_t data_left;  // frame data bytes still to come
+  uint8_t fast;       // 0: the next byte takes the full state machine; 1 / 2: plain frame data (AP=1 / AP=2)
   uint8_t sum;
   FrameHandler on_frame;
   ParseErrorHandler on_error;
