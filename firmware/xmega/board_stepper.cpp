@@ -96,7 +96,8 @@ void stepper_set_period(Wheel wheel, uint16_t period_ticks, bool forward) {
   }
   g_step_sign[index] = forward ? 1 : -1;
   timer.CNT = 0;
-  timer.PER = period_ticks - 1u;  // first overflow, and so the first pulse, one period from now
+  timer.PER = period_ticks - 1u;     // first overflow, and so the first pulse, one period from now
+  timer.PERBUF = period_ticks - 1u;  // a buffer left from before the stop must not load at that overflow
   timer.INTFLAGS = TC0_OVFIF_bm | TC0_CCAIF_bm;
   timer.CTRLA = EBUG_STEP_TIMER_CLKSEL;
 }
