@@ -9,7 +9,7 @@ find_package(nlohmann_json REQUIRED)
 file(GLOB EBUG_HIL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(ebug_hil STATIC ${EBUG_HIL_SOURCES})
 target_include_directories(ebug_hil PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(ebug_hil PUBLIC ebug_firmware_host ebug_protocol ebug_core PRIVATE PkgConfig::LIBSERIAL nlohmann_json::nlohmann_json)
+target_link_libraries(ebug_hil PUBLIC ebug_firmware_host ebug_protocol ebug_core PRIVATE ebug_frame_tool PkgConfig::LIBSERIAL nlohmann_json::nlohmann_json)
 ebug_host_warnings(ebug_hil)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/ebug_hil_main.cpp)

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "ebug/firmware/host_board.h"
+#include "ebug/firmware/settings_store.h"
 #include "ebug/hil/virtual_clock.h"
 
 namespace ebug::hil {
@@ -61,6 +62,9 @@ ReplayResult run_replay(const std::vector<TimedFrame>& frames, const ReplaySetti
   result.duration_ms =
       std::max<uint32_t>(settings.min_duration_ms, static_cast<uint32_t>(last_arrival_ms) + settings.tail_ms);
 
+  if (settings.eeprom_settings && !firmware::settings_save(board.hal(), *settings.eeprom_settings)) {
+    throw std::invalid_argument("the firmware settings do not fit the simulated EEPROM");
+  }
   firmware.boot(board.hal());
   result.trajectory.push_back(sample(0, drive, board));
   std::vector<uint8_t> arrived;

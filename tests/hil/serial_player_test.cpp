@@ -11,29 +11,12 @@
 #include <thread>
 
 #include "ebug/hil/virtual_clock.h"
+#include "pseudo_terminal.h"
 
 namespace ebug::hil {
 namespace {
 
-// A pseudo-terminal pair: the player opens the slave like a USB serial adapter; the test plays
-// the robot on the master side.
-class PseudoTerminal {
- public:
-  PseudoTerminal() {
-    master_ = ::posix_openpt(O_RDWR | O_NOCTTY);
-    if (master_ >= 0 && ::grantpt(master_) == 0 && ::unlockpt(master_) == 0) slave_path_ = ::ptsname(master_);
-  }
-  ~PseudoTerminal() {
-    if (master_ >= 0) ::close(master_);
-  }
-  bool ok() const { return !slave_path_.empty(); }
-  int master() const { return master_; }
-  const std::string& slave_path() const { return slave_path_; }
-
- private:
-  int master_ = -1;
-  std::string slave_path_;
-};
+using testing::PseudoTerminal;
 
 // The robot side: answers each received 0x7E-started burst with `answer`, or echoes every byte.
 class FakeRobot {

@@ -6,8 +6,10 @@
 #define EBUG_HIL_REPLAY_H
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
+#include "ebug/firmware/settings.h"
 #include "ebug/hil/firmware_under_test.h"
 #include "ebug/hil/pose.h"
 #include "ebug/hil/replay_input.h"
@@ -23,6 +25,9 @@ struct ReplaySettings {
   uint32_t min_duration_ms = 0;    // run at least this long in total
   uint32_t sample_period_ms = 10;  // trajectory rows; the pose itself is integrated every 1 ms
   Pose start;
+  // Written to the board's EEPROM before boot (robot id, the firmware's belief about the geometry,
+  // timeouts...); without it the EEPROM is blank and the firmware runs on its defaults.
+  std::optional<firmware::Settings> eeprom_settings;
 };
 
 // Throws std::invalid_argument naming the first setting out of range.

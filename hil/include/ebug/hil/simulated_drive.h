@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 
+#include "ebug/core/diff_drive.h"
 #include "ebug/firmware/hal.h"
 #include "ebug/hil/pose.h"
 #include "ebug/hil/stepper.h"
@@ -18,8 +19,10 @@ using firmware::Wheel;
 
 struct DriveGeometry {
   // The simulated robot's true geometry (the firmware holds its own belief in its parameters).
-  double wheel_diameter_mm = 40.0;  // assumed: FACTS.md found no public value
-  double track_width_mm = 70.0;     // assumed: ebug.inc puts the wheels about 35 mm off centre
+  // Defaults: the core's assumed eBug geometry (core::default_drive_geometry), which the firmware's
+  // default settings use too.
+  double wheel_diameter_mm = core::default_drive_geometry().wheel_diameter_mm;
+  double track_width_mm = core::default_drive_geometry().track_width_mm;
 };
 
 struct DriveSettings {

@@ -1,0 +1,325 @@
+// ebug-hil: the in-the-loop harness. `replay` plays scripted or recorded frames into the host build
+// of the eBug firmware on a simulated stepper drive (or, with --port, into a real eBug), writes what
+// happened and can check it against an earlier run. `log` lists the records of a session log.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ebug/firmware/settings.h"
+#include "ebug/hil/ebug_firmware.h"
+#include "ebug/hil/expect.h"
+#include "ebug/hil/frames_jsonl.h"
+#include "ebug/hil/plot.h"
+#include "ebug/hil/replay.h"
+#include "ebug/hil/replay_input.h"
+#include "ebug/hil/replay_outputs.h"
+#include "ebug/hil/serial_player.h"
+#include "ebug/hil/session_log.h"
+#include "ebug/hil/trajectory_csv.h"
+#include "ebug/hil/virtual_clock.h"
+
+namespace {
+
+using namespace ebug::hil;
+
+constexpr int kExitExpectationFailed = 1;
+constexpr int kExitError = 2;
+
+struct ReplayOptions {
+  std::string input;
+  std::string out_dir = "hil-out";
+  std::optional<int> robot;  // only frames addressed to this robot (and broadcasts) from a log
+  std::optional<int> robot_id;
+  ReplaySettings settings;
+  std::vector<std::string> expect;
+  ExpectTolerances tolerances;
+  bool plot = false;
+  std::string port;
+};
+
+std::string joined(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const std::string& line : lines) text += line + "\n";
+  return text;
+}
+
+std::vector<TimedFrame> select_frames(const ReplayInput& input, const ReplayOptions& options) {
+  if (!options.robot) return input.frames;
+  std::vector<TimedFrame> selected;
+  for (const TimedFrame& frame : input.frames) {
+    if (frame.robot_id == *options.robot || frame.robot_id == kAnyRobot) selected.push_back(frame);
+  }
+  return selected;
+}
+
+// Returns the first difference over every --expect file, or nothing.
+std::optional<std::string> check_expectations(const ReplayOptions& options,
+                                              const std::vector<TrajectorySample>* trajectory,
+                                              const std::vector<std::string>& frame_lines) {
+  for (const std::string& file : options.expect) {
+    const std::filesystem::path path(file);
+    if (path.extension() == ".csv") {
+      if (trajectory == nullptr)
+        throw std::runtime_error(file + ": a bench run (--port) has no trajectory to compare");
+      if (auto diff = compare_trajectory(read_trajectory_csv(path), *trajectory, options.tolerances, file))
+        return diff;
+    } else if (path.extension() == ".jsonl") {
+      if (auto diff = compare_frame_lines(read_json_lines(path), frame_lines, options.tolerances, file))
+        return diff;
+    } else {
+      throw std::runtime_error(file + ": --expect takes a trajectory .csv or a frames .jsonl file");
+    }
+  }
+  return std::nullopt;
+}
+
+int finish(const ReplayOptions& options, const std::vector<TrajectorySample>* trajectory,
+           const std::vector<std::string>& frame_lines) {
+  if (const std::optional<std::string> diff = check_expectations(options, trajectory, frame_lines)) {
+    std::cerr << "ebug-hil: expectation failed: " << *diff << "\n";
+    return kExitExpectationFailed;
+  }
+  if (!options.expect.empty()) std::cout << "expectations met (" << options.expect.size() << " files)\n";
+  return 0;
+}
+
+int run_simulation(const ReplayOptions& options, const ReplayInput& input,
+                   const std::vector<TimedFrame>& frames) {
+  ReplaySettings settings = options.settings;
+  if (options.robot_id) {
+    ebug::firmware::Settings firmware_settings = ebug::firmware::default_settings();
+    firmware_settings.firmware.robot_id = static_cast<uint8_t>(*options.robot_id);
+    settings.eeprom_settings = firmware_settings;
+  }
+  EbugFirmware firmware;
+  const ReplayResult result = run_replay(frames, settings, firmware);
+  const std::vector<CapturedFrame> captured = capture_frames(result.sent);
+  const std::vector<std::string> lines = frame_json_lines(captured);
+
+  const std::filesystem::path dir(options.out_dir);
+  std::filesystem::create_directories(dir);
+  write_text_file(dir / "trajectory.csv", trajectory_csv(result.trajectory));
+  write_text_file(dir / "frames.jsonl", joined(lines));
+  const std::string description =
+      options.input + (input.from_session_log ? " (session log: " + input.log.summary() + ")" : " (script)");
+  write_text_file(dir / "summary.json", replay_summary_json(result, captured, description) + "\n");
+  if (options.plot) {
+    const std::string problem = plot_trajectory(dir, options.input, result.trajectory);
+    if (!problem.empty()) std::cerr << "ebug-hil: no plot: " << problem << "\n";
+  }
+  const TrajectorySample& last = result.trajectory.back();
+  std::printf(
+      "%zu frames fed over %u ms; robot sent %zu frames; final pose x=%.3f mm y=%.3f mm heading=%.4f rad; "
+      "steps L=%d R=%d; lost L=%llu R=%llu; outputs in %s\n",
+      result.frames_fed, result.duration_ms, captured.size(), last.pose.x_mm, last.pose.y_mm,
+      static_cast<double>(last.pose.wrapped_heading_rad()), last.left_steps, last.right_steps,
+      static_cast<unsigned long long>(last.left_lost), static_cast<unsigned long long>(last.right_lost),
+      dir.c_str());
+  return finish(options, &result.trajectory, lines);
+}
+
+int run_bench(const ReplayOptions& options, const std::vector<TimedFrame>& frames) {
+  const std::filesystem::path dir(options.out_dir);
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path log_path = dir / "session.slog";
+  std::filesystem::remove(log_path);
+  SessionLogWriter log(log_path);
+  // Session log times: microseconds of wall-clock time since the Unix epoch at the start, plus run time.
+  const uint64_t epoch_us = static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
+                                                      std::chrono::system_clock::now().time_since_epoch())
+                                                      .count());
+  const uint8_t robot = options.robot ? static_cast<uint8_t>(*options.robot) : kAnyRobot;
+  FrameCapture capture;
+  std::vector<CapturedFrame> answers;
+  auto record_answers = [&] {
+    for (CapturedFrame& frame : capture.take()) {
+      log.append(SessionRecord{epoch_us + frame.time_ns / kNsPerUs, Direction::kFromRobot, robot,
+                               kSessionLogFlagEscaped, frame.wire});
+      answers.push_back(std::move(frame));
+    }
+  };
+  SerialEvents events;
+  events.sent = [&](uint64_t time_ns, const TimedFrame& frame) {
+    if (frame.bytes.empty()) return;
+    log.append(SessionRecord{epoch_us + time_ns / kNsPerUs, Direction::kToRobot, frame.robot_id,
+                             kSessionLogFlagEscaped, frame.bytes});
+  };
+  events.received = [&](uint64_t time_ns, std::span<const uint8_t> bytes) {
+    capture.feed(time_ns, bytes);
+    record_answers();
+  };
+  SerialSettings serial;
+  serial.port = options.port;
+  serial.baud = options.settings.baud;
+  serial.tail_ms = options.settings.tail_ms;
+  play_to_serial(frames, serial, events);
+  capture.finish();
+  record_answers();
+  const std::vector<std::string> lines = frame_json_lines(answers);
+  write_text_file(dir / "frames.jsonl", joined(lines));
+  std::printf("%zu frames sent to %s; %zu frames received; outputs in %s\n", frames.size(),
+              options.port.c_str(), answers.size(), dir.c_str());
+  return finish(options, nullptr, lines);
+}
+
+int run_replay_command(const ReplayOptions& options) {
+  const ReplayInput input = load_replay_input(options.input);
+  if (input.from_session_log && !input.log.clean()) {
+    std::cerr << "ebug-hil: " << options.input << ": " << input.log.summary()
+              << "; replaying what was kept\n";
+  }
+  const std::vector<TimedFrame> frames = select_frames(input, options);
+  return options.port.empty() ? run_simulation(options, input, frames) : run_bench(options, frames);
+}
+
+int run_log_command(const std::string& path) {
+  const SessionLogContents log = read_session_log(path);
+  if (log.stop == LogStop::kBadHeader) {
+    std::cerr << "ebug-hil: " << path << ": not a session log\n";
+    return kExitError;
+  }
+  const uint64_t start_us = log.records.empty() ? 0 : log.records.front().time_us;
+  std::printf("# %s: %s\n# time_ms direction robot frame (a script line when direction is to_robot)\n",
+              path.c_str(), log.summary().c_str());
+  for (const SessionRecord& record : log.records) {
+    std::printf("%s%.3f %s %u ", record.direction == Direction::kToRobot ? "" : "# ",
+                static_cast<double>(record.time_us - start_us) / 1000.0,
+                record.direction == Direction::kToRobot ? "to_robot" : "from_robot", record.robot_id);
+    for (uint8_t byte : record.frame) std::printf("%02X", byte);
+    std::printf("\n");
+  }
+  return log.clean() ? 0 : kExitError;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "eBug in-the-loop harness: replays frames into the eBug firmware on a simulated stepper drive "
+      "(or into a real eBug over a serial port) and records what it does."};
+  app.require_subcommand(1);
+
+  ReplayOptions options;
+  CLI::App* replay = app.add_subcommand(
+      "replay",
+      "Feed the frames of INPUT into the host build of the firmware on a virtual clock with simulated "
+      "stepper "
+      "drives, and write trajectory.csv, frames.jsonl and summary.json into --out. With --port, play them to "
+      "a "
+      "real eBug in real time instead and write frames.jsonl and session.slog (no trajectory).");
+  replay
+      ->add_option(
+          "input", options.input,
+          "a session log (recognised by its header; its to-robot records are replayed) or a script: "
+          "one frame per line, '<time in ms> <frame as hex>', API mode 2 bytes as `ebug-frame encode "
+          "--escaped` prints them, '#' starts a comment")
+      ->required()
+      ->check(CLI::ExistingFile);
+  replay->add_option("-o,--out", options.out_dir, "output folder (created if missing)")
+      ->capture_default_str();
+  replay
+      ->add_option(
+          "--robot", options.robot,
+          "replay only the log records for this robot id (and broadcasts); with --port, the robot id "
+          "written in the session log")
+      ->check(CLI::Range(0, 254));
+  replay
+      ->add_option(
+          "--robot-id", options.robot_id,
+          "simulation: store this robot id in the simulated EEPROM before boot (default: blank EEPROM, "
+          "the firmware's default id)")
+      ->check(CLI::Range(0, static_cast<int>(ebug::core::kMaxRobots) - 1));
+  ReplaySettings& s = options.settings;
+  replay
+      ->add_option("--baud", s.baud,
+                   "radio UART baud rate, 8N1 (simulated line timing, or the serial port's)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  replay->add_option("--tail-ms", s.tail_ms, "keep running (or listening) this long after the last frame")
+      ->capture_default_str();
+  replay->add_option("--duration-ms", s.min_duration_ms, "simulation: run at least this long in total")
+      ->capture_default_str();
+  replay->add_option("--sample-ms", s.sample_period_ms, "simulation: trajectory.csv row period")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 60000));
+  replay->add_option("--seed", s.drive.seed, "simulation: seed of the motor limit scatter")
+      ->capture_default_str();
+  replay
+      ->add_option("--wheel-diameter-mm", s.drive.geometry.wheel_diameter_mm,
+                   "simulation: the simulated robot's true wheel diameter")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  replay
+      ->add_option("--track-width-mm", s.drive.geometry.track_width_mm,
+                   "simulation: the simulated robot's true track width")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  replay
+      ->add_option("--pull-in", s.drive.stepper.pull_in_full_steps_s,
+                   "simulation: motor pull-in (start-stop) rate, full steps/s")
+      ->capture_default_str();
+  replay
+      ->add_option("--pull-out", s.drive.stepper.pull_out_full_steps_s,
+                   "simulation: motor pull-out rate, full steps/s; faster pulses stall the rotor")
+      ->capture_default_str();
+  replay
+      ->add_option("--max-accel", s.drive.stepper.max_accel_full_steps_s2,
+                   "simulation: fastest rotor speed change, full steps/s^2")
+      ->capture_default_str();
+  replay
+      ->add_option("--stall-lag", s.drive.stepper.stall_lag_full_steps,
+                   "simulation: rotor lag (full steps) at which it slips")
+      ->capture_default_str();
+  replay
+      ->add_option(
+          "--limit-scatter", s.drive.stepper.limit_scatter,
+          "simulation: pull-out and acceleration drawn from nominal*[1-x,1+x] at each (re)sync, seeded")
+      ->capture_default_str();
+  replay
+      ->add_option(
+          "--expect", options.expect,
+          "compare with a recorded trajectory (.csv, as written to trajectory.csv) or frames (.jsonl, "
+          "as written to frames.jsonl); exit status 1 and the first difference if they differ. Repeatable.")
+      ->check(CLI::ExistingFile);
+  replay->add_option("--tol-mm", options.tolerances.position_mm, "--expect: position tolerance, mm")
+      ->capture_default_str();
+  replay->add_option("--tol-rad", options.tolerances.heading_rad, "--expect: heading tolerance, rad")
+      ->capture_default_str();
+  replay->add_option("--tol-steps", options.tolerances.steps, "--expect: step count and lost pulse tolerance")
+      ->capture_default_str();
+  replay->add_option("--tol-ms", options.tolerances.time_ms, "--expect: frame time (t_ms) tolerance, ms")
+      ->capture_default_str();
+  replay
+      ->add_option("--tol-value", options.tolerances.value,
+                   "--expect: tolerance of every other number in a frame")
+      ->capture_default_str();
+  replay->add_flag("--plot", options.plot,
+                   "simulation: also write trajectory.gp and render trajectory.png (gnuplot)");
+  replay->add_option(
+      "--port", options.port,
+      "play to a real eBug on this serial port (e.g. /dev/ttyUSB0) in real time instead of simulating");
+
+  std::string log_path;
+  CLI::App* log = app.add_subcommand(
+      "log",
+      "List the records of a session log (to-robot records as script lines) and say how much of it was "
+      "readable; exit status 2 if it ends in a torn or corrupt record.");
+  log->add_option("file", log_path, "session log")->required()->check(CLI::ExistingFile);
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (!options.port.empty() && !serial_baud_supported(options.settings.baud)) {
+      throw std::runtime_error("--baud " + std::to_string(options.settings.baud) +
+                               " is not a serial port baud rate");
+    }
+    if (replay->parsed()) return run_replay_command(options);
+    return run_log_command(log_path);
+  } catch (const std::exception& e) {
+    std::cerr << "ebug-hil: " << e.what() << "\n";
+    return kExitError;
+  }
+}
