@@ -72,7 +72,7 @@ struct DocVisitor {
     record_visit(element, sample);
     rows.push_back({where(), std::string(items_name) + "[" + count_name + "]",
                     "array, at most " + std::to_string(capacity) + " (element table below)",
-                    std::to_string(element.offset) + " each"});
+                    element.fixed ? std::to_string(element.offset) + " each" : "variable each"});
     fixed = false;
     offset = 0;
   }

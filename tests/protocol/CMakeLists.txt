@@ -5,7 +5,8 @@ target_include_directories(protocol_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The ebug-frame binary itself: decode, encode, round trip and bad input, through a shell.
 add_test(NAME protocol_ebug_frame_cli
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ebug_frame_cli_test.sh $<TARGET_FILE:ebug-frame>)
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ebug_frame_cli_test.sh $<TARGET_FILE:ebug-frame>
+          ${CMAKE_SOURCE_DIR}/docs/protocol.md)
 set_tests_properties(protocol_ebug_frame_cli PROPERTIES LABELS "protocol_test")
 
 # The fuzz targets live in tests/fuzz; tests/CMakeLists.txt only walks the parts of the system.
