@@ -228,6 +228,7 @@ void app_init(App* app, const Hal* hal) {
   app->last_poll_ms = now;
   app->last_command_ms = now;
   app->next_telemetry_ms = now + app->settings.firmware.telemetry_period_ms;
+  app->next_fault_check_ms = now + kFaultCheckPeriodMs;
   app_send_hello(app);
   app_enter(app, AppState::kIdle);
 }
@@ -239,7 +240,10 @@ void app_poll(App* app) {
   const uint32_t dt_ms = now - app->last_poll_ms;
 
   if (dt_ms > 0) {
-    if (now / kFaultCheckPeriodMs != app->last_poll_ms / kFaultCheckPeriodMs) check_faults(app);
+    if (reached(now, app->next_fault_check_ms)) {
+      app->next_fault_check_ms = now + kFaultCheckPeriodMs;
+      check_faults(app);
+    }
     supervise_link(app, now);
     if (protocol::reassembler_poll(&app->reassembler, now) == protocol::Error::kReassemblyTimeout) {
       ++app->counters.rx_errors;

@@ -127,6 +127,7 @@ struct App {
   float command_omega_rad_s;
   uint32_t next_telemetry_ms;
   uint32_t next_control_ms;
+  uint32_t next_fault_check_ms;
 
   // Onboard: the latest perception, peer messages since the last step, the formation.
   core::Observation observation;
