@@ -56,13 +56,19 @@ void add_scan_command(CLI::App& app) {
   auto options = std::make_shared<ScanOptions>();
   CLI::App* scan = app.add_subcommand(
       "scan",
-      "Print one robot's pseudo-laser scan and the objects it senses for one frame, as one JSON object.\n"
+      "Print one robot's pseudo-laser scan and the objects it senses for one frame, as one JSON object.");
+  scan->footer(
       "Without --detections the world is the configuration's true poses: every [[robot]] and marked\n"
       "[[obstacle]] with a `pose`, plus every fixed obstacle. With --detections the frames of that JSON\n"
       "file (marker arena poses) go through the tracker in order and the scan is of the state after the\n"
       "last frame; robots and obstacles whose track is lost or never seen are left out.\n"
+      "Output: world (\"config poses\" or \"tracked detections\"), robot_id, pose, scan {step_rad, "
+      "r_scan_mm, body_diameter_mm, eta, seed, ranges_mm},\n"
+      "objects [{kind, robot_id or name, range_mm, actual_range_mm, bearing_rad, relative_heading_rad}],\n"
+      "observation_overflowed; with --detections also capture_time_us and tracks.\n"
       "Ranges are millimetres from the robot's body edge (null: nothing within R_scan); ray k points at\n"
-      "heading + k * step_rad, counter-clockwise; bearings are counter-clockwise from the robot's heading.");
+      "heading + k * step_rad, counter-clockwise; bearings are counter-clockwise from the robot's heading.\n"
+      "Errors name the file, line and field; the exit status is then nonzero.");
   scan->add_option("--config", options->config_path,
                    "arena configuration (TOML, see docs/basestation-tracking.md)")
       ->required()
