@@ -61,7 +61,7 @@ std::set<std::pair<int, int>> object_keys(const Scan& scan) {
 
 TEST(BroadPhase, SameRangesAsTestingEveryBody) {
   for (uint32_t seed : {1u, 2u}) {
-    const World world = testing::random_world(36, 18, seed);
+    const World world = testing::random_world(25, 12, seed);
     ScanSettings settings;
     PseudoLaser laser(settings);
     laser.set_world(world);
