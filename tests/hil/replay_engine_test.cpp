@@ -6,9 +6,12 @@
 
 #include "ebug/hil/replay.h"
 #include "ebug/hil/virtual_clock.h"
+#include "replay_frames.h"
 
 namespace ebug::hil {
 namespace {
+
+using testing::at_ms;
 
 using firmware::Hal;
 
@@ -46,19 +49,12 @@ class EchoDriver : public FirmwareUnderTest {
   bool moving_ = false;
 };
 
-TimedFrame frame_at(uint64_t ms, std::vector<uint8_t> bytes) {
-  TimedFrame frame;
-  frame.time_ns = ms * kNsPerMs;
-  frame.bytes = std::move(bytes);
-  return frame;
-}
-
 TEST(ReplayEngine, BytesReachTheFirmwareAfterTheirLineTimeAndComeBackTimed) {
   EchoDriver firmware(4000, 1);
   ReplaySettings settings;
   settings.baud = 9600;  // 1.04 ms per byte
   settings.tail_ms = 20;
-  const ReplayResult result = run_replay({frame_at(5, {0x7E, 0x42, 0x43})}, settings, firmware);
+  const ReplayResult result = run_replay({at_ms(5, {0x7E, 0x42, 0x43})}, settings, firmware);
   // The first byte's stop bit ends at 6.04 ms: the 7 ms poll is the first to see it.
   EXPECT_EQ(firmware.first_byte_ms_, 7u);
   ASSERT_EQ(result.sent.size(), 3u);
@@ -72,7 +68,7 @@ TEST(ReplayEngine, PulsesMoveTheSimulatedRobotByTheWheelGeometry) {
   EchoDriver firmware(4000, 1);  // 1000 Hz at 4 MHz: below pull-in, no step is lost
   ReplaySettings settings;
   settings.tail_ms = 1000;
-  const ReplayResult result = run_replay({frame_at(0, {0x00})}, settings, firmware);
+  const ReplayResult result = run_replay({at_ms(0, {0x00})}, settings, firmware);
   const TrajectorySample& last = result.trajectory.back();
   const int32_t pulses = last.left_steps;
   EXPECT_NEAR(pulses, 1000, 2);
@@ -89,7 +85,7 @@ TEST(ReplayEngine, UnequalWheelsTraceTheHandComputedArc) {
   EchoDriver firmware(2000, 2);  // left 2000 Hz, right 1000 Hz: a right turn
   ReplaySettings settings;
   settings.tail_ms = 1500;
-  const ReplayResult result = run_replay({frame_at(0, {0x00})}, settings, firmware);
+  const ReplayResult result = run_replay({at_ms(0, {0x00})}, settings, firmware);
   const TrajectorySample& last = result.trajectory.back();
   const double mm_per_pulse = M_PI * settings.drive.geometry.wheel_diameter_mm / 3200.0;
   const double left_mm = last.left_steps * mm_per_pulse;
@@ -106,7 +102,7 @@ TEST(ReplayEngine, AStepFromStandstillToAFastRateStallsTheSimulatedMotor) {
   EchoDriver firmware(400, 1);  // 10 kHz at once, no ramp
   ReplaySettings settings;
   settings.tail_ms = 200;
-  const ReplayResult result = run_replay({frame_at(0, {0x00})}, settings, firmware);
+  const ReplayResult result = run_replay({at_ms(0, {0x00})}, settings, firmware);
   EXPECT_EQ(result.left_stalls, 1u);
   EXPECT_GT(result.trajectory.back().left_lost, 1500u);
   EXPECT_LT(result.trajectory.back().pose.x_mm, 2.0);  // it slipped after about two full steps (1.6 mm)
@@ -117,7 +113,7 @@ TEST(ReplayEngine, TwoRunsAreIdentical) {
     EchoDriver firmware(1500, 3);
     ReplaySettings settings;
     settings.drive.stepper.limit_scatter = 0.1;
-    return run_replay({frame_at(0, {1, 2}), frame_at(30, {3})}, settings, firmware);
+    return run_replay({at_ms(0, {1, 2}), at_ms(30, {3})}, settings, firmware);
   };
   const ReplayResult a = run();
   const ReplayResult b = run();

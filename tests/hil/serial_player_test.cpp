@@ -12,9 +12,12 @@
 
 #include "ebug/hil/virtual_clock.h"
 #include "pseudo_terminal.h"
+#include "replay_frames.h"
 
 namespace ebug::hil {
 namespace {
+
+using testing::at_ms;
 
 using testing::PseudoTerminal;
 
@@ -59,21 +62,14 @@ class FakeRobot {
   std::thread thread_;
 };
 
-TimedFrame frame_at(uint64_t ms, std::vector<uint8_t> bytes) {
-  TimedFrame frame;
-  frame.time_ns = ms * kNsPerMs;
-  frame.bytes = std::move(bytes);
-  return frame;
-}
-
 TEST(SerialPlayer, SendsEveryFrameOnTimeAndRecordsTheAnswers) {
   PseudoTerminal pty;
   ASSERT_TRUE(pty.ok()) << "no pseudo-terminal available";
   const std::vector<uint8_t> answer = {0x7E, 0x00, 0x02, 0x8A, 0x00, 0x75};
   FakeRobot robot(pty.master(), answer);
   // Bytes that a terminal in cooked mode would eat or translate (XON/XOFF, CR, ^C) must pass.
-  const std::vector<TimedFrame> frames = {frame_at(0, {0x7E, 0x11, 0x13, 0x0D, 0x03}),
-                                          frame_at(40, {0x7E, 0x01}), frame_at(80, {0x7E, 0x02})};
+  const std::vector<TimedFrame> frames = {at_ms(0, {0x7E, 0x11, 0x13, 0x0D, 0x03}), at_ms(40, {0x7E, 0x01}),
+                                          at_ms(80, {0x7E, 0x02})};
   std::vector<uint64_t> sent_ns;
   std::vector<uint8_t> received;
   std::vector<uint64_t> received_ns;
@@ -109,7 +105,7 @@ TEST(SerialPlayer, EchoedBytesComeBackUnchanged) {
   events.received = [&](uint64_t, std::span<const uint8_t> bytes) {
     received.insert(received.end(), bytes.begin(), bytes.end());
   };
-  play_to_serial({frame_at(0, all_bytes)}, SerialSettings{pty.slave_path(), 115200, 200}, events);
+  play_to_serial({at_ms(0, all_bytes)}, SerialSettings{pty.slave_path(), 115200, 200}, events);
   EXPECT_EQ(received, all_bytes);
 }
 
