@@ -32,10 +32,13 @@ float avc_omega_rad_s(float alpha_rad, float beta_rad, float d_error_mm, const P
   if (d_error_mm > params.r_dzone_mm) {
     return params.k_omega_per_s * alpha_rad;  // eq. 6, first branch
   }
+  // Blend along the short arc from beta to alpha (beta' = alpha + wrap(beta - alpha)), then wrap: beta'
+  // may lie a turn away from beta, and unwrapped it would command a spin of up to 2 pi (a robot resting
+  // on its FP turning at the clamp).
   const float beta_near_alpha_rad = alpha_rad + wrap_rad(beta_rad - alpha_rad);
   const float fraction = d_error_mm / params.r_dzone_mm;
   return params.k_omega_per_s *
-         (beta_near_alpha_rad - (beta_near_alpha_rad - alpha_rad) * fraction);  // eq. 6
+         wrap_rad(beta_near_alpha_rad - (beta_near_alpha_rad - alpha_rad) * fraction);  // eq. 6
 }
 
 }  // namespace core

@@ -85,11 +85,24 @@ TEST(AngularController, ContinuousAtTheDeadZoneEdge) {
 
 TEST(AngularController, BlendAcrossHalfTurnGoesTheShortWayInsteadOfCancelling) {
   const Params p = default_params();
-  // alpha = +170, beta = -170 (= +190): the literal formula would blend to 0 at d = R/2; the robot keeps
-  // turning counter-clockwise towards beta, reaching 180 degrees of demand.
+  // alpha = +170, beta = -170 (= +190): the literal formula would blend to 0 at d = R/2; the blend
+  // instead runs along the short arc through 180 degrees, and at the FP itself the demand is beta,
+  // wrapped (-170 degrees), never the unwrapped 190.
   const float half = avc_omega_rad_s(deg(170.0f), deg(-170.0f), 50.0f, p);
   EXPECT_NEAR(half, p.k_omega_per_s * kPi, 1e-3f);
-  EXPECT_NEAR(avc_omega_rad_s(deg(170.0f), deg(-170.0f), 0.0f, p), p.k_omega_per_s * deg(190.0f), 1e-3f);
+  EXPECT_NEAR(avc_omega_rad_s(deg(170.0f), deg(-170.0f), 0.0f, p), p.k_omega_per_s * deg(-170.0f), 1e-3f);
+}
+
+TEST(AngularController, RestingOnTheFpTurnsTheShortWayToTheFormationHeading) {
+  // alpha and beta on either side of +-180 deg: the short arc from beta to alpha crosses the wrap, and
+  // the blend must still come out as a turn of at most half a circle (here exactly K * beta at the FP).
+  const Params p = default_params();
+  EXPECT_NEAR(avc_omega_rad_s(3.0f, -0.2f, 0.0f, p), p.k_omega_per_s * -0.2f, 1e-5f);
+  for (float d_mm = 0.0f; d_mm <= p.r_dzone_mm; d_mm += 5.0f) {
+    const float omega = avc_omega_rad_s(3.0f, -0.2f, d_mm, p);
+    EXPECT_LE(std::fabs(omega), p.k_omega_per_s * kPi + 1e-4f) << d_mm << " mm";
+  }
+  EXPECT_NEAR(avc_omega_rad_s(3.0f, -0.2f, p.r_dzone_mm, p), p.k_omega_per_s * 3.0f, 1e-4f);
 }
 
 TEST(AngularController, FpOnTheLeftTurnsLeft) {
