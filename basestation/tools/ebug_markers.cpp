@@ -8,6 +8,8 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "ebug/vision/bch_code.h"
+#include "ebug/vision/grid_decoder.h"
 #include "ebug/vision/marker_cells.h"
 #include "ebug/vision/marker_image.h"
 
@@ -56,6 +58,12 @@ void write_markers(const Options& o) {
       if (!out) throw std::runtime_error("cannot write " + path.string());
     }
     std::cout << path.string() << "\n";
+    if (kind.family == vision::MarkerFamily::kBch &&
+        vision::bch_rotation_distance(id) <= vision::bch::kMaxCorrectableErrors) {
+      std::cerr << "ebug-markers: warning: BCH id " << id << " turned on its side or upside down is within "
+                << vision::bch_rotation_distance(id)
+                << " cells of another marker; its detections are flagged ambiguous\n";
+    }
   }
 }
 

@@ -1,9 +1,14 @@
 #include "ebug/vision/grid_decoder.h"
 
+#include <algorithm>
+#include <bit>
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 #include "ebug/vision/apriltag_code.h"
 #include "ebug/vision/bch_code.h"
+#include "ebug/vision/marker_cells.h"
 
 namespace ebug::basestation::vision {
 
@@ -49,6 +54,23 @@ std::optional<GridDecode> decode_apriltag(const cv::Mat1b& sampled) {
 }
 
 }  // namespace
+
+int bch_rotation_distance(int id) {
+  static const std::vector<std::uint64_t> patterns = [] {
+    std::vector<std::uint64_t> all(bch::kIdCount);
+    for (int i = 0; i < bch::kIdCount; ++i) all[i] = bch::encode_pattern(i);
+    return all;
+  }();
+  const cv::Mat1b printed =
+      marker_cells({MarkerFamily::kBch, MarkerBorder::kThin}, id)(cv::Rect(1, 1, kDataCells, kDataCells))
+          .clone();
+  int nearest = bch::kCodeBits;
+  for (int k = 1; k < 4; ++k) {
+    const std::uint64_t turned = bch_pattern_of(grid_in_rotation(printed, k));
+    for (const std::uint64_t p : patterns) nearest = std::min(nearest, std::popcount(turned ^ p));
+  }
+  return nearest;
+}
 
 cv::Mat1b grid_in_rotation(const cv::Mat1b& sampled, int k) {
   cv::Mat1b rotated = sampled.clone();

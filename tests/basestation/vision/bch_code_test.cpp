@@ -1,4 +1,5 @@
 #include "ebug/vision/bch_code.h"
+#include "ebug/vision/grid_decoder.h"
 
 #include <bit>
 #include <random>
@@ -6,7 +7,8 @@
 
 #include <gtest/gtest.h>
 
-namespace bch = ebug::basestation::vision::bch;
+namespace vision = ebug::basestation::vision;
+namespace bch = vision::bch;
 
 namespace {
 
@@ -141,4 +143,19 @@ TEST(BchCode, RejectsIdsOutOfRange) {
 
 TEST(BchCode, BitsAboveThirtySixAreIgnored) {
   EXPECT_TRUE(decodes_to(bch::encode_pattern(77) | (std::uint64_t{0xF} << 40), 77, 0));
+}
+
+TEST(BchCode, RotatedPatternsThatLieNearAnotherCodeword) {
+  // FACTS.md: 1550 and 3080 are 2 bits apart at 180 degrees, a few pairs 3 apart.
+  EXPECT_EQ(vision::bch_rotation_distance(1550), 2);
+  EXPECT_EQ(vision::bch_rotation_distance(3080), 2);
+  int within_radius = 0;
+  int at_three = 0;
+  for (int id = 0; id < bch::kIdCount; ++id) {
+    const int d = vision::bch_rotation_distance(id);
+    within_radius += d <= bch::kMaxCorrectableErrors ? 1 : 0;
+    at_three += d == 3 ? 1 : 0;
+  }
+  EXPECT_EQ(at_three, 4);
+  EXPECT_EQ(within_radius, 66);
 }

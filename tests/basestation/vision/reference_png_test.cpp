@@ -6,6 +6,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "ebug/vision/bch_code.h"
+#include "ebug/vision/grid_decoder.h"
 #include "ebug/vision/marker_cells.h"
 #include "ebug/vision/marker_detector.h"
 
@@ -46,7 +48,8 @@ TEST_P(ReferencePng, DetectorReadsTheIdAtEveryRotation) {
     ASSERT_EQ(found.size(), 1u) << "turn " << turn;
     EXPECT_EQ(found[0].id, GetParam());
     EXPECT_EQ(found[0].corrected_errors, 0);
-    EXPECT_EQ(found[0].ambiguous, GetParam() == 1550);
+    EXPECT_EQ(found[0].ambiguous,
+              vision::bch_rotation_distance(GetParam()) <= vision::bch::kMaxCorrectableErrors);
     // The printed top-left corner follows the image as it turns clockwise.
     const cv::Point2f expected_top_left[4] = {
         {59.5f, 59.5f}, {219.5f, 59.5f}, {219.5f, 219.5f}, {59.5f, 219.5f}};
