@@ -12,10 +12,15 @@ ebug_avr_image_checks(ebug-core-proof FLASH_MAX 24576 RAM_MAX 1536)
 ebug_avr_cycle_bench(ebug-core-bench
   SOURCES ${CMAKE_CURRENT_LIST_DIR}/core_bench.cpp
   LIBS ebug_core
-  BUDGET_MAX 2:32000 4:320000)
+  BUDGET_MAX 2:32000 5:32000 4:320000)
 target_include_directories(ebug-core-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/core/bench)
 
 # The per-robot motion parts on their own (scenes in tests/core/avr/motion_cycles.cpp).
 ebug_avr_cycle_bench(ebug-motion-bench
   SOURCES ${PROJECT_SOURCE_DIR}/tests/core/avr/motion_cycles.cpp
+  LIBS ebug_core)
+
+# The formation layer's own scenes (tests/core/avr/formation_cycles.cpp).
+ebug_avr_cycle_bench(ebug-formation-bench
+  SOURCES ${PROJECT_SOURCE_DIR}/tests/core/avr/formation_cycles.cpp
   LIBS ebug_core)

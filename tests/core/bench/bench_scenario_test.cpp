@@ -24,12 +24,24 @@ TEST(BenchScenario, AssignsEveryRobotAnFp) {
 TEST(BenchScenario, SixteenObjectSceneSeesSixteenObjectsOutsideAvoidZone) {
   Scenario s;
   ASSERT_TRUE(scenario_setup(&s));
-  s.extra_obstacles = 13;
+  s.extra_obstacles = 14;
   s.obstacle_range_mm = 300.0f;
   ASSERT_EQ(scenario_tick(&s, NoMeasure{}), core::Status::kOk);
-  EXPECT_EQ(s.obs[kFollower].object_count,
-            15);  // the other 2 robots + 13 obstacles; with self, 3 robots / 16 objects
+  EXPECT_EQ(s.obs[kFollower].object_count, 16);  // the other 2 robots + 14 obstacles
   EXPECT_EQ(s.outputs[kFollower].mode, core::ControlMode::kFormation);
+}
+
+TEST(BenchScenario, SecondFollowerHasTwoLocalLeaders) {
+  Scenario s;
+  ASSERT_TRUE(scenario_setup(&s));
+  s.measured = kTwoLeaderFollower;
+  s.extra_obstacles = 14;
+  s.obstacle_range_mm = 300.0f;
+  ASSERT_EQ(scenario_tick(&s, NoMeasure{}), core::Status::kOk);
+  EXPECT_EQ(s.outputs[kTwoLeaderFollower].fp_index, 2);
+  EXPECT_EQ(s.states[kTwoLeaderFollower].links.count, 2);
+  EXPECT_EQ(s.obs[kTwoLeaderFollower].object_count, 16);
+  EXPECT_EQ(s.outputs[kTwoLeaderFollower].mode, core::ControlMode::kFormation);
 }
 
 TEST(BenchScenario, TrappedSceneReachesTheEscapeSearch) {

@@ -24,6 +24,7 @@ void run_ticks(benchmark::State& state, uint8_t obstacles, float range_mm,
   scenario.extra_obstacles = obstacles;
   scenario.obstacle_range_mm = range_mm;
   scenario.obstacle_arc_rad = arc_rad;
+  scenario.measured = measured;
   for (auto _ : state) {
     benchmark::DoNotOptimize(ebug::bench::scenario_tick(&scenario, NoMeasure{}));
   }
@@ -34,10 +35,13 @@ void BM_TickOpenField(benchmark::State& state) {
   run_ticks(state, 0, 0.0f);
 }
 void BM_TickSixteenObjects(benchmark::State& state) {
-  run_ticks(state, 13, 300.0f);
+  run_ticks(state, 14, 300.0f);
 }
 void BM_TickAmongObstacles(benchmark::State& state) {
-  run_ticks(state, 13, 60.0f);
+  run_ticks(state, 14, 60.0f);
+}
+void BM_TickSixteenObjectsTwoLeaders(benchmark::State& state) {
+  run_ticks(state, 14, 300.0f, ebug::core::kTwoPi, ebug::bench::kTwoLeaderFollower);
 }
 void BM_TickTrapped32Objects(benchmark::State& state) {
   run_ticks(state, 30, 3.0f, ebug::bench::kTrappedArcRad);
@@ -46,6 +50,7 @@ void BM_TickTrapped32Objects(benchmark::State& state) {
 BENCHMARK(BM_TickOpenField);
 BENCHMARK(BM_TickSixteenObjects);
 BENCHMARK(BM_TickAmongObstacles);
+BENCHMARK(BM_TickSixteenObjectsTwoLeaders);
 BENCHMARK(BM_TickTrapped32Objects);
 
 }  // namespace

@@ -14,7 +14,8 @@ namespace ebug {
 namespace bench {
 
 constexpr uint8_t kScenarioRobots = 3;
-constexpr uint8_t kFollower = 1;  // index of the robot whose steps are measured
+constexpr uint8_t kFollower = 1;           // the one-LL follower (FP 1): the default measured robot
+constexpr uint8_t kTwoLeaderFollower = 2;  // FP 2 of the triangle has two LLs (the FL and FP 1)
 // The worst-case scene: obstacles on 240 degrees ahead, a gap of 120 degrees behind the robot.
 constexpr float kTrappedArcRad = 4.18879f;
 
@@ -37,6 +38,7 @@ struct Scenario {
   uint8_t extra_obstacles;  // obstacles added to the follower's view
   float obstacle_range_mm;  // their range from the follower's body edge
   float obstacle_arc_rad;   // spread evenly over this arc, centred ahead (2 pi: all round)
+  uint8_t measured;         // index of the robot whose step is measured and sees the obstacles
 };
 
 inline uint8_t scenario_id(uint8_t index) {
@@ -64,7 +66,7 @@ inline void scenario_observe(Scenario* s, uint8_t self) {
       core::observation_add(obs, scenario_sense(*s, self, other));
     }
   }
-  if (self != kFollower) {
+  if (self != s->measured) {
     return;
   }
   // Obstacles spread over an arc so that avoidance, the escape search and the morph trigger all see
@@ -134,6 +136,7 @@ inline bool scenario_setup(Scenario* s) {
   s->extra_obstacles = 0;
   s->obstacle_range_mm = 300.0f;
   s->obstacle_arc_rad = core::kTwoPi;
+  s->measured = kFollower;
   for (uint8_t r = 0; r < kScenarioRobots; ++r) {
     core::controller_init(&s->states[r], s->params);
   }
@@ -156,7 +159,7 @@ inline bool scenario_setup(Scenario* s) {
   return true;
 }
 
-// One full control tick of the three robots; `measure` brackets the follower's controller step.
+// One full control tick of the three robots; `measure` brackets the measured robot's controller step.
 template <typename Measure>
 inline core::Status scenario_tick(Scenario* s, Measure measure) {
   const core::FormationCommand none{core::FormationCommandKind::kNone, 0, core::kNoRobot};
@@ -164,7 +167,7 @@ inline core::Status scenario_tick(Scenario* s, Measure measure) {
   core::peer_list_clear(&sent);
   core::Status follower_status = core::Status::kOk;
   for (uint8_t r = 0; r < kScenarioRobots; ++r) {
-    if (r == kFollower) {
+    if (r == s->measured) {
       scenario_observe(s, r);
       const core::ControllerInput in = scenario_input(s, r, none);
       measure.begin();
