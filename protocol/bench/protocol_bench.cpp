@@ -51,7 +51,9 @@ std::vector<uint8_t> stream_of_frames(ApiMode mode, int frames) {
   return stream;
 }
 
-void count_frame(void* context, const uint8_t*, uint16_t) { ++*static_cast<size_t*>(context); }
+void count_frame(void* context, const uint8_t*, uint16_t) {
+  ++*static_cast<size_t*>(context);
+}
 
 void BM_Parse(benchmark::State& state) {
   const ApiMode mode = static_cast<ApiMode>(state.range(0));

@@ -23,7 +23,6 @@ void on_error(void* context, Error) {
   ++static_cast<Check*>(context)->errors;
 }
 
-
 void on_frame(void* context, const uint8_t* data, uint16_t length) {
   Check* check = static_cast<Check*>(context);
   ++check->frames;
