@@ -1,0 +1,19 @@
+# The base-station daemon (ebug-basestation): one controller per eBug on the host (offboard, paper §5).
+# Without a camera and a radio it runs the embedded simulated arena: true poses -> pseudo-laser ->
+# controller_step per robot -> diff_drive -> exact arc integration, with collision and formation metrics.
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+
+file(GLOB EBUG_DAEMON_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(ebug_daemon STATIC ${EBUG_DAEMON_SOURCES})
+target_include_directories(ebug_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(ebug_daemon
+  PUBLIC ebug_tracking ebug_hil ebug_core
+  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json spdlog::spdlog)
+ebug_host_warnings(ebug_daemon)
+
+add_executable(ebug-basestation ${CMAKE_CURRENT_SOURCE_DIR}/tools/ebug_basestation_main.cpp)
+target_link_libraries(ebug-basestation PRIVATE ebug_daemon CLI11::CLI11 spdlog::spdlog)
+ebug_host_warnings(ebug-basestation)

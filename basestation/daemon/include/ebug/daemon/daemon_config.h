@@ -1,0 +1,81 @@
+// What one run of the base-station daemon uses: the arena (tracking's configuration: obstacles,
+// robots with their start poses, pseudo-laser settings), the course (where the exit is, where the
+// leader goes), the run settings, the algorithm's parameters and the drive geometry.
+//
+// The configuration file is tracking's TOML (docs/basestation-tracking.md) plus the daemon's own
+// tables [course], [run], [params] and [drive] (docs/user-guide.md). Without a file the daemon uses
+// the embedded funnel course (course.h).
+#ifndef EBUG_DAEMON_DAEMON_CONFIG_H
+#define EBUG_DAEMON_DAEMON_CONFIG_H
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "ebug/core/diff_drive.h"
+#include "ebug/core/params.h"
+#include "ebug/core/shape.h"
+#include "ebug/tracking/pose.h"
+#include "ebug/tracking/tracking_config.h"
+
+namespace ebug::basestation::daemon {
+
+// Bad input: a file, line and field, or a command-line option, and the problem.
+using ConfigError = tracking::ConfigError;
+
+// The configuration asks for a live device (camera, radio) that this version does not drive.
+class UnsupportedDevice : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Course {
+  double arena_length_mm = 2000.0;  // x extent (Fig. 7: 1 m x 2 m)
+  double arena_width_mm = 1000.0;   // y extent
+  double exit_x_mm = 1300.0;        // the course is done when every body is wholly past this line
+  tracking::Vec2 destination_mm{1900.0, 500.0};     // where the leader drives (kDestination)
+  double leader_speed_mm_s = 70.0;                  // §5 default formation speed
+  tracking::Pose2 leader_start{420.0, 500.0, 0.0};  // robots without a pose start on their FPs behind it
+  std::optional<double> funnel_gap_mm = 240.0;      // the embedded funnel's gap; none: no funnel
+};
+
+struct RunSettings {
+  core::ShapeKind shape = core::ShapeKind::kWedge;  // the starting shape (Fig. 8)
+  int robots = 3;
+  double duration_s = 90.0;         // simulated time limit
+  uint32_t control_period_ms = 50;  // 20 Hz
+  uint8_t leader_id = 0;
+  bool realtime = false;  // pace the virtual clock to the wall clock
+};
+
+struct DaemonConfig {
+  std::string source = "embedded funnel course";  // the file, or the embedded course
+  tracking::TrackingConfig arena;  // robots (start poses), obstacles, scan (eta, seed, resolution)
+  core::Params params = core::default_params();
+  core::DriveGeometry drive = core::default_drive_geometry();
+  Course course;
+  RunSettings run;
+};
+
+// The embedded course with its defaults.
+DaemonConfig default_daemon_config();
+
+// Parses a configuration; `source_name` is used in messages. Throws ConfigError for bad input and
+// UnsupportedDevice for a [camera] or [radio] table.
+DaemonConfig parse_daemon_config(std::string_view toml_text, const std::string& source_name);
+DaemonConfig load_daemon_config(const std::string& path);
+
+// Turns the course and run settings into the final arena: the funnel walls (when the course has
+// one) and robots 0..N-1 on the starting shape's FPs behind the leader's start (robots the file
+// placed keep their poses). Checks what only the whole configuration can tell (enough robots,
+// leader present, valid parameters and geometry); throws ConfigError.
+void finalize_daemon_config(DaemonConfig* config);
+
+const char* shape_option_name(core::ShapeKind kind);  // "line", "triangle", "right-triangle"
+std::optional<core::ShapeKind> shape_from_option(std::string_view name);
+
+}  // namespace ebug::basestation::daemon
+
+#endif

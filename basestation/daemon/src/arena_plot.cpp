@@ -1,0 +1,143 @@
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <variant>
+
+#include "ebug/daemon/run_outputs.h"
+
+extern char** environ;
+
+namespace ebug::basestation::daemon {
+namespace {
+
+constexpr int kCircleVertices = 48;
+
+void write_obstacles(std::ofstream& out, const tracking::World& world) {
+  for (const tracking::ObstacleBody& obstacle : world.obstacles) {
+    std::vector<tracking::Vec2> outline;
+    if (const auto* circle = std::get_if<tracking::CircleFootprint>(&obstacle.footprint)) {
+      for (int k = 0; k < kCircleVertices; ++k) {
+        const double angle = 2.0 * M_PI * k / kCircleVertices;
+        outline.push_back(circle->center_mm +
+                          circle->radius_mm * tracking::Vec2{std::cos(angle), std::sin(angle)});
+      }
+    } else {
+      outline = std::get<tracking::PolygonFootprint>(obstacle.footprint).vertices_mm;
+    }
+    outline.push_back(outline.front());
+    for (const tracking::Vec2& point : outline) {
+      out << point.x() << ' ' << point.y() << '\n';
+    }
+    out << '\n';
+  }
+}
+
+// gnuplot in `dir`, its messages into arena-gnuplot.log.
+std::string run_gnuplot(const std::filesystem::path& dir) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  const std::string log = (dir / "arena-gnuplot.log").string();
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  const std::string script = (dir / "arena.gp").string();
+  const std::string chdir_script = "cd '" + dir.string() + "' && exec gnuplot arena.gp";
+  char* const argv[] = {const_cast<char*>("sh"), const_cast<char*>("-c"),
+                        const_cast<char*>(chdir_script.c_str()), nullptr};
+  pid_t child = 0;
+  const int spawned = posix_spawnp(&child, "sh", &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) {
+    return "cannot start gnuplot";
+  }
+  int status = 0;
+  if (waitpid(child, &status, 0) < 0) {
+    return "cannot wait for gnuplot";
+  }
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127) {
+    return "gnuplot is not installed (Debian package gnuplot-nox)";
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    return "gnuplot failed on " + script + " (see " + log + ")";
+  }
+  return "";
+}
+
+}  // namespace
+
+void ArenaPaths::record(const ArenaSim& sim) {
+  per_robot.resize(sim.robots().size());
+  for (size_t i = 0; i < sim.robots().size(); ++i) {
+    per_robot[i].emplace_back(sim.robots()[i].pose.x_mm, sim.robots()[i].pose.y_mm);
+  }
+}
+
+std::string plot_arena(const std::filesystem::path& dir, const ArenaSim& sim, const ArenaPaths& paths) {
+  const DaemonConfig& config = sim.config();
+  {
+    std::ofstream obstacles(dir / "arena-obstacles.dat");
+    obstacles << "# obstacle outlines, x_mm y_mm, one block per obstacle\n";
+    write_obstacles(obstacles, sim.world());
+    if (!obstacles) {
+      return (dir / "arena-obstacles.dat").string() + ": cannot write";
+    }
+    std::ofstream out(dir / "arena-paths.dat");
+    out << "# robot paths, x_mm y_mm, one data set (index) per robot\n";
+    for (const auto& path : paths.per_robot) {
+      for (const tracking::Vec2& point : path) {
+        out << point.x() << ' ' << point.y() << '\n';
+      }
+      out << "\n\n";
+    }
+    if (!out) {
+      return (dir / "arena-paths.dat").string() + ": cannot write";
+    }
+  }
+  std::ofstream gp(dir / "arena.gp");
+  const double length = config.course.arena_length_mm;
+  const double width = config.course.arena_width_mm;
+  const FormationSummary& formation = sim.formation();
+  char title[256];
+  std::snprintf(title, sizeof title,
+                "%zu robots, %s, eta %.2f: %s, %d collisions, %d breaks, mean FP deviation %.0f mm",
+                sim.robots().size(), shape_option_name(config.run.shape), config.arena.scan.eta,
+                formation.completed_s ? "course completed" : "course NOT completed",
+                sim.collisions().robot_obstacle() + sim.collisions().robot_robot(), formation.breaks,
+                formation.mean_fp_deviation_mm);
+  gp << "set terminal pngcairo size 1400,800 noenhanced\n"
+     << "set output 'arena.png'\n"
+     << "set title '" << title << "'\n"
+     << "set size ratio -1\n"
+     << "set xrange [0:" << length << "]\nset yrange [0:" << width << "]\n"
+     << "set xlabel 'x (mm)'\nset ylabel 'y (mm)'\nset grid\nset key outside right top\n"
+     << "set arrow from " << config.course.exit_x_mm << ",0 to " << config.course.exit_x_mm << "," << width
+     << " nohead dt 2 lc rgb 'dark-green'\n"
+     << "set label 'exit' at " << config.course.exit_x_mm + 10 << "," << width - 30
+     << " tc rgb 'dark-green'\n"
+     << "set object circle at " << config.course.destination_mm.x() << "," << config.course.destination_mm.y()
+     << " size " << config.params.r_dzone_mm << " fs empty border lc rgb 'dark-green' dt 3\n"
+     << "plot 'arena-obstacles.dat' using 1:2 with filledcurves closed fc rgb '#a0a0a0' title 'obstacles'";
+  for (size_t i = 0; i < paths.per_robot.size(); ++i) {
+    const unsigned id = sim.robots()[i].robot_id;
+    const char* role = id == config.run.leader_id ? " (leader)" : "";
+    gp << ", \\\n  'arena-paths.dat' index " << i << " using 1:2 with lines lw 2 lc " << i + 1
+       << " title 'robot " << id << role << "'";
+    gp << ", \\\n  'arena-paths.dat' index " << i << " every ::0::0 using 1:2 with points pt 6 ps 2 lc "
+       << i + 1 << " notitle";
+    if (!paths.per_robot[i].empty()) {
+      gp << ", \\\n  'arena-paths.dat' index " << i << " using 1:2:(" << 0.5 * config.params.body_diameter_mm
+         << ") every ::" << paths.per_robot[i].size() - 1 << " with circles lc " << i + 1 << " notitle";
+    }
+  }
+  gp << "\n";
+  gp.close();
+  if (!gp) {
+    return (dir / "arena.gp").string() + ": cannot write";
+  }
+  return run_gnuplot(dir);
+}
+
+}  // namespace ebug::basestation::daemon

@@ -1,0 +1,413 @@
+#include "ebug/daemon/daemon_config.h"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include <toml++/toml.h>
+
+#include "ebug/core/capacity.h"
+#include "ebug/daemon/course.h"
+
+namespace ebug::basestation::daemon {
+namespace {
+
+constexpr double kMaxLengthMm = 1.0e6;
+
+std::string at(const std::string& file, const toml::source_region& where) {
+  return file + ":" + std::to_string(where.begin.line) + ":" + std::to_string(where.begin.column);
+}
+
+// The daemon's own tables. Tracking's reader rejects tables it does not know, so these are read here
+// and blanked out (line numbers kept) before the rest goes to parse_tracking_config().
+const char* const kDaemonTables[] = {"course", "run", "params", "drive"};
+
+// Fields of one of the daemon's tables: FILE:LINE:COLUMN: TABLE.FIELD: problem, unknown keys rejected.
+class TableReader {
+ public:
+  TableReader(const toml::table& table, std::string name, const std::string& file)
+      : table_(table), name_(std::move(name)), file_(file) {}
+
+  [[noreturn]] void fail(const toml::node* node, std::string_view key, const std::string& problem) const {
+    const toml::source_region& where = node != nullptr ? node->source() : table_.source();
+    throw ConfigError(at(file_, where) + ": " + name_ + "." + std::string(key) + ": " + problem);
+  }
+
+  const toml::node* find(std::string_view key) {
+    used_.insert(std::string(key));
+    return table_.get(key);
+  }
+
+  std::optional<double> number(std::string_view key, double min, double max) {
+    const toml::node* node = find(key);
+    if (node == nullptr) {
+      return std::nullopt;
+    }
+    if (!(node->is_integer() || node->is_floating_point())) {
+      fail(node, key, "expected a number");
+    }
+    const double value = node->value<double>().value_or(NAN);
+    if (!std::isfinite(value) || value < min || value > max) {
+      std::ostringstream range;
+      range << "must be within " << min << " .. " << max << ", got " << value;
+      fail(node, key, range.str());
+    }
+    return value;
+  }
+
+  std::optional<int64_t> integer(std::string_view key, int64_t min, int64_t max) {
+    const toml::node* node = find(key);
+    if (node == nullptr) {
+      return std::nullopt;
+    }
+    if (!node->is_integer()) {
+      fail(node, key, "expected an integer");
+    }
+    const int64_t value = node->value<int64_t>().value_or(0);
+    if (value < min || value > max) {
+      fail(node, key,
+           "must be within " + std::to_string(min) + " .. " + std::to_string(max) + ", got " +
+               std::to_string(value));
+    }
+    return value;
+  }
+
+  std::optional<std::string> string(std::string_view key) {
+    const toml::node* node = find(key);
+    if (node == nullptr) {
+      return std::nullopt;
+    }
+    if (!node->is_string()) {
+      fail(node, key, "expected a string");
+    }
+    return node->value<std::string>();
+  }
+
+  // A point or pose written as an inline table { x_mm = ..., y_mm = ... [, theta_deg = ...] }.
+  std::optional<tracking::Pose2> pose(std::string_view key, bool with_heading) {
+    const toml::node* node = find(key);
+    if (node == nullptr) {
+      return std::nullopt;
+    }
+    if (!node->is_table()) {
+      fail(node, key,
+           with_heading ? "expected { x_mm = ..., y_mm = ..., theta_deg = ... }"
+                        : "expected { x_mm = ..., y_mm = ... }");
+    }
+    TableReader inner(*node->as_table(), name_ + "." + std::string(key), file_);
+    tracking::Pose2 pose;
+    pose.x_mm = inner.required_number("x_mm", -kMaxLengthMm, kMaxLengthMm);
+    pose.y_mm = inner.required_number("y_mm", -kMaxLengthMm, kMaxLengthMm);
+    if (with_heading) {
+      pose.theta_rad =
+          tracking::wrap_angle_rad(inner.number("theta_deg", -360.0, 360.0).value_or(0.0) * M_PI / 180.0);
+    }
+    inner.reject_unknown();
+    return pose;
+  }
+
+  double required_number(std::string_view key, double min, double max) {
+    if (const auto value = number(key, min, max)) {
+      return *value;
+    }
+    fail(nullptr, key, "missing (required)");
+  }
+
+  void reject_unknown() const {
+    for (const auto& [key, node] : table_) {
+      if (!used_.contains(std::string(key.str()))) {
+        fail(&node, key.str(), "unknown field");
+      }
+    }
+  }
+
+  const toml::table& table() const { return table_; }
+
+ private:
+  const toml::table& table_;
+  std::string name_;
+  const std::string& file_;
+  std::set<std::string> used_;
+};
+
+const toml::table* own_table(const toml::table& document, const char* name, const std::string& file) {
+  const toml::node* node = document.get(name);
+  if (node == nullptr) {
+    return nullptr;
+  }
+  if (!node->is_table()) {
+    throw ConfigError(at(file, node->source()) + ": " + name + ": expected a table: write it as [" + name +
+                      "]");
+  }
+  return node->as_table();
+}
+
+void read_course(const toml::table& table, const std::string& file, Course* course) {
+  TableReader fields(table, "course", file);
+  course->arena_length_mm =
+      fields.number("arena_length_mm", 1.0, kMaxLengthMm).value_or(course->arena_length_mm);
+  course->arena_width_mm =
+      fields.number("arena_width_mm", 1.0, kMaxLengthMm).value_or(course->arena_width_mm);
+  course->exit_x_mm = fields.number("exit_x_mm", -kMaxLengthMm, kMaxLengthMm).value_or(course->exit_x_mm);
+  if (const auto destination = fields.pose("destination", false)) {
+    course->destination_mm = destination->position_mm();
+  }
+  course->leader_speed_mm_s =
+      fields.number("leader_speed_mm_s", 1.0, 5000.0).value_or(course->leader_speed_mm_s);
+  if (const auto start = fields.pose("leader_start", true)) {
+    course->leader_start = *start;
+  }
+  if (const auto gap = fields.number("funnel_gap_mm", 1.0, kMaxLengthMm)) {
+    course->funnel_gap_mm = *gap;
+  }
+  fields.reject_unknown();
+}
+
+void read_run(const toml::table& table, const std::string& file, RunSettings* run) {
+  TableReader fields(table, "run", file);
+  if (const auto shape = fields.string("shape")) {
+    const auto kind = shape_from_option(*shape);
+    if (!kind) {
+      fields.fail(fields.find("shape"), "shape",
+                  "\"" + *shape + "\" is not one of \"line\", \"triangle\", \"right-triangle\"");
+    }
+    run->shape = *kind;
+  }
+  run->robots = static_cast<int>(fields.integer("robots", 1, core::kMaxFps).value_or(run->robots));
+  run->duration_s = fields.number("duration_s", 0.05, 86400.0).value_or(run->duration_s);
+  run->control_period_ms =
+      static_cast<uint32_t>(fields.integer("control_period_ms", 1, 10000).value_or(run->control_period_ms));
+  run->leader_id =
+      static_cast<uint8_t>(fields.integer("leader_id", 0, core::kNoRobot - 1).value_or(run->leader_id));
+  fields.reject_unknown();
+}
+
+void read_params(const toml::table& table, const std::string& file, core::Params* params) {
+  TableReader fields(table, "params", file);
+  for (const auto& [key, node] : table) {
+    const std::string name(key.str());
+    core::ParamId id{};
+    if (core::param_find(name.c_str(), &id) != core::Status::kOk) {
+      fields.fail(&node, name, "unknown parameter (the names are listed in docs/algorithm.md)");
+    }
+    const core::ParamInfo info = core::param_info(id);
+    const double value =
+        fields.number(name, static_cast<double>(info.min_value), static_cast<double>(info.max_value))
+            .value_or(0.0);
+    if (core::param_set(params, id, static_cast<float>(value)) != core::Status::kOk) {
+      fields.fail(&node, name, "rejected by the parameter's range check");
+    }
+  }
+}
+
+void read_drive(const toml::table& table, const std::string& file, core::DriveGeometry* drive) {
+  TableReader fields(table, "drive", file);
+  drive->wheel_diameter_mm = static_cast<float>(fields.number("wheel_diameter_mm", 1.0, 10000.0)
+                                                    .value_or(static_cast<double>(drive->wheel_diameter_mm)));
+  drive->track_width_mm = static_cast<float>(
+      fields.number("track_width_mm", 1.0, 10000.0).value_or(static_cast<double>(drive->track_width_mm)));
+  drive->steps_per_rev =
+      static_cast<uint16_t>(fields.integer("steps_per_rev", 1, 65535).value_or(drive->steps_per_rev));
+  drive->min_step_rate_hz =
+      static_cast<uint16_t>(fields.integer("min_step_rate_hz", 1, 32767).value_or(drive->min_step_rate_hz));
+  drive->max_step_rate_hz =
+      static_cast<uint16_t>(fields.integer("max_step_rate_hz", 1, 32767).value_or(drive->max_step_rate_hz));
+  if (drive->min_step_rate_hz > drive->max_step_rate_hz) {
+    fields.fail(fields.find("min_step_rate_hz"), "min_step_rate_hz", "must not exceed max_step_rate_hz");
+  }
+  fields.reject_unknown();
+}
+
+void reject_live_devices(const toml::table& document, const std::string& file) {
+  if (const toml::node* camera = document.get("camera")) {
+    throw UnsupportedDevice(at(file, camera->source()) +
+                            ": camera: a live camera is not implemented in this version of ebug-basestation; "
+                            "remove [camera] to run the embedded simulated arena");
+  }
+  if (const toml::node* radio = document.get("radio")) {
+    throw UnsupportedDevice(at(file, radio->source()) +
+                            ": radio: a live XBee radio is not implemented in this version of "
+                            "ebug-basestation; remove [radio] to run the embedded simulated arena");
+  }
+}
+
+// The controller and the pseudo-laser share one sensing range and one body size: [params] holds them.
+void reject_shared_scan_fields(const toml::table& document, const std::string& file) {
+  const toml::table* scan = document.get_as<toml::table>("scan");
+  if (scan == nullptr) {
+    return;
+  }
+  for (const char* key : {"r_scan_mm", "body_diameter_mm"}) {
+    if (const toml::node* node = scan->get(key)) {
+      throw ConfigError(at(file, node->source()) + ": scan." + key + ": set it as [params] " + key +
+                        " (one value for the controller and the pseudo-laser)");
+    }
+  }
+}
+
+// Replaces the lines of the daemon's tables by empty lines, so tracking's reader sees only its own
+// tables and reports the same line numbers as the file.
+std::string without_daemon_tables(std::string_view text, const toml::table& document) {
+  std::set<uint32_t> blank;
+  for (const char* name : kDaemonTables) {
+    const toml::table* table = document.get_as<toml::table>(name);
+    if (table == nullptr) {
+      continue;
+    }
+    blank.insert(table->source().begin.line);
+    for (const auto& [key, node] : *table) {
+      const uint32_t first = std::min(key.source().begin.line, node.source().begin.line);
+      for (uint32_t line = first; line <= node.source().end.line; ++line) {
+        blank.insert(line);
+      }
+    }
+  }
+  std::string out;
+  uint32_t line = 1;
+  size_t start = 0;
+  while (start <= text.size()) {
+    const size_t end = text.find('\n', start);
+    const size_t stop = end == std::string_view::npos ? text.size() : end;
+    if (!blank.contains(line)) {
+      out.append(text.substr(start, stop - start));
+    }
+    if (end == std::string_view::npos) {
+      break;
+    }
+    out.push_back('\n');
+    start = end + 1;
+    ++line;
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* shape_option_name(core::ShapeKind kind) {
+  switch (kind) {
+    case core::ShapeKind::kLine:
+      return "line";
+    case core::ShapeKind::kWedge:
+      return "triangle";
+    case core::ShapeKind::kColumnOfPairs:
+      return "right-triangle";
+    case core::ShapeKind::kCustom:
+      break;
+  }
+  return "custom";
+}
+
+std::optional<core::ShapeKind> shape_from_option(std::string_view name) {
+  for (core::ShapeKind kind :
+       {core::ShapeKind::kLine, core::ShapeKind::kWedge, core::ShapeKind::kColumnOfPairs}) {
+    if (name == shape_option_name(kind)) {
+      return kind;
+    }
+  }
+  return std::nullopt;
+}
+
+DaemonConfig default_daemon_config() {
+  DaemonConfig config;
+  config.arena.source_name = config.source;
+  return config;
+}
+
+DaemonConfig parse_daemon_config(std::string_view toml_text, const std::string& source_name) {
+  toml::table document;
+  try {
+    document = toml::parse(toml_text, source_name);
+  } catch (const toml::parse_error& error) {
+    throw ConfigError(at(source_name, error.source()) + ": " + std::string(error.description()));
+  }
+  reject_live_devices(document, source_name);
+  reject_shared_scan_fields(document, source_name);
+
+  DaemonConfig config;
+  config.source = source_name;
+  config.course.funnel_gap_mm.reset();  // a file has the funnel only when it asks for it
+  if (const toml::table* table = own_table(document, "course", source_name)) {
+    read_course(*table, source_name, &config.course);
+  }
+  if (const toml::table* table = own_table(document, "run", source_name)) {
+    read_run(*table, source_name, &config.run);
+  }
+  if (const toml::table* table = own_table(document, "params", source_name)) {
+    read_params(*table, source_name, &config.params);
+  }
+  if (const toml::table* table = own_table(document, "drive", source_name)) {
+    read_drive(*table, source_name, &config.drive);
+  }
+  config.arena = tracking::parse_tracking_config(without_daemon_tables(toml_text, document), source_name);
+  if (!config.arena.robots.empty() && !document["run"]["robots"]) {
+    config.run.robots = static_cast<int>(config.arena.robots.size());  // the file's robots, all of them
+  }
+  return config;
+}
+
+DaemonConfig load_daemon_config(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    throw ConfigError(path + ": cannot open the configuration file");
+  }
+  std::ostringstream text;
+  text << file.rdbuf();
+  return parse_daemon_config(text.str(), path);
+}
+
+void finalize_daemon_config(DaemonConfig* config) {
+  const std::string& file = config->source;
+  if (core::params_validate(config->params) != core::Status::kOk) {
+    throw ConfigError(file +
+                      ": params: the parameters contradict each other (docs/algorithm.md: "
+                      "R_stop < R_wf < R_avoid <= R_scan, omega_min <= omega_max)");
+  }
+  if (core::drive_geometry_validate(config->drive) != core::Status::kOk) {
+    throw ConfigError(file + ": drive: the wheel geometry is not valid");
+  }
+  config->arena.scan.r_scan_mm = static_cast<double>(config->params.r_scan_mm);
+  config->arena.scan.body_diameter_mm = static_cast<double>(config->params.body_diameter_mm);
+
+  if (config->course.funnel_gap_mm) {
+    for (tracking::ObstacleSpec& wall : funnel_walls(config->course, *config->course.funnel_gap_mm)) {
+      config->arena.obstacles.push_back(std::move(wall));
+    }
+  }
+
+  const int wanted = config->run.robots;
+  std::vector<tracking::RobotSpec>& robots = config->arena.robots;
+  if (robots.empty()) {
+    for (int i = 0; i < wanted; ++i) {
+      tracking::RobotSpec robot;
+      robot.robot_id = static_cast<uint8_t>(i);
+      robot.marker_id = static_cast<uint16_t>(i + 1);
+      robots.push_back(robot);
+    }
+  } else if (wanted > static_cast<int>(robots.size())) {
+    throw ConfigError(file + ": run.robots: " + std::to_string(wanted) +
+                      " robots asked for, the file defines " + std::to_string(robots.size()));
+  } else {
+    robots.resize(static_cast<size_t>(wanted));
+  }
+  if (config->arena.robot_by_id(config->run.leader_id) == nullptr) {
+    throw ConfigError(file + ": run.leader_id: no robot " + std::to_string(config->run.leader_id));
+  }
+
+  // The leader stands on FP 0, the others on FPs 1.. in the order they are listed.
+  const core::ShapeRef shape = core::shape_builtin(config->run.shape, static_cast<uint8_t>(robots.size()));
+  uint8_t next_fp = 1;
+  for (tracking::RobotSpec& robot : robots) {
+    const bool leads = robot.robot_id == config->run.leader_id;
+    const uint8_t fp = leads ? 0 : next_fp++;
+    if (!robot.true_pose) {
+      robot.true_pose = leads ? config->course.leader_start
+                              : fp_arena_pose(shape, fp, config->course.leader_start,
+                                              static_cast<double>(config->params.l_constraint0_mm));
+    }
+  }
+}
+
+}  // namespace ebug::basestation::daemon

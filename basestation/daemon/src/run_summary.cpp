@@ -1,0 +1,130 @@
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "ebug/daemon/run_outputs.h"
+
+namespace ebug::basestation::daemon {
+namespace {
+
+nlohmann::json optional_seconds(const std::optional<double>& seconds) {
+  return seconds ? nlohmann::json(std::round(*seconds * 1000.0) / 1000.0) : nlohmann::json(nullptr);
+}
+
+double tenth(double value) {
+  return std::round(value * 10.0) / 10.0;
+}
+
+std::string seconds_text(const std::optional<double>& seconds) {
+  if (!seconds) {
+    return "no";
+  }
+  char text[32];
+  std::snprintf(text, sizeof text, "yes, at %.2f s", *seconds);
+  return text;
+}
+
+}  // namespace
+
+std::string summary_json(const ArenaSim& sim) {
+  const DaemonConfig& config = sim.config();
+  const FormationSummary& formation = sim.formation();
+  nlohmann::json settings = {
+      {"config", config.source},
+      {"shape", shape_option_name(config.run.shape)},
+      {"robots", config.arena.robots.size()},
+      {"leader_id", config.run.leader_id},
+      {"leader_speed_mm_s", config.course.leader_speed_mm_s},
+      {"noise_eta", config.arena.scan.eta},
+      {"seed", config.arena.scan.seed},
+      {"control_period_ms", config.run.control_period_ms},
+      {"duration_limit_s", config.run.duration_s},
+      {"exit_x_mm", config.course.exit_x_mm},
+      {"funnel_gap_mm",
+       config.course.funnel_gap_mm ? nlohmann::json(*config.course.funnel_gap_mm) : nlohmann::json(nullptr)},
+      {"obstacles", config.arena.obstacles.size()},
+  };
+  nlohmann::json result = {
+      {"simulated_s", static_cast<double>(sim.now_ms()) / 1000.0},
+      {"formed_s", optional_seconds(formation.formed_s)},
+      {"leader_exit_s", optional_seconds(formation.leader_exit_s)},
+      {"course_completed", formation.completed_s.has_value()},
+      {"completion_s", optional_seconds(formation.completed_s)},
+      {"settled_s", optional_seconds(formation.settled_s)},
+      {"collisions",
+       {{"robot_obstacle", sim.collisions().robot_obstacle()},
+        {"robot_robot", sim.collisions().robot_robot()}}},
+      {"robots_left_arena", sim.robots_left_arena()},
+      {"breaks", formation.breaks},
+      {"robots_broken", formation.robots_broken},
+      {"fp_deviation_mm",
+       {{"mean", tenth(formation.mean_fp_deviation_mm)},
+        {"max", tenth(formation.max_fp_deviation_mm)},
+        {"samples", formation.deviation_samples}}},
+      {"morphs", formation.morphs},
+      {"final_shape", shape_option_name(static_cast<core::ShapeKind>(formation.final_shape_index))},
+      {"back_in_start_shape", formation.final_shape_index == static_cast<uint8_t>(config.run.shape)},
+      {"final_l_constraint_mm", tenth(formation.final_l_constraint_mm)},
+      {"min_l_constraint_mm", tenth(formation.min_l_constraint_mm)},
+      {"overflow_steps", formation.overflow_steps},
+      {"observation_overflows", sim.observation_overflows()},
+      {"controller_errors", sim.controller_errors()},
+  };
+  return nlohmann::json{{"settings", settings}, {"result", result}}.dump(2) + "\n";
+}
+
+std::string summary_text(const ArenaSim& sim, const std::filesystem::path& out_dir) {
+  const DaemonConfig& config = sim.config();
+  const FormationSummary& formation = sim.formation();
+  std::ostringstream text;
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "ebug-basestation: simulated arena (%s), %zu robots, shape %s, eta %.2f, seed %llu\n",
+                config.source.c_str(), config.arena.robots.size(), shape_option_name(config.run.shape),
+                config.arena.scan.eta, static_cast<unsigned long long>(config.arena.scan.seed));
+  text << line;
+  std::snprintf(line, sizeof line, "  simulated time     %.2f s\n",
+                static_cast<double>(sim.now_ms()) / 1000.0);
+  text << line;
+  text << "  formed             " << seconds_text(formation.formed_s) << "\n";
+  text << "  leader exited      " << seconds_text(formation.leader_exit_s) << "\n";
+  text << "  course completed   " << seconds_text(formation.completed_s) << "\n";
+  text << "  settled behind FL  " << seconds_text(formation.settled_s) << "\n";
+  std::snprintf(line, sizeof line, "  collisions         %d robot-obstacle, %d robot-robot\n",
+                sim.collisions().robot_obstacle(), sim.collisions().robot_robot());
+  text << line;
+  std::snprintf(line, sizeof line, "  left the arena     %d robots\n", sim.robots_left_arena());
+  text << line;
+  std::snprintf(line, sizeof line, "  formation breaks   %d (followers affected: %d)\n", formation.breaks,
+                formation.robots_broken);
+  text << line;
+  std::snprintf(line, sizeof line,
+                "  FP deviation       mean %.1f mm, max %.1f mm (%lld samples, formed to completion)\n",
+                formation.mean_fp_deviation_mm, formation.max_fp_deviation_mm,
+                static_cast<long long>(formation.deviation_samples));
+  text << line;
+  std::snprintf(line, sizeof line, "  morphs             %d (final shape %s%s)\n", formation.morphs,
+                shape_option_name(static_cast<core::ShapeKind>(formation.final_shape_index)),
+                formation.final_shape_index == static_cast<uint8_t>(config.run.shape)
+                    ? ", the starting one"
+                    : ", not the starting one");
+  text << line;
+  std::snprintf(line, sizeof line, "  l_constraint       smallest %.1f mm, final %.1f mm (l(0) %.1f mm)\n",
+                formation.min_l_constraint_mm, formation.final_l_constraint_mm,
+                static_cast<double>(config.params.l_constraint0_mm));
+  text << line;
+  if (formation.overflow_steps != 0 || sim.controller_errors() != 0 || sim.observation_overflows() != 0) {
+    std::snprintf(
+        line, sizeof line,
+        "  WARNING            %lld overflow steps, %lld controller errors, %lld observation overflows\n",
+        static_cast<long long>(formation.overflow_steps), static_cast<long long>(sim.controller_errors()),
+        static_cast<long long>(sim.observation_overflows()));
+    text << line;
+  }
+  text << "  results in         " << out_dir.string() << "/ (summary.json, trajectory.csv, arena.png)\n";
+  return text.str();
+}
+
+}  // namespace ebug::basestation::daemon

@@ -1,0 +1,38 @@
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "ebug/daemon/run_outputs.h"
+
+namespace ebug::basestation::daemon {
+
+TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path) : out_(path), path_(path) {
+  if (!out_) {
+    throw std::runtime_error(path.string() + ": cannot create the trajectory file");
+  }
+  out_ << "t_s,robot_id,x_mm,y_mm,heading_rad,v_mm_s,omega_rad_s,mode,fp,shape,l_mm,fp_error_mm,ll_lost\n";
+}
+
+void TrajectoryWriter::write_step(const ArenaSim& sim) {
+  char line[256];
+  for (const SimRobot& robot : sim.robots()) {
+    const core::ControllerOutput& out = robot.output;
+    char error[32] = "";
+    if (std::isfinite(robot.fp_error_mm)) {
+      std::snprintf(error, sizeof error, "%.1f", robot.fp_error_mm);
+    }
+    const int fp = out.fp_index == core::kNoFp ? -1 : out.fp_index;
+    std::snprintf(line, sizeof line, "%.3f,%u,%.2f,%.2f,%.4f,%.2f,%.4f,%s,%d,%u,%.1f,%s,%d\n",
+                  static_cast<double>(sim.now_ms()) / 1000.0, robot.robot_id, robot.pose.x_mm,
+                  robot.pose.y_mm, static_cast<double>(robot.pose.wrapped_heading_rad()), robot.v_mm_s,
+                  robot.omega_rad_s, core::control_mode_name(out.mode), fp, out.shape_index,
+                  static_cast<double>(out.l_constraint_mm), error, out.ll_lost ? 1 : 0);
+    out_ << line;
+  }
+  out_.flush();
+  if (!out_) {
+    throw std::runtime_error(path_.string() + ": writing the trajectory failed");
+  }
+}
+
+}  // namespace ebug::basestation::daemon

@@ -1,0 +1,179 @@
+// ebug-basestation: the base-station host program. This version runs the embedded simulated arena
+// (no camera, no radio): the paper's funnel experiment, closed loop, one controller per eBug.
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "ebug/daemon/arena_sim.h"
+#include "ebug/daemon/daemon_config.h"
+#include "ebug/daemon/run_outputs.h"
+
+namespace {
+
+using namespace ebug::basestation::daemon;
+
+constexpr int kExitBadInput = 2;
+constexpr int kExitUnsupportedDevice = 3;
+constexpr int kExitRunFailed = 1;
+
+struct Options {
+  std::string config_file;
+  std::string shape;
+  std::optional<int> robots;
+  std::optional<double> duration_s;
+  std::optional<double> noise;
+  std::optional<uint64_t> seed;
+  std::optional<double> gap_mm;
+  std::string out_dir = "ebug-run";
+  bool realtime = false;
+  bool quiet = false;
+};
+
+DaemonConfig build_config(const Options& options) {
+  DaemonConfig config =
+      options.config_file.empty() ? default_daemon_config() : load_daemon_config(options.config_file);
+  if (!options.shape.empty()) {
+    config.run.shape = *shape_from_option(options.shape);  // CLI11 checked the name
+  }
+  if (options.robots) {
+    config.run.robots = *options.robots;
+  }
+  if (options.duration_s) {
+    config.run.duration_s = *options.duration_s;
+  }
+  if (options.noise) {
+    config.arena.scan.eta = *options.noise;
+  }
+  if (options.seed) {
+    config.arena.scan.seed = *options.seed;
+  }
+  if (options.gap_mm) {
+    if (!config.course.funnel_gap_mm) {
+      throw ConfigError("--gap-mm: " + config.source +
+                        " has no embedded funnel (add funnel_gap_mm to its [course] table)");
+    }
+    config.course.funnel_gap_mm = *options.gap_mm;
+  }
+  config.run.realtime = options.realtime;
+  finalize_daemon_config(&config);
+  return config;
+}
+
+void log_progress(const ArenaSim& sim) {
+  std::string modes;
+  const SimRobot* leader = nullptr;
+  for (const SimRobot& robot : sim.robots()) {
+    if (robot.robot_id == sim.config().run.leader_id) {
+      leader = &robot;
+    }
+    modes += (modes.empty() ? "" : " ") + std::to_string(robot.robot_id) + ":" +
+             ebug::core::control_mode_name(robot.output.mode);
+  }
+  spdlog::info("t={:6.1f} s  leader ({:6.0f}, {:5.0f}) mm  l={:3.0f} mm  modes {}", sim.now_ms() / 1000.0,
+               leader->pose.x_mm, leader->pose.y_mm, leader->output.l_constraint_mm, modes);
+}
+
+int run(const Options& options) {
+  const DaemonConfig config = build_config(options);
+  const std::filesystem::path out_dir = options.out_dir;
+  std::error_code made;
+  std::filesystem::create_directories(out_dir, made);
+  if (made) {
+    throw std::runtime_error(out_dir.string() + ": cannot create the output folder: " + made.message());
+  }
+  ArenaSim sim(config);
+  TrajectoryWriter trajectory(out_dir / "trajectory.csv");
+  ArenaPaths paths;
+  paths.record(sim);
+  spdlog::info(
+      "simulated arena: {}, {} robots, {} obstacles, shape {}, leader {} at {:.0f} mm/s, eta {:.2f}, seed {}",
+      config.source, config.arena.robots.size(), config.arena.obstacles.size(),
+      shape_option_name(config.run.shape), config.run.leader_id, config.course.leader_speed_mm_s,
+      config.arena.scan.eta, config.arena.scan.seed);
+  const auto wall_start = std::chrono::steady_clock::now();
+  const uint32_t progress_every_ms = 1000;
+  while (!sim.done()) {
+    sim.step();
+    trajectory.write_step(sim);
+    paths.record(sim);
+    if (config.run.realtime) {
+      std::this_thread::sleep_until(wall_start + std::chrono::milliseconds(sim.now_ms()));
+    }
+    if (!options.quiet && sim.now_ms() % progress_every_ms < config.run.control_period_ms) {
+      log_progress(sim);
+    }
+  }
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  {
+    std::ofstream summary(out_dir / "summary.json");
+    summary << summary_json(sim);
+    if (!summary) {
+      throw std::runtime_error((out_dir / "summary.json").string() + ": cannot write");
+    }
+  }
+  const std::string plotted = plot_arena(out_dir, sim, paths);
+  if (!plotted.empty()) {
+    spdlog::warn("no arena.png: {}", plotted);
+  }
+  std::fputs(summary_text(sim, out_dir).c_str(), stdout);
+  spdlog::info("{:.2f} s simulated in {:.2f} s of wall time", sim.now_ms() / 1000.0, wall_s);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "ebug-basestation: the eBug base station (offboard: one formation controller per eBug, paper §5).\n"
+      "This version has no live camera or radio: it runs the embedded simulated arena, the paper's\n"
+      "funnel experiment in software (pseudo-laser from true poses, controller per robot, in-process\n"
+      "peer broadcast, differential drive), on a virtual clock. Results go to --out: summary.json,\n"
+      "trajectory.csv, arena.png. A configuration naming a camera or radio is refused (exit 3).\n"
+      "Exit status: 0 the run worked (whether or not the course was completed), 2 bad input, 3 live\n"
+      "device asked for, 1 the run itself failed (e.g. output not writable)."};
+  Options options;
+  app.add_option("--config", options.config_file,
+                 "TOML configuration: tracking's arena file plus [course], [run], [params], [drive] "
+                 "(docs/user-guide.md); default: the embedded funnel course")
+      ->check(CLI::ExistingFile);
+  app.add_option("--shape", options.shape, "starting shape (Fig. 8); default triangle")
+      ->check(CLI::IsMember({"line", "triangle", "right-triangle"}));
+  app.add_option("--robots", options.robots, "number of robots; default 3 (or the config's robots)")
+      ->check(CLI::Range(1, static_cast<int>(ebug::core::kMaxFps)));
+  app.add_option("--duration-s", options.duration_s, "simulated time limit in seconds; default 60")
+      ->check(CLI::Range(0.05, 86400.0));
+  app.add_option("--noise", options.noise, "eq. 18 range noise eta (0..1, e.g. 0.2 = 20 %); default 0")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--seed", options.seed, "seed of the range noise; default 1");
+  app.add_option("--gap-mm", options.gap_mm, "gap of the embedded funnel in mm; default 240")
+      ->check(CLI::Range(1.0, 100000.0));
+  app.add_option("--out", options.out_dir, "output folder (created); default ./ebug-run");
+  app.add_flag("--realtime", options.realtime,
+               "pace the simulation to the wall clock (default: as fast as it runs)");
+  app.add_flag("--quiet", options.quiet, "no progress lines on stderr");
+  CLI11_PARSE(app, argc, argv);
+
+  spdlog::set_default_logger(spdlog::stderr_color_st("ebug-basestation"));
+  spdlog::set_pattern("[%^%l%$] %v");
+  try {
+    return run(options);
+  } catch (const UnsupportedDevice& error) {
+    spdlog::error("{}", error.what());
+    return kExitUnsupportedDevice;
+  } catch (const ConfigError& error) {
+    spdlog::error("{}", error.what());
+    return kExitBadInput;
+  } catch (const std::exception& error) {
+    spdlog::error("{}", error.what());
+    return kExitRunFailed;
+  }
+}

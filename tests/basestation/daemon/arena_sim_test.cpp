@@ -1,0 +1,95 @@
+// The simulated arena run through the library: the funnel course and an open arena.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ebug/daemon/arena_sim.h"
+#include "ebug/daemon/daemon_config.h"
+
+namespace ebug::basestation::daemon {
+namespace {
+
+ArenaSim run_until_done(DaemonConfig config) {
+  finalize_daemon_config(&config);
+  ArenaSim sim(config);
+  while (!sim.done()) {
+    EXPECT_EQ(sim.step(), 0) << "controller_step failed at " << sim.now_ms() << " ms";
+  }
+  return sim;
+}
+
+void expect_clean_run(const ArenaSim& sim) {
+  EXPECT_EQ(sim.collisions().robot_obstacle(), 0);
+  EXPECT_EQ(sim.collisions().robot_robot(), 0);
+  EXPECT_EQ(sim.formation().breaks, 0);
+  EXPECT_EQ(sim.formation().overflow_steps, 0);
+  EXPECT_EQ(sim.observation_overflows(), 0);
+  EXPECT_EQ(sim.controller_errors(), 0);
+}
+
+TEST(ArenaSim, DefaultTriangleLeadsThroughTheFunnelWithoutCollisionsOrBreaks) {
+  // The default run's first 20 s: the leader crosses the exit (at 70 mm/s it needs about 13 s from its
+  // start), the followers squeeze into the funnel without touching a wall or losing their LLs.
+  DaemonConfig config = default_daemon_config();
+  config.run.duration_s = 20.0;
+  const ArenaSim sim = run_until_done(config);
+  ASSERT_TRUE(sim.formation().formed_s.has_value());
+  EXPECT_LT(*sim.formation().formed_s, 1.0);
+  ASSERT_TRUE(sim.formation().leader_exit_s.has_value());
+  EXPECT_LT(*sim.formation().leader_exit_s, 15.0);
+  EXPECT_LT(sim.formation().min_l_constraint_mm, 0.75 * 360.0);  // the formation scaled down in the funnel
+  expect_clean_run(sim);
+}
+
+TEST(ArenaSim, LineFormationCompletesTheFunnelCourse) {
+  DaemonConfig config = default_daemon_config();
+  config.run.shape = core::ShapeKind::kLine;
+  config.run.duration_s = 32.0;
+  const ArenaSim sim = run_until_done(config);
+  ASSERT_TRUE(sim.formation().completed_s.has_value()) << "every robot wholly past the exit";
+  for (const SimRobot& robot : sim.robots()) {
+    EXPECT_GT(robot.pose.x_mm, sim.config().course.exit_x_mm + 60.0) << "robot " << int(robot.robot_id);
+  }
+  expect_clean_run(sim);
+}
+
+TEST(ArenaSim, OpenArenaKeepsTheTriangleAtTheSteadyLag) {
+  // No obstacles: no scaling, no morphing. A follower at 70 mm/s trails its FP by the lag of eq. 5,
+  // e_forward = 10^(70 / V_leader) - 1 = 214 mm, so the FP deviation stays near that and well below
+  // R_scan (where the formation would break).
+  DaemonConfig config = parse_daemon_config(
+      "[course]\nleader_start = { x_mm = 400, y_mm = 500 }\n"
+      "destination = { x_mm = 1900, y_mm = 500 }\n",
+      "open.toml");
+  config.run.duration_s = 18.0;
+  const ArenaSim sim = run_until_done(config);
+  EXPECT_TRUE(sim.config().arena.obstacles.empty());
+  expect_clean_run(sim);
+  EXPECT_EQ(sim.formation().morphs, 0);
+  EXPECT_DOUBLE_EQ(sim.formation().min_l_constraint_mm, 360.0);
+  EXPECT_LT(sim.formation().max_fp_deviation_mm, 300.0);
+  EXPECT_LT(sim.formation().mean_fp_deviation_mm, 240.0);
+  EXPECT_GT(sim.formation().deviation_samples, 500);
+}
+
+TEST(ArenaSim, SameSeedSameRunOtherSeedOtherRun) {
+  DaemonConfig config = default_daemon_config();
+  config.run.duration_s = 4.0;
+  config.arena.scan.eta = 0.15;
+  config.arena.scan.seed = 9;
+  const ArenaSim a = run_until_done(config);
+  const ArenaSim b = run_until_done(config);
+  config.arena.scan.seed = 10;
+  const ArenaSim c = run_until_done(config);
+  bool any_difference = false;
+  for (size_t i = 0; i < a.robots().size(); ++i) {
+    EXPECT_EQ(a.robots()[i].pose.x_mm, b.robots()[i].pose.x_mm);
+    EXPECT_EQ(a.robots()[i].pose.y_mm, b.robots()[i].pose.y_mm);
+    EXPECT_EQ(a.robots()[i].pose.heading_rad, b.robots()[i].pose.heading_rad);
+    any_difference = any_difference || a.robots()[i].pose.x_mm != c.robots()[i].pose.x_mm;
+  }
+  EXPECT_TRUE(any_difference) << "the noise seed must matter";
+}
+
+}  // namespace
+}  // namespace ebug::basestation::daemon

@@ -1,0 +1,157 @@
+// The daemon's configuration file: its own tables, tracking's tables, and the errors a user sees.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "ebug/daemon/daemon_config.h"
+
+namespace ebug::basestation::daemon {
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    DaemonConfig config = parse_daemon_config(text, "arena.toml");
+    finalize_daemon_config(&config);
+  } catch (const ConfigError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(DaemonConfig, ReadsCourseRunParamsAndDrive) {
+  DaemonConfig config = parse_daemon_config(R"(
+[course]
+exit_x_mm = 1400
+destination = { x_mm = 1800, y_mm = 450 }
+leader_speed_mm_s = 90
+funnel_gap_mm = 200
+
+[run]
+shape = "line"
+robots = 2
+duration_s = 12.5
+
+[params]
+r_avoid_mm = 110
+t_morph_ms = 700
+
+[drive]
+wheel_diameter_mm = 42
+
+[scan]
+eta = 0.1
+seed = 7
+)",
+                                            "arena.toml");
+  finalize_daemon_config(&config);
+  EXPECT_DOUBLE_EQ(config.course.exit_x_mm, 1400.0);
+  EXPECT_DOUBLE_EQ(config.course.destination_mm.y(), 450.0);
+  EXPECT_DOUBLE_EQ(config.course.leader_speed_mm_s, 90.0);
+  EXPECT_EQ(config.run.shape, core::ShapeKind::kLine);
+  EXPECT_DOUBLE_EQ(config.run.duration_s, 12.5);
+  EXPECT_FLOAT_EQ(config.params.r_avoid_mm, 110.0f);
+  EXPECT_EQ(config.params.t_morph_ms, 700u);
+  EXPECT_FLOAT_EQ(config.drive.wheel_diameter_mm, 42.0f);
+  EXPECT_DOUBLE_EQ(config.arena.scan.eta, 0.1);
+  EXPECT_EQ(config.arena.scan.seed, 7u);
+  ASSERT_EQ(config.arena.robots.size(), 2u);
+  EXPECT_EQ(config.arena.obstacles.size(), 2u);  // the funnel walls
+  // Robot 1 stands on FP 1 of the line: l_constraint(0) behind the leader.
+  EXPECT_NEAR(config.arena.robots[1].true_pose->x_mm,
+              config.course.leader_start.x_mm - static_cast<double>(config.params.l_constraint0_mm), 1e-3);
+}
+
+TEST(DaemonConfig, WithoutAFunnelTheFileHasOnlyItsOwnObstacles) {
+  DaemonConfig config = parse_daemon_config("[run]\nrobots = 3\n", "arena.toml");
+  finalize_daemon_config(&config);
+  EXPECT_TRUE(config.arena.obstacles.empty());
+  EXPECT_EQ(config.arena.robots.size(), 3u);
+}
+
+TEST(DaemonConfig, UnknownFieldNamesFileLineAndField) {
+  const std::string error = error_of("[course]\nexit_x_mm = 1300\nexit_y_mm = 4\n");
+  EXPECT_NE(error.find("arena.toml:3:"), std::string::npos) << error;
+  EXPECT_NE(error.find("course.exit_y_mm: unknown field"), std::string::npos) << error;
+}
+
+TEST(DaemonConfig, BadValueNamesTheLine) {
+  const std::string error = error_of("\n[run]\nshape = \"square\"\n");
+  EXPECT_NE(error.find("arena.toml:3:"), std::string::npos) << error;
+  EXPECT_NE(error.find("run.shape"), std::string::npos) << error;
+}
+
+TEST(DaemonConfig, ParameterOutOfRangeNamesTheLine) {
+  const std::string error = error_of("[params]\n\nr_avoid_mm = -5\n");
+  EXPECT_NE(error.find("arena.toml:3:"), std::string::npos) << error;
+  EXPECT_NE(error.find("params.r_avoid_mm: must be within"), std::string::npos) << error;
+}
+
+TEST(DaemonConfig, UnknownParameterIsRejected) {
+  const std::string error = error_of("[params]\nr_avoidance_mm = 100\n");
+  EXPECT_NE(error.find("arena.toml:2:"), std::string::npos) << error;
+  EXPECT_NE(error.find("unknown parameter"), std::string::npos) << error;
+}
+
+TEST(DaemonConfig, TrackingTablesKeepTheirLineNumbers) {
+  // Tracking's reader sees the file with the daemon's tables blanked: its errors still point at the
+  // right line of the user's file.
+  const std::string error =
+      error_of("[run]\nrobots = 1\n\n[[obstacle]]\nname = \"post\"\ncircle = { radius_mm = 40, z_mm = 3 }\n");
+  EXPECT_NE(error.find("arena.toml:6:"), std::string::npos) << error;
+  EXPECT_NE(error.find("z_mm: unknown field"), std::string::npos) << error;
+}
+
+TEST(DaemonConfig, ContradictingParametersAreRejected) {
+  const std::string error = error_of("[params]\nr_stop_mm = 50\nr_wf_mm = 40\n");
+  EXPECT_NE(error.find("params"), std::string::npos) << error;
+}
+
+TEST(DaemonConfig, MoreRobotsThanTheFileDefinesIsAnError) {
+  const std::string error =
+      error_of("[run]\nrobots = 3\n[[robot]]\nid = 0\nmarker_id = 1\nmarker_size_mm = 80\n");
+  EXPECT_NE(error.find("run.robots"), std::string::npos) << error;
+}
+
+TEST(DaemonConfig, ScanRangeBelongsToParams) {
+  const std::string error = error_of("[scan]\nr_scan_mm = 500\n");
+  EXPECT_NE(error.find("arena.toml:2:"), std::string::npos) << error;
+  EXPECT_NE(error.find("[params] r_scan_mm"), std::string::npos) << error;
+}
+
+TEST(DaemonConfig, CameraIsRefusedAsNotImplemented) {
+  try {
+    parse_daemon_config("[camera]\nsource = \"v4l2\"\ndevice = \"/dev/video0\"\n", "arena.toml");
+    FAIL() << "a camera must not be accepted";
+  } catch (const UnsupportedDevice& error) {
+    EXPECT_NE(std::string(error.what()).find("not implemented"), std::string::npos) << error.what();
+  }
+}
+
+TEST(DaemonConfig, RadioIsRefusedAsNotImplemented) {
+  EXPECT_THROW(parse_daemon_config("[radio]\nport = \"/dev/ttyUSB0\"\n", "arena.toml"), UnsupportedDevice);
+}
+
+TEST(DaemonConfig, FunnelGapWiderThanTheArenaIsAnError) {
+  const std::string error = error_of("[course]\nfunnel_gap_mm = 5000\n");
+  EXPECT_NE(error.find("gap"), std::string::npos) << error;
+}
+
+TEST(DaemonConfig, ExampleFileIsTheEmbeddedCourse) {
+  DaemonConfig file = load_daemon_config(std::string(EBUG_DAEMON_EXAMPLES_DIR) + "/funnel-course.toml");
+  DaemonConfig embedded = default_daemon_config();
+  finalize_daemon_config(&file);
+  finalize_daemon_config(&embedded);
+  ASSERT_EQ(file.arena.robots.size(), embedded.arena.robots.size());
+  for (size_t i = 0; i < file.arena.robots.size(); ++i) {
+    EXPECT_NEAR(file.arena.robots[i].true_pose->x_mm, embedded.arena.robots[i].true_pose->x_mm, 1e-9);
+    EXPECT_NEAR(file.arena.robots[i].true_pose->y_mm, embedded.arena.robots[i].true_pose->y_mm, 1e-9);
+  }
+  ASSERT_EQ(file.arena.obstacles.size(), embedded.arena.obstacles.size());
+  EXPECT_EQ(file.course.funnel_gap_mm, embedded.course.funnel_gap_mm);
+  EXPECT_EQ(file.run.shape, embedded.run.shape);
+  EXPECT_DOUBLE_EQ(file.run.duration_s, embedded.run.duration_s);
+  EXPECT_DOUBLE_EQ(file.course.exit_x_mm, embedded.course.exit_x_mm);
+}
+
+}  // namespace
+}  // namespace ebug::basestation::daemon

@@ -1,0 +1,137 @@
+// The ebug-basestation executable as a user runs it: outputs, exit status, error messages.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliResult {
+  int status = -1;
+  std::string output;  // stdout and stderr
+};
+
+CliResult run_cli(const std::string& arguments) {
+  CliResult result;
+  const std::string command = std::string(EBUG_BASESTATION_BIN) + " " + arguments + " 2>&1";
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) {
+    return result;
+  }
+  char buffer[4096];
+  size_t got = 0;
+  while ((got = fread(buffer, 1, sizeof buffer, pipe)) > 0) {
+    result.output.append(buffer, got);
+  }
+  const int status = pclose(pipe);
+  result.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+std::string read_file(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("ebug-basestation-test-" + name + "-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+fs::path write_config(const std::string& name, const std::string& text) {
+  const fs::path dir = fresh_dir(name);
+  fs::create_directories(dir);
+  const fs::path file = dir / "arena.toml";
+  std::ofstream(file) << text;
+  return file;
+}
+
+TEST(EbugBasestationCli, ShortRunWritesSummaryTrajectoryAndPicture) {
+  const fs::path out = fresh_dir("short");
+  const CliResult result = run_cli("--duration-s 3 --quiet --out " + out.string());
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_NE(result.output.find("course completed   no"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("collisions         0 robot-obstacle, 0 robot-robot"), std::string::npos)
+      << result.output;
+  const std::string summary = read_file(out / "summary.json");
+  EXPECT_NE(summary.find("\"course_completed\": false"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"simulated_s\": 3.0"), std::string::npos) << summary;
+  // 3 s at 20 Hz, 3 robots: 60 steps x 3 rows after the header.
+  const std::string csv = read_file(out / "trajectory.csv");
+  EXPECT_EQ(csv.rfind("t_s,robot_id,x_mm,y_mm,heading_rad,v_mm_s,omega_rad_s,mode,fp,", 0), 0u);
+  size_t rows = 0;
+  for (char c : csv) {
+    rows += c == '\n' ? 1 : 0;
+  }
+  EXPECT_EQ(rows, 1u + 60u * 3u);
+  const std::string png = read_file(out / "arena.png");
+  ASSERT_GT(png.size(), 8u) << "gnuplot (gnuplot-nox) must be installed";
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  fs::remove_all(out);
+}
+
+TEST(EbugBasestationCli, SameSeedGivesIdenticalFiles) {
+  const fs::path a = fresh_dir("seed-a");
+  const fs::path b = fresh_dir("seed-b");
+  const std::string common = "--duration-s 3 --noise 0.2 --seed 42 --quiet --out ";
+  ASSERT_EQ(run_cli(common + a.string()).status, 0);
+  ASSERT_EQ(run_cli(common + b.string()).status, 0);
+  EXPECT_EQ(read_file(a / "trajectory.csv"), read_file(b / "trajectory.csv"));
+  EXPECT_EQ(read_file(a / "summary.json"), read_file(b / "summary.json"));
+  EXPECT_FALSE(read_file(a / "trajectory.csv").empty());
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(EbugBasestationCli, UnknownFieldIsAnErrorNamingTheLine) {
+  const fs::path config = write_config("unknown", "[run]\nrobots = 3\nspeed = 4\n");
+  const CliResult result =
+      run_cli("--config " + config.string() + " --out " + fresh_dir("unknown-out").string());
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find(config.string() + ":3:"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("run.speed: unknown field"), std::string::npos) << result.output;
+  fs::remove_all(config.parent_path());
+}
+
+TEST(EbugBasestationCli, BadValueIsAnErrorNamingTheLine) {
+  const fs::path config = write_config("badvalue", "# arena\n[params]\nk_scale = 7\n");
+  const CliResult result = run_cli("--config " + config.string());
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find(config.string() + ":3:"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("params.k_scale: must be within"), std::string::npos) << result.output;
+  fs::remove_all(config.parent_path());
+}
+
+TEST(EbugBasestationCli, CameraConfigIsRefusedAsNotImplemented) {
+  const fs::path config = write_config("camera", "[camera]\nsource = \"v4l2\"\ndevice = \"/dev/video0\"\n");
+  const CliResult result = run_cli("--config " + config.string());
+  EXPECT_EQ(result.status, 3) << result.output;
+  EXPECT_NE(result.output.find("live camera is not implemented"), std::string::npos) << result.output;
+  fs::remove_all(config.parent_path());
+}
+
+TEST(EbugBasestationCli, GapNeedsTheEmbeddedFunnel) {
+  const fs::path config = write_config("gap", "[run]\nrobots = 2\n");
+  const CliResult result = run_cli("--config " + config.string() + " --gap-mm 200");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("no embedded funnel"), std::string::npos) << result.output;
+  fs::remove_all(config.parent_path());
+}
+
+TEST(EbugBasestationCli, BadOptionValueIsRefused) {
+  const CliResult result = run_cli("--shape square");
+  EXPECT_NE(result.status, 0);
+  EXPECT_NE(result.output.find("--shape"), std::string::npos) << result.output;
+}
+
+}  // namespace
