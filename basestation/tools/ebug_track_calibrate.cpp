@@ -1,6 +1,5 @@
 // `ebug-track calibrate`: camera intrinsics from images of a chessboard or ChArUco board.
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -10,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "ebug/vision/calibration.h"
+#include "ebug/vision/capture_sources.h"
 #include "ebug_track_commands.h"
 
 namespace ebug::basestation::tools {
@@ -40,9 +40,7 @@ vision::CalibrationBoard board_of(const CalibrateOptions& o) {
 void run_calibrate(const CalibrateOptions& o) {
   std::vector<vision::CalibrationView> views;
   for (const std::string& path : o.images) {
-    std::error_code ignored;
-    cv::Mat image =
-        std::filesystem::is_regular_file(path, ignored) ? cv::imread(path, cv::IMREAD_GRAYSCALE) : cv::Mat();
+    cv::Mat image = vision::read_image_file(path, cv::IMREAD_GRAYSCALE);
     if (image.empty()) throw std::runtime_error("image " + path + ": missing or not a readable image");
     views.push_back({path, image});
   }

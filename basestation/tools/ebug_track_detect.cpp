@@ -1,6 +1,5 @@
 // `ebug-track detect IMAGE...`: one JSON object per detected marker on stdout, one per line.
 #include <cmath>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -10,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "ebug/vision/capture_sources.h"
 #include "ebug/vision/marker_detector.h"
 #include "ebug_track_commands.h"
 
@@ -54,9 +54,7 @@ void run_detect(const DetectOptions& o) {
   const vision::MarkerDetector detector(detector_options);
   int unreadable = 0;
   for (const std::string& path : o.images) {
-    std::error_code ignored;
-    const cv::Mat image =
-        std::filesystem::is_regular_file(path, ignored) ? cv::imread(path, cv::IMREAD_GRAYSCALE) : cv::Mat();
+    const cv::Mat image = vision::read_image_file(path, cv::IMREAD_GRAYSCALE);
     if (image.empty()) {
       std::cerr << "ebug-track: image " << path << ": missing or not a readable image\n";
       ++unreadable;

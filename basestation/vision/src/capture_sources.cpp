@@ -23,6 +23,13 @@ std::string resolution(int width, int height) {
 
 }  // namespace
 
+cv::Mat read_image_file(const std::filesystem::path& path, int imread_flags) {
+  std::error_code ignored;
+  // Checked first so that a missing file is not also reported by OpenCV's own warning.
+  if (!std::filesystem::is_regular_file(path, ignored)) return {};
+  return cv::imread(path.string(), imread_flags);
+}
+
 CameraSource::CameraSource(const CameraSettings& settings) : settings_(settings), drops_(settings.fps) {
   std::error_code ignored;
   if (!std::filesystem::exists(settings_.device, ignored)) {
@@ -108,7 +115,7 @@ ImageFolderSource::ImageFolderSource(const std::filesystem::path& folder, double
 bool ImageFolderSource::read(Frame& frame) {
   if (next_ >= files_.size()) return false;
   const std::filesystem::path& file = files_[next_++];
-  frame.image = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  frame.image = read_image_file(file, cv::IMREAD_UNCHANGED);
   if (frame.image.empty())
     throw std::runtime_error("image " + file.string() + ": cannot be read as an image");
   frame.timestamp_us = static_cast<std::int64_t>(static_cast<double>(stats_.delivered) * 1e6 / fps_);

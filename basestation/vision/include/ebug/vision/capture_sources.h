@@ -12,6 +12,9 @@
 
 namespace ebug::basestation::vision {
 
+// The image in `path` (cv::imread flags), or an empty matrix when the file is missing or not an image.
+cv::Mat read_image_file(const std::filesystem::path& path, int imread_flags);
+
 struct CameraSettings {
   std::string device = "/dev/video0";
   int width = 1280;

@@ -12,9 +12,6 @@ namespace ebug::basestation::vision {
 // A (cells_across + 2 * margin_cells) square CV_8U matrix of 0/1; throws std::out_of_range for a bad ID.
 cv::Mat1b marker_cells(const MarkerKind& kind, int id, int margin_cells = 0);
 
-// The 6x6 data grid of a marker read back from its cells (row-major from the top-left, 1 = white).
-using DataGrid = cv::Mat1b;
-
 }  // namespace ebug::basestation::vision
 
 #endif
