@@ -149,7 +149,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"line", "triangle", "right-triangle"}));
   app.add_option("--robots", options.robots, "number of robots; default 3 (or the config's robots)")
       ->check(CLI::Range(1, static_cast<int>(ebug::core::kMaxFps)));
-  app.add_option("--duration-s", options.duration_s, "simulated time limit in seconds; default 60")
+  app.add_option("--duration-s", options.duration_s,
+                 "simulated time limit in seconds; default 90 (a run also ends once the course is completed "
+                 "and the formation settled)")
       ->check(CLI::Range(0.05, 86400.0));
   app.add_option("--noise", options.noise, "eq. 18 range noise eta (0..1, e.g. 0.2 = 20 %); default 0")
       ->check(CLI::Range(0.0, 1.0));
@@ -160,7 +162,11 @@ int main(int argc, char** argv) {
   app.add_flag("--realtime", options.realtime,
                "pace the simulation to the wall clock (default: as fast as it runs)");
   app.add_flag("--quiet", options.quiet, "no progress lines on stderr");
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    return app.exit(error) == 0 ? 0 : kExitBadInput;  // --help is 0; a bad option is bad input
+  }
 
   spdlog::set_default_logger(spdlog::stderr_color_st("ebug-basestation"));
   spdlog::set_pattern("[%^%l%$] %v");

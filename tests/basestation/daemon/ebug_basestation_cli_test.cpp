@@ -130,8 +130,23 @@ TEST(EbugBasestationCli, GapNeedsTheEmbeddedFunnel) {
 
 TEST(EbugBasestationCli, BadOptionValueIsRefused) {
   const CliResult result = run_cli("--shape square");
-  EXPECT_NE(result.status, 0);
+  EXPECT_EQ(result.status, 2) << result.output;
   EXPECT_NE(result.output.find("--shape"), std::string::npos) << result.output;
+}
+
+TEST(EbugBasestationCli, MissingConfigFileIsRefused) {
+  const CliResult result = run_cli("--config /nonexistent/arena.toml");
+  EXPECT_EQ(result.status, 2) << result.output;
+  EXPECT_NE(result.output.find("/nonexistent/arena.toml"), std::string::npos) << result.output;
+}
+
+TEST(EbugBasestationCli, FewerRobotsRunTheSmallerFormation) {
+  const fs::path out = fresh_dir("two");
+  const CliResult result = run_cli("--robots 2 --shape line --duration-s 2 --quiet --out " + out.string());
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_NE(result.output.find("2 robots"), std::string::npos) << result.output;
+  EXPECT_NE(read_file(out / "summary.json").find("\"robots\": 2"), std::string::npos);
+  fs::remove_all(out);
 }
 
 }  // namespace
