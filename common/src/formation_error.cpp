@@ -30,11 +30,15 @@ FormationError error_components_to_leader(const LeaderTarget& target, float l_sc
   const float l_actual_mm = centre_distance_mm(leader, params);
   // The frame's zero (opposite the formation heading) lies at bearing phi + pi from this robot.
   const float phi_rad = leader.relative_heading_rad;
-  // Only its cosine and sine are used, so theta_actual needs no wrapping into (-pi, pi].
-  const float theta_actual_rad = leader.bearing_rad - phi_rad - kPi;
+  // theta_actual = bearing - phi - pi. Only its cosine and sine are used, and those of x - pi are
+  // minus those of x, so the pi folds into the signs below; one sin_cos_rad() instead of sinf + cosf
+  // saves ~1,100 AVR cycles per LL.
+  float sin_relative = 0.0f;
+  float cos_relative = 0.0f;
+  sin_cos_rad(leader.bearing_rad - phi_rad, &sin_relative, &cos_relative);
   FormationError e{};
-  e.e_forward_mm = l_constraint_mm * target.cos_theta - l_actual_mm * cosf(theta_actual_rad);  // eq. 2
-  e.e_normal_mm = l_constraint_mm * target.sin_theta - l_actual_mm * sinf(theta_actual_rad);   // eq. 3
+  e.e_forward_mm = l_constraint_mm * target.cos_theta + l_actual_mm * cos_relative;  // eq. 2
+  e.e_normal_mm = l_constraint_mm * target.sin_theta + l_actual_mm * sin_relative;   // eq. 3
   e.d_error_mm = 0.0f;
   e.heading_bearing_rad = phi_rad;
   return e;

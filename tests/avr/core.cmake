@@ -23,4 +23,5 @@ ebug_avr_cycle_bench(ebug-motion-bench
 # The formation layer's own scenes (tests/core/avr/formation_cycles.cpp).
 ebug_avr_cycle_bench(ebug-formation-bench
   SOURCES ${PROJECT_SOURCE_DIR}/tests/core/avr/formation_cycles.cpp
-  LIBS ebug_core)
+  LIBS ebug_core
+  BUDGET_MAX 1:32000 2:32000)

@@ -18,6 +18,16 @@ constexpr float rad_to_deg(float rad) {
 // Wraps to (-pi, pi], the range of eq. 11.
 float wrap_rad(float angle_rad);
 
+// sin and cos of one angle from one range reduction (wrap_rad, then to within pi/4 of a multiple of
+// pi/2) and two short polynomials. On the AVR this is ~2,400 cycles against ~3,500 for sinf + cosf,
+// which matters in the control step (docs/performance.md). Within 1e-6 of the exact values for
+// |angle| <= 3 pi; beyond that wrap_rad's fmodf reduction adds its own error (~2e-8 per turn).
+void sin_cos_rad(float angle_rad, float* sin_out, float* cos_out);
+
+// cos alone by the same reduction and one polynomial (~1,400 cycles on the AVR against ~1,800 for
+// cosf), with the same accuracy.
+float cos_rad(float angle_rad);
+
 }  // namespace core
 }  // namespace ebug
 
