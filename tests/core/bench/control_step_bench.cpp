@@ -14,8 +14,8 @@ struct NoMeasure {
 };
 
 // One follower step per iteration (plus the two other robots' steps, which are part of the tick).
-void run_ticks(benchmark::State& state, uint8_t obstacles, float range_mm,
-               float arc_rad = ebug::core::kTwoPi) {
+void run_ticks(benchmark::State& state, uint8_t obstacles, float range_mm, float arc_rad = ebug::core::kTwoPi,
+               uint8_t measured = ebug::bench::kFollower) {
   ebug::bench::Scenario scenario;
   if (!ebug::bench::scenario_setup(&scenario)) {
     state.SkipWithError("the scenario's FP assignment did not complete");
