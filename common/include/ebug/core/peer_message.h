@@ -23,8 +23,8 @@ enum class PeerKind : uint8_t {
   kRebuild = 6,        // (re)run the FP assignment; value = RebuildReason (rebuild.h):
                        //   kStart: from FP 0, subject_id = chosen FL or kNoRobot (closest to the
                        //           destination), shape_index = starting shape, round = new epoch
-                 //   kLost:  from fp_index (the lost robot's FP), subject_id = lost robot, round = new epoch
-                 //   kAdded: subject_id = the new robot asking to join, fp_index = kNoFp, round unused
+  //   kLost:  from fp_index (the lost robot's FP), subject_id = lost robot, round = new epoch
+  //   kAdded: subject_id = the new robot asking to join, fp_index = kNoFp, round unused
   kJoinReply = 7,  // answer to kAdded: fp_index = sender's FP, shape_index = current shape,
                    // round = sender's epoch, value = sender's range to subject_id (mm, < 0 unseen)
   kCount
