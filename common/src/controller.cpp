@@ -70,10 +70,9 @@ void dispatch(const PeerMessage& m, const ControllerInput& in, ControllerState* 
       morph_receive_error(&s->morph, m);
       break;
     case PeerKind::kMorphDecision:
-      if (m.round == s->morph.round || newer_round(m.round, s->morph.round)) {
+      if (morph_accept_decision(&s->morph, m.round)) {
         requests->decision_seen = true;
         requests->decided_shape = m.shape_index;
-        s->morph.round = m.round;  // a robot that missed the round catches up
       }
       break;
     case PeerKind::kRebuild:

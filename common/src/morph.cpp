@@ -22,10 +22,22 @@ void morph_init(MorphState* state) {
   }
   state->has_morphed = false;
   state->last_morph_ms = 0;
+  state->decision_round = 0;
 }
 
 bool morph_timer_allows(const MorphState& state, uint32_t now_ms, const Params& params) {
   return !state.has_morphed || now_ms - state.last_morph_ms >= params.t_morph_ms;
+}
+
+bool morph_accept_decision(MorphState* state, uint16_t round) {
+  if (static_cast<int16_t>(round - state->decision_round) <= 0) {
+    return false;  // this decision, or a newer one, was applied already
+  }
+  state->decision_round = round;
+  if (static_cast<int16_t>(round - state->round) > 0) {
+    state->round = round;
+  }
+  return true;
 }
 
 bool morph_open_round(MorphState* state, uint16_t round) {
@@ -35,9 +47,11 @@ bool morph_open_round(MorphState* state, uint16_t round) {
   }
   const bool has_morphed = state->has_morphed;
   const uint32_t last_morph_ms = state->last_morph_ms;
+  const uint16_t decision_round = state->decision_round;
   morph_init(state);
   state->has_morphed = has_morphed;
   state->last_morph_ms = last_morph_ms;
+  state->decision_round = decision_round;
   state->round = round;
   state->evaluating = true;
   return true;

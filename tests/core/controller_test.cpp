@@ -220,6 +220,43 @@ TEST(Controller, AnObjectWithinRAvoidMorphsToTheShapeTheRobotsAreInAndStaysThere
   EXPECT_GT(swarm.states[0].morph.round, 5);  // it did keep evaluating
 }
 
+TEST(Controller, AFollowerThatOpenedTheNextRoundStillTakesTheLeadersDecision) {
+  // The FL decides round 4 in the same step as a follower, seeing an obstacle, opens round 5: the
+  // decision arrives "older" than the follower's round, yet it is the formation's shape and must be
+  // applied, or the robots chase FPs of different shapes for good (seen in the daemon's funnel run).
+  Swarm swarm;
+  swarm.shapes.count = 2;
+  swarm.shapes.shapes[0] = shape_line3();
+  swarm.shapes.shapes[1] = shape_equilateral_triangle();
+  const uint8_t ids[] = {1, 2, 3};
+  testing::form_still(&swarm, shape_line3(), ids, 3, 3);
+  const int follower = 1;
+  auto step_follower = [&](const PeerMessage& message) {
+    Observation obs;
+    swarm.observe(follower, &obs);
+    PeerMessageList inbox;
+    peer_list_clear(&inbox);
+    peer_list_push(&inbox, message);
+    ControllerInput in{};
+    in.self_id = ids[follower];
+    in.now_ms = swarm.now_ms;
+    in.obs = &obs;
+    in.inbox = &inbox;
+    in.leader = swarm.leader;
+    ASSERT_EQ(
+        controller_step(swarm.params, swarm.shapes, in, &swarm.states[follower], &swarm.outputs[follower]),
+        Status::kOk);
+    swarm.now_ms += swarm.step_ms;
+  };
+  step_follower(PeerMessage{PeerKind::kMorphTrigger, ids[2], kNoRobot, 0, kNoFp, 5, 0.0f});
+  ASSERT_EQ(swarm.states[follower].morph.round, 5);
+  step_follower(PeerMessage{PeerKind::kMorphDecision, ids[0], kNoRobot, 1, kNoFp, 4, 100.0f});
+  EXPECT_EQ(swarm.outputs[follower].shape_index, 1);
+  // A repeated or older decision than the one applied changes nothing.
+  step_follower(PeerMessage{PeerKind::kMorphDecision, ids[0], kNoRobot, 0, kNoFp, 3, 100.0f});
+  EXPECT_EQ(swarm.outputs[follower].shape_index, 1);
+}
+
 TEST(Controller, ModeNamesAreDistinct) {
   EXPECT_STREQ(control_mode_name(ControlMode::kWallFollowing), "wall-following");
   EXPECT_STRNE(control_mode_name(ControlMode::kStopped), control_mode_name(ControlMode::kUnassigned));

@@ -39,12 +39,18 @@ struct MorphState {
   float total_mm[kMaxShapes];
   bool has_morphed;
   uint32_t last_morph_ms;
+  uint16_t decision_round;  // round of the last kMorphDecision applied (0: none yet)
 };
 
 void morph_init(MorphState* state);
 
 // T_morph has passed since the last switch (always true before the first).
 bool morph_timer_allows(const MorphState& state, uint32_t now_ms, const Params& params);
+
+// Whether a kMorphDecision of `round` is to be applied: it is when it is newer than the last decision
+// applied. Decisions come from the FL alone, in round order, so this and not the robot's own (maybe
+// already newer) round decides; a robot that missed the round also catches up its round number.
+bool morph_accept_decision(MorphState* state, uint16_t round);
 
 // Opens round `round` if it is newer than the last one; returns whether it did.
 bool morph_open_round(MorphState* state, uint16_t round);
