@@ -101,3 +101,15 @@ function(ebug_avr_image_checks target)
             -DRAM_MAX=${ARG_RAM_MAX} -DEEPROM_MAX=${ARG_EEPROM_MAX} -P ${EBUG_AVR_TESTS_DIR}/check_size.cmake)
   set_tests_properties(avr_symbols_${target} avr_size_${target} PROPERTIES LABELS "avr")
 endfunction()
+
+# ebug_avr_proof_image(<name> SOURCES <src>... LIBS <lib>... FLASH_MAX <bytes> RAM_MAX <bytes>)
+# An image for the eBug's MCU that links a portable library the way the firmware uses it, so that
+# its size and symbols can be checked (ebug_avr_image_checks) without the rest of the firmware.
+function(ebug_avr_proof_image name)
+  cmake_parse_arguments(ARG "" "FLASH_MAX;RAM_MAX" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS})
+  set_target_properties(${name} PROPERTIES CXX_STANDARD 14 CXX_EXTENSIONS OFF)
+  ebug_avr_image(${name})
+  ebug_avr_image_checks(${name} FLASH_MAX ${ARG_FLASH_MAX} RAM_MAX ${ARG_RAM_MAX})
+endfunction()
