@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio/registry.hpp>
 
 namespace ebug::basestation::vision {
 
@@ -69,12 +70,26 @@ std::string CameraSource::describe() const {
          std::to_string(settings_.fps) + " fps";
 }
 
+namespace {
+
+// cv::VideoCapture::open(path) tries every backend that accepts a filename, gPhoto2 among them, which
+// probes the USB bus for cameras (and leaks libusb's device list) when no decoder takes the file. A
+// video file is never a camera, so only the stream backends other than gPhoto2 are asked.
+bool open_video_file(cv::VideoCapture& capture, const std::string& path) {
+  for (const cv::VideoCaptureAPIs api : cv::videoio_registry::getStreamBackends()) {
+    if (api != cv::CAP_GPHOTO2 && capture.open(path, api)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 VideoFileSource::VideoFileSource(const std::filesystem::path& path) : path_(path) {
   std::error_code ignored;
   if (!std::filesystem::is_regular_file(path_, ignored)) {
     throw std::runtime_error("video file " + path_.string() + ": no such file");
   }
-  if (!capture_.open(path_.string()))
+  if (!open_video_file(capture_, path_.string()))
     throw std::runtime_error("video file " + path_.string() + ": cannot be decoded");
   fps_ = capture_.get(cv::CAP_PROP_FPS);
 }
