@@ -192,13 +192,18 @@ TEST(Controller, OneRobotSeeingAnObstacleScalesTheWholeFormationAndItRecovers) {
   }
 }
 
+// Three robots (`ids`, 3 entries) standing on the line, with the triangle as the shape to morph to.
+void form_line_that_may_become_a_triangle(Swarm* swarm, const uint8_t* ids) {
+  swarm->shapes.count = 2;
+  swarm->shapes.shapes[0] = shape_line3();
+  swarm->shapes.shapes[1] = shape_equilateral_triangle();
+  testing::form_still(swarm, shape_line3(), ids, 3, 3);
+}
+
 TEST(Controller, AnObjectWithinRAvoidMorphsToTheShapeTheRobotsAreInAndStaysThere) {
   Swarm swarm;
-  swarm.shapes.count = 2;
-  swarm.shapes.shapes[0] = shape_line3();
-  swarm.shapes.shapes[1] = shape_equilateral_triangle();
   const uint8_t ids[] = {1, 2, 3};
-  testing::form_still(&swarm, shape_line3(), ids, 3, 3);
+  form_line_that_may_become_a_triangle(&swarm, ids);
   // The followers are pushed onto the triangle's FPs, and the FL meets an obstacle within R_avoid.
   swarm.place_on_shape(shape_equilateral_triangle(), Pose{0.0f, 0.0f, 0.0f});
   swarm.obstacles[0] = testing::PointObstacle{140.0f, 0.0f};  // 80 mm from the FL's edge
@@ -225,11 +230,8 @@ TEST(Controller, AFollowerThatOpenedTheNextRoundStillTakesTheLeadersDecision) {
   // decision arrives "older" than the follower's round, yet it is the formation's shape and must be
   // applied, or the robots chase FPs of different shapes for good (seen in the daemon's funnel run).
   Swarm swarm;
-  swarm.shapes.count = 2;
-  swarm.shapes.shapes[0] = shape_line3();
-  swarm.shapes.shapes[1] = shape_equilateral_triangle();
   const uint8_t ids[] = {1, 2, 3};
-  testing::form_still(&swarm, shape_line3(), ids, 3, 3);
+  form_line_that_may_become_a_triangle(&swarm, ids);
   const int follower = 1;
   auto step_follower = [&](const PeerMessage& message) {
     Observation obs;
