@@ -49,12 +49,12 @@ uint16_t settings_image_encode(const Settings& settings, uint8_t* out) {
   for (uint8_t i = 0; i < kFirmwareCount; ++i) {
     float value = 0.0f;
     firmware_param_get(settings.firmware, static_cast<FirmwareParamId>(i), &value);
-    protocol::F32::write(w, value);
+    protocol::codec_write<protocol::F32>(w, value);
   }
   for (uint8_t i = 0; i < kCoreCount; ++i) {
     float value = 0.0f;
     core::param_get(settings.core, static_cast<core::ParamId>(i), &value);
-    protocol::F32::write(w, value);
+    protocol::codec_write<protocol::F32>(w, value);
   }
   w.u16_le(protocol::crc16(out, w.size()));
   return static_cast<uint16_t>(w.size());
@@ -79,13 +79,13 @@ SettingsLoad settings_image_decode(const uint8_t* image, uint16_t length, Settin
   bool values_ok = true;
   for (uint8_t i = 0; i < n_firmware; ++i) {
     float value = 0.0f;
-    protocol::F32::read(r, &value);
+    protocol::codec_read<protocol::F32>(r, &value);
     values_ok &=
         firmware_param_set(&loaded.firmware, static_cast<FirmwareParamId>(i), value) == core::Status::kOk;
   }
   for (uint8_t i = 0; i < n_core; ++i) {
     float value = 0.0f;
-    protocol::F32::read(r, &value);
+    protocol::codec_read<protocol::F32>(r, &value);
     values_ok &= core::param_set(&loaded.core, static_cast<core::ParamId>(i), value) == core::Status::kOk;
   }
   if (!values_ok || !r.ok() || settings_validate(loaded) != core::Status::kOk) return SettingsLoad::kCorrupt;

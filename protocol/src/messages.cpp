@@ -7,35 +7,57 @@
 namespace ebug {
 namespace protocol {
 
-EBUG_CORE_RECORDS(EBUG_GEN_CORE_CODEC)
-EBUG_PROTOCOL_RECORDS(EBUG_GEN_CODEC)
+const OpArray<kMessageSetOpCount> kMessageSetOps EBUG_FLASH = join_ops(
+    EBUG_CORE_RECORDS(EBUG_GEN_CORE_FAMILY_PART) EBUG_PROTOCOL_RECORDS(EBUG_GEN_FAMILY_PART) kFamilyEnd);
 
 namespace {
 
-// The header, CRC and length checks are shared by every message type; only the body functions
-// differ, so they are passed in (one copy of this code on the AVR instead of one per type).
-typedef void (*BodyWriter)(ByteWriter& w, const void* body);
-typedef void (*BodyReader)(ByteReader& r, void* body);
+// A table rather than a switch: GCC turns a switch over the type ids into a lookup table that
+// the AVR would copy into RAM.
+struct MessageRecord {
+  MessageType type;
+  uint8_t record;
+};
 
-template <class Record>
-void write_body(ByteWriter& w, const void* body) {
-  record_write(w, *static_cast<const Record*>(body));
+const MessageRecord kMessageRecords[] EBUG_FLASH = {
+#define EBUG_LAYOUT_ENTRY(id, Record, Name, json) \
+  {MessageType::k##Name, record_index(SchemaTag(), static_cast<const Record*>(nullptr))},
+    EBUG_MESSAGES(EBUG_LAYOUT_ENTRY)
+#undef EBUG_LAYOUT_ENTRY
+};
+
+Error decode_body(const uint8_t* bytes, size_t length, uint8_t record, void* body) {
+  memset(body, 0, layout_record_size(kMessageSetOps.op, record));
+  ByteReader r(bytes + kMessageHeaderSize, length - kMessageOverhead, Error::kMessageTooShort);
+  layout_read(r, kMessageSetOps.op, record, body);
+  if (!r.ok()) {
+    return r.error;
+  }
+  return r.remaining() == 0 ? Error::kOk : Error::kMessageTooLong;
 }
 
-template <class Record>
-void read_body(ByteReader& r, void* body) {
-  record_read(r, static_cast<Record*>(body));
+}  // namespace
+
+uint8_t message_record(MessageType type) {
+  for (const MessageRecord& entry : kMessageRecords) {
+    MessageRecord candidate;
+    flash_copy(&candidate, &entry, sizeof(candidate));
+    if (candidate.type == type) {
+      return candidate.record;
+    }
+  }
+  return kNoRecord;
 }
 
-Error encode_message(MessageType type, uint8_t sender_id, uint8_t sequence, BodyWriter write,
-                     const void* body, uint8_t* out, size_t capacity, size_t* size) {
+Error message_encode_record(MessageType type, uint8_t sender_id, uint8_t sequence, uint8_t record,
+                            const void* body, uint8_t* out, size_t capacity, size_t* size) {
   ByteWriter w(out, capacity);
   w.u8(kProtocolVersion);
   w.u8(static_cast<uint8_t>(type));
   w.u8(sender_id);
   w.u8(sequence);
   w.u16_le(kSchemaHash);
-  write(w, body);
+  layout_write(w, kMessageSetOps.op, record, body);
   if (!w.ok()) {
     return w.error;
   }
@@ -47,18 +69,8 @@ Error encode_message(MessageType type, uint8_t sender_id, uint8_t sequence, Body
   return Error::kOk;
 }
 
-Error decode_body(const uint8_t* bytes, size_t length, BodyReader read, void* body, size_t body_size) {
-  memset(body, 0, body_size);
-  ByteReader r(bytes + kMessageHeaderSize, length - kMessageOverhead, Error::kMessageTooShort);
-  read(r, body);
-  if (!r.ok()) {
-    return r.error;
-  }
-  return r.remaining() == 0 ? Error::kOk : Error::kMessageTooLong;
-}
-
-Error decode_message(MessageType type, const uint8_t* bytes, size_t length, MessageHeader* header,
-                     BodyReader read, void* body, size_t body_size) {
+Error message_decode_record(MessageType type, const uint8_t* bytes, size_t length, MessageHeader* header,
+                            uint8_t record, void* body) {
   const Error checked = message_check(bytes, length, header);
   if (checked != Error::kOk) {
     return checked;
@@ -66,20 +78,11 @@ Error decode_message(MessageType type, const uint8_t* bytes, size_t length, Mess
   if (header->type != type) {
     return Error::kWrongMessageType;
   }
-  return decode_body(bytes, length, read, body, body_size);
+  return decode_body(bytes, length, record, body);
 }
 
-}  // namespace
-
 bool message_type_known(uint8_t type) {
-  switch (type) {
-#define EBUG_MESSAGE_CASE(id, Record, Name, json) case id:
-    EBUG_MESSAGES(EBUG_MESSAGE_CASE)
-#undef EBUG_MESSAGE_CASE
-    return true;
-    default:
-      return false;
-  }
+  return message_record(static_cast<MessageType>(type)) != kNoRecord;
 }
 
 Error message_check(const uint8_t* bytes, size_t length, MessageHeader* header) {
@@ -108,45 +111,22 @@ Error message_check(const uint8_t* bytes, size_t length, MessageHeader* header) 
   return message_type_known(bytes[1]) ? Error::kOk : Error::kUnknownMessageType;
 }
 
-#define EBUG_DEFINE_MESSAGE_API(id, Record, Name, json)                                              \
-  Error message_encode(uint8_t sender_id, uint8_t sequence, const Record& body, uint8_t* out,        \
-                       size_t capacity, size_t* size) {                                              \
-    return encode_message(MessageType::k##Name, sender_id, sequence, write_body<Record>, &body, out, \
-                          capacity, size);                                                           \
-  }                                                                                                  \
-  Error message_decode(const uint8_t* bytes, size_t length, MessageHeader* header, Record* body) {   \
-    return decode_message(MessageType::k##Name, bytes, length, header, read_body<Record>, body,      \
-                          sizeof(*body));                                                            \
-  }
-EBUG_MESSAGES(EBUG_DEFINE_MESSAGE_API)
-#undef EBUG_DEFINE_MESSAGE_API
-
 Error message_decode_any(const uint8_t* bytes, size_t length, AnyMessage* message) {
   const Error checked = message_check(bytes, length, &message->header);
   if (checked != Error::kOk) {
     return checked;
   }
-  switch (message->header.type) {
-#define EBUG_DECODE_CASE(id, Record, Name, json) \
-  case MessageType::k##Name:                     \
-    return decode_body(bytes, length, read_body<Record>, &message->body.json, sizeof(message->body.json));
-    EBUG_MESSAGES(EBUG_DECODE_CASE)
-#undef EBUG_DECODE_CASE
-  }
-  return Error::kUnknownMessageType;
+  // Every body of the union starts at its beginning.
+  return decode_body(bytes, length, message_record(message->header.type), &message->body);
 }
 
 Error message_encode_any(const AnyMessage& message, uint8_t* out, size_t capacity, size_t* size) {
   const MessageHeader& h = message.header;
-  switch (h.type) {
-#define EBUG_ENCODE_CASE(id, Record, Name, json)                                                        \
-  case MessageType::k##Name:                                                                            \
-    return encode_message(h.type, h.sender_id, h.sequence, write_body<Record>, &message.body.json, out, \
-                          capacity, size);
-    EBUG_MESSAGES(EBUG_ENCODE_CASE)
-#undef EBUG_ENCODE_CASE
+  const uint8_t record = message_record(h.type);
+  if (record == kNoRecord) {
+    return Error::kUnknownMessageType;
   }
-  return Error::kUnknownMessageType;
+  return message_encode_record(h.type, h.sender_id, h.sequence, record, &message.body, out, capacity, size);
 }
 
 }  // namespace protocol

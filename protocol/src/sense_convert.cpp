@@ -3,20 +3,31 @@
 namespace ebug {
 namespace protocol {
 
+namespace {
+
+// Adds one object; false once the observation had no room for it.
+bool add_object(core::Observation* observation, core::ObjectKind kind, uint8_t robot_id, float range_mm,
+                float bearing_rad, float relative_heading_rad) {
+  const core::SensedObject object{kind, robot_id, range_mm, bearing_rad, relative_heading_rad};
+  return core::observation_add(observation, object) == core::Status::kOk;
+}
+
+}  // namespace
+
 core::Status sense_to_observation(const Sense& sense, core::Observation* observation) {
   core::observation_clear(observation, sense.capture_time_ms);
   bool overflow = sense.overflowed;
   for (uint8_t i = 0; i < sense.robot_count; ++i) {
     const SensedRobot& robot = sense.robots[i];
-    const core::SensedObject object{core::ObjectKind::kRobot, robot.robot_id, robot.range_mm,
-                                    robot.bearing_rad, robot.relative_heading_rad};
-    overflow = core::observation_add(observation, object) != core::Status::kOk || overflow;
+    overflow = !add_object(observation, core::ObjectKind::kRobot, robot.robot_id, robot.range_mm,
+                           robot.bearing_rad, robot.relative_heading_rad) ||
+               overflow;
   }
   for (uint8_t i = 0; i < sense.obstacle_count; ++i) {
     const SensedObstacle& obstacle = sense.obstacles[i];
-    const core::SensedObject object{core::ObjectKind::kObstacle, core::kNoRobot, obstacle.range_mm,
-                                    obstacle.bearing_rad, 0.0f};
-    overflow = core::observation_add(observation, object) != core::Status::kOk || overflow;
+    overflow = !add_object(observation, core::ObjectKind::kObstacle, core::kNoRobot, obstacle.range_mm,
+                           obstacle.bearing_rad, 0.0f) ||
+               overflow;
   }
   observation->overflowed = overflow;
   return overflow ? core::Status::kOverflow : core::Status::kOk;

@@ -5,7 +5,8 @@
 namespace ebug {
 namespace protocol {
 
-EBUG_STOCK_RECORDS(EBUG_GEN_CODEC)
+const OpArray<kStockOpCount> kStockOps EBUG_FLASH =
+    join_ops(EBUG_STOCK_RECORDS(EBUG_GEN_FAMILY_PART) kFamilyEnd);
 
 namespace {
 

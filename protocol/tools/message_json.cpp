@@ -140,7 +140,7 @@ struct Reader {
       // The codec itself says whether the value has a wire form.
       uint8_t scratch[8];
       ByteWriter probe(scratch, sizeof(scratch));
-      Codec::write(probe, value);
+      codec_write<Codec>(probe, value);
       if (!probe.ok()) {
         fail(where, "value out of range for its wire type (" + std::string(Codec::tag()) + ")");
       }

@@ -1,35 +1,39 @@
 // Wire codecs of eBug message fields: how one C++ value becomes bytes (little-endian, field by
 // field) and back. Each codec names its wire form (tag) and a number that captures its scale or
-// range (schema_word); both enter the schema hash. Values without a wire representation (out of
-// range, NaN) fail with kFieldOutOfRange on encode; invalid bytes fail the same way on decode.
+// range (schema_word); both enter the schema hash. The work itself is done by the layout
+// interpreter (field_layout.h): a codec only says which FieldOp describes its field (op). Values
+// without a wire representation (out of range, NaN) fail with kFieldOutOfRange on encode; invalid
+// bytes fail the same way on decode.
 #ifndef EBUG_PROTOCOL_CODECS_H
 #define EBUG_PROTOCOL_CODECS_H
 
 #include <stdint.h>
-#include <string.h>
 
 #include "ebug/core/capacity.h"
 #include "ebug/core/params.h"
 #include "ebug/core/peer_message.h"
 #include "ebug/protocol/byte_io.h"
+#include "ebug/protocol/field_layout.h"
 
 namespace ebug {
 namespace protocol {
 
-// Rounds `value * units` to an integer in [lo, hi]; false for NaN or out of range.
-bool quantize(float value, float units, int32_t lo, int32_t hi, int32_t* out);
-
-// The shared body of every Fixed16 codec (one copy on the AVR, not one per scale).
-void fixed16_write(ByteWriter& w, float value, float units, int32_t lo, int32_t hi);
-float fixed16_read(ByteReader& r, float units, bool is_signed);
+// Encodes / decodes one value with its codec, outside a record (host tools, the settings store).
+template <class Codec>
+void codec_write(ByteWriter& w, const typename Codec::Value& value) {
+  value_write(w, Codec::op(0), &value);
+}
+template <class Codec>
+void codec_read(ByteReader& r, typename Codec::Value* value) {
+  value_read(r, Codec::op(0), value);
+}
 
 struct U8 {
   typedef uint8_t Value;
   static constexpr uint8_t kSize = 1;
   static constexpr const char* tag() { return "u8"; }
   static constexpr uint32_t schema_word() { return 0; }
-  static void write(ByteWriter& w, Value v) { w.u8(v); }
-  static void read(ByteReader& r, Value* v) { *v = r.u8(); }
+  static constexpr FieldOp op(uint16_t offset) { return field_op(FieldKind::kU8, offset, 0, 0xFF, 0xFF); }
 };
 
 struct U16 {
@@ -37,8 +41,7 @@ struct U16 {
   static constexpr uint8_t kSize = 2;
   static constexpr const char* tag() { return "u16le"; }
   static constexpr uint32_t schema_word() { return 0; }
-  static void write(ByteWriter& w, Value v) { w.u16_le(v); }
-  static void read(ByteReader& r, Value* v) { *v = r.u16_le(); }
+  static constexpr FieldOp op(uint16_t offset) { return field_op(FieldKind::kU16, offset, 0xFF, 0xFF); }
 };
 
 // Big-endian, for the stock eBug firmware packets.
@@ -47,8 +50,7 @@ struct U16Be {
   static constexpr uint8_t kSize = 2;
   static constexpr const char* tag() { return "u16be"; }
   static constexpr uint32_t schema_word() { return 0; }
-  static void write(ByteWriter& w, Value v) { w.u16_be(v); }
-  static void read(ByteReader& r, Value* v) { *v = r.u16_be(); }
+  static constexpr FieldOp op(uint16_t offset) { return field_op(FieldKind::kU16Be, offset); }
 };
 
 struct U32 {
@@ -56,8 +58,7 @@ struct U32 {
   static constexpr uint8_t kSize = 4;
   static constexpr const char* tag() { return "u32le"; }
   static constexpr uint32_t schema_word() { return 0; }
-  static void write(ByteWriter& w, Value v) { w.u32_le(v); }
-  static void read(ByteReader& r, Value* v) { *v = r.u32_le(); }
+  static constexpr FieldOp op(uint16_t offset) { return field_op(FieldKind::kWord32Le, offset); }
 };
 
 struct I32 {
@@ -65,8 +66,7 @@ struct I32 {
   static constexpr uint8_t kSize = 4;
   static constexpr const char* tag() { return "i32le"; }
   static constexpr uint32_t schema_word() { return 0; }
-  static void write(ByteWriter& w, Value v) { w.u32_le(static_cast<uint32_t>(v)); }
-  static void read(ByteReader& r, Value* v) { *v = static_cast<int32_t>(r.u32_le()); }
+  static constexpr FieldOp op(uint16_t offset) { return field_op(FieldKind::kWord32Le, offset); }
 };
 
 // IEEE 754 binary32, little-endian.
@@ -75,30 +75,16 @@ struct F32 {
   static constexpr uint8_t kSize = 4;
   static constexpr const char* tag() { return "f32le"; }
   static constexpr uint32_t schema_word() { return 0; }
-  static void write(ByteWriter& w, Value v) {
-    uint32_t bits;
-    memcpy(&bits, &v, sizeof(bits));
-    w.u32_le(bits);
-  }
-  static void read(ByteReader& r, Value* v) {
-    const uint32_t bits = r.u32_le();
-    memcpy(v, &bits, sizeof(bits));
-  }
+  static constexpr FieldOp op(uint16_t offset) { return field_op(FieldKind::kWord32Le, offset); }
 };
 
 struct Bool {
+  static_assert(sizeof(bool) == 1, "the interpreter stores the byte as it is");
   typedef bool Value;
   static constexpr uint8_t kSize = 1;
   static constexpr const char* tag() { return "bool8"; }
   static constexpr uint32_t schema_word() { return 0; }
-  static void write(ByteWriter& w, Value v) { w.u8(v ? 1 : 0); }
-  static void read(ByteReader& r, Value* v) {
-    const uint8_t byte = r.u8();
-    if (byte > 1) {
-      r.fail(Error::kFieldOutOfRange);
-    }
-    *v = byte == 1;
-  }
+  static constexpr FieldOp op(uint16_t offset) { return field_op(FieldKind::kU8, offset, 0, 2, 0); }
 };
 
 constexpr uint16_t kNoNoneValue = 0x100;  // no u8 equals it: a BoundedU8 without a "none" value
@@ -112,18 +98,9 @@ struct BoundedU8 {
   static constexpr uint32_t schema_word() {
     return static_cast<uint32_t>(kEnd) | (static_cast<uint32_t>(kNone) << 8);
   }
-  static bool valid(uint8_t v) { return v < kEnd || v == kNone; }
-  static void write(ByteWriter& w, Value v) {
-    if (!valid(v)) {
-      w.fail(Error::kFieldOutOfRange);
-    }
-    w.u8(v);
-  }
-  static void read(ByteReader& r, Value* v) {
-    *v = r.u8();
-    if (r.ok() && !valid(*v)) {
-      r.fail(Error::kFieldOutOfRange);
-    }
+  // Without a "none" value the extra valid value is 0, which is in range anyway.
+  static constexpr FieldOp op(uint16_t offset) {
+    return field_op(FieldKind::kU8, offset, 0, kEnd, kNone > 0xFF ? 0 : static_cast<uint8_t>(kNone));
   }
 };
 
@@ -135,41 +112,44 @@ typedef BoundedU8<core::kMaxShapes, 0xFF> ShapeIndex;
 // An enum stored as one byte, valid in [kFirst, kEnd).
 template <class Enum, uint8_t kFirst, uint8_t kEnd>
 struct EnumU8 {
+  static_assert(sizeof(Enum) == 1, "the interpreter stores the byte as it is");
   typedef Enum Value;
   static constexpr uint8_t kSize = 1;
   static constexpr const char* tag() { return "enum u8"; }
   static constexpr uint32_t schema_word() {
     return static_cast<uint32_t>(kFirst) | (static_cast<uint32_t>(kEnd) << 8);
   }
-  static void write(ByteWriter& w, Value v) {
-    const uint8_t byte = static_cast<uint8_t>(v);
-    if (byte < kFirst || byte >= kEnd) {
-      w.fail(Error::kFieldOutOfRange);
-    }
-    w.u8(byte);
-  }
-  static void read(ByteReader& r, Value* v) {
-    const uint8_t byte = r.u8();
-    if (r.ok() && (byte < kFirst || byte >= kEnd)) {
-      r.fail(Error::kFieldOutOfRange);
-    }
-    *v = static_cast<Enum>(byte);
+  static constexpr FieldOp op(uint16_t offset) {
+    return field_op(FieldKind::kU8, offset, kFirst, kEnd, kFirst);
   }
 };
 
 typedef EnumU8<core::PeerKind, 1, static_cast<uint8_t>(core::PeerKind::kCount)> PeerKindU8;
 typedef EnumU8<core::ParamId, 0, static_cast<uint8_t>(core::ParamId::kCount)> ParamIdU8;
 
-// A float carried as a scaled integer: wire = round(value * kUnits). Int is int16_t or uint16_t.
+// 10^n for n <= 4, or 0xFF when `units` is no such power (the interpreter knows only these).
+constexpr uint8_t decimal_exponent(uint32_t units, uint8_t n = 0) {
+  return units == 1                    ? n
+         : (units % 10 != 0 || n == 4) ? 0xFF
+                                       : decimal_exponent(units / 10, static_cast<uint8_t>(n + 1));
+}
+
+// A float carried as a scaled integer: wire = round(value * kUnits). Int is int16_t or uint16_t,
+// over its whole range (signed without -32768, so that the range is symmetric).
 template <class Int, int32_t kLo, int32_t kHi, uint32_t kUnits>
 struct Fixed16 {
+  static_assert((kLo == -32767 && kHi == 32767) || (kLo == 0 && kHi == 65535), "full int16 or uint16 range");
+  static_assert(decimal_exponent(kUnits) != 0xFF, "units must be 1, 10, 100, 1000 or 10000");
   typedef float Value;
   static constexpr uint8_t kSize = 2;
   static constexpr const char* tag() { return kLo < 0 ? "i16le fixed" : "u16le fixed"; }
   static constexpr uint32_t schema_word() { return kUnits; }
   static constexpr float scale() { return static_cast<float>(kUnits); }
-  static void write(ByteWriter& w, Value v) { fixed16_write(w, v, scale(), kLo, kHi); }
-  static void read(ByteReader& r, Value* v) { *v = fixed16_read(r, scale(), kLo < 0); }
+  static constexpr FieldOp op(uint16_t offset) {
+    return field_op(FieldKind::kScaled16, offset,
+                    static_cast<uint8_t>(kLo < 0 ? Scaled16::kSigned : Scaled16::kUnsigned),
+                    decimal_exponent(kUnits));
+  }
 };
 
 typedef Fixed16<uint16_t, 0, 65535, 1> MmU16;            // 1 mm, 0 .. 65.535 m
@@ -184,19 +164,20 @@ struct AngleQ15 {
   static constexpr uint8_t kSize = 2;
   static constexpr const char* tag() { return "i16le angle pi/32768"; }
   static constexpr uint32_t schema_word() { return 32768; }
-  static void write(ByteWriter& w, Value v);
-  static void read(ByteReader& r, Value* v);
+  static constexpr FieldOp op(uint16_t offset) {
+    return field_op(FieldKind::kScaled16, offset, static_cast<uint8_t>(Scaled16::kAngle));
+  }
 };
 
 // Every core parameter in ParamId order as f32le, through the core's own table (param_get /
 // param_set), so a new parameter changes the layout and (through kCount) the schema hash.
+// Range-checked on decode: kFieldOutOfRange on a bad value.
 struct ParamsF32 {
   typedef core::Params Value;
   static constexpr uint8_t kSize = 4 * static_cast<uint8_t>(core::ParamId::kCount);
   static constexpr const char* tag() { return "params f32le[ParamId]"; }
   static constexpr uint32_t schema_word() { return static_cast<uint32_t>(core::ParamId::kCount); }
-  static void write(ByteWriter& w, const Value& v);
-  static void read(ByteReader& r, Value* v);  // range-checked: kFieldOutOfRange on a bad value
+  static constexpr FieldOp op(uint16_t offset) { return field_op(FieldKind::kCoreParams, offset); }
 };
 
 }  // namespace protocol

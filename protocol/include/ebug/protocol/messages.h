@@ -1,8 +1,8 @@
 // eBug messages inside XBee RF data. Every message is
 //   [0] version  [1] type  [2] sender id  [3] sequence (per sender)  [4..5] schema hash (u16le)
 //   [6..n-3] body, field by field (message_defs.h)  [n-2..n-1] CRC-16 (u16le) over bytes 0..n-3
-// The structs, the encoders and decoders, the schema hash and the host-side visitors below are
-// all expanded from message_defs.h; nothing here names a field by hand.
+// The structs, their ops, the schema hash and the host-side visitors below are all
+// expanded from message_defs.h; nothing here names a field by hand.
 #ifndef EBUG_PROTOCOL_MESSAGES_H
 #define EBUG_PROTOCOL_MESSAGES_H
 
@@ -49,16 +49,33 @@ typedef EnumU8<core::ShapeKind, 0, static_cast<uint8_t>(core::ShapeKind::kCustom
 typedef Fixed16<uint16_t, 0, 65535, 1000> DistanceFactorU16;  // multiples of l_constraint(0), 0.001
 
 // --- records ---------------------------------------------------------------------------------------
+// The core's records and the protocol's are one family: one table of ops, kMessageSetOps.
 EBUG_CORE_RECORDS(EBUG_GEN_CORE_TYPEDEF)
 EBUG_PROTOCOL_RECORDS(EBUG_GEN_FORWARD)
-EBUG_PROTOCOL_RECORDS(EBUG_GEN_DECLARE_CODEC)
-EBUG_CORE_RECORDS(EBUG_GEN_CORE_DECLARE_CODEC)
+
+enum MessageSetIndex : uint16_t {
+  EBUG_CORE_RECORDS(EBUG_GEN_CORE_INDEX) EBUG_PROTOCOL_RECORDS(EBUG_GEN_INDEX) kMessageSetEnd,
+  kMessageSetOpCount
+};
+static_assert(kMessageSetOpCount <= 256, "records are found by a one-byte index");
+extern const OpArray<kMessageSetOpCount> kMessageSetOps EBUG_FLASH;
+
+#define EBUG_MESSAGE_SET_API(Name) EBUG_GEN_RECORD_API(Name, kMessageSetOps.op)
+#define EBUG_MESSAGE_SET_CORE_API(Name, CoreType) EBUG_MESSAGE_SET_API(Name)
+EBUG_PROTOCOL_RECORDS(EBUG_GEN_DECLARE_SCHEMA)
+EBUG_CORE_RECORDS(EBUG_GEN_CORE_DECLARE_SCHEMA)
+EBUG_PROTOCOL_RECORDS(EBUG_MESSAGE_SET_API)
+EBUG_CORE_RECORDS(EBUG_MESSAGE_SET_CORE_API)
+#undef EBUG_MESSAGE_SET_CORE_API
+#undef EBUG_MESSAGE_SET_API
 
 typedef Nested<CoreShape> CoreShapeNested;
 
 EBUG_PROTOCOL_RECORDS(EBUG_GEN_STRUCT)
 EBUG_CORE_RECORDS(EBUG_GEN_CORE_SCHEMA)
 EBUG_PROTOCOL_RECORDS(EBUG_GEN_SCHEMA)
+EBUG_CORE_RECORDS(EBUG_GEN_CORE_OPS)
+EBUG_PROTOCOL_RECORDS(EBUG_GEN_OPS)
 
 // --- messages --------------------------------------------------------------------------------------
 #define EBUG_MESSAGE_ENUMERATOR(id, Record, Name, json) k##Name = id,
@@ -93,15 +110,32 @@ bool message_type_known(uint8_t type);
 // first six bytes whenever there are that many (so an error can name the peer's version and hash).
 Error message_check(const uint8_t* bytes, size_t length, MessageHeader* header);
 
+// What the typed functions below call: one encoder and one decoder for every message type,
+// driven by the body's ops. `record` must be the index (in kMessageSetOps) of type's body.
+Error message_encode_record(MessageType type, uint8_t sender_id, uint8_t sequence, uint8_t record,
+                            const void* body, uint8_t* out, size_t capacity, size_t* size);
+Error message_decode_record(MessageType type, const uint8_t* bytes, size_t length, MessageHeader* header,
+                            uint8_t record, void* body);
+
+constexpr uint8_t kNoRecord = 0xFF;
+// The index of a message type's body record; kNoRecord for a type the message set does not have.
+uint8_t message_record(MessageType type);
+
 // Typed encode / decode for every message, e.g.
 //   message_encode(sender, sequence, drive, buffer, sizeof buffer, &size)
 //   message_decode(bytes, length, &header, &drive)   // kWrongMessageType if it is not a DRIVE
-#define EBUG_DECLARE_MESSAGE_API(id, Record, Name, json)                                          \
-  Error message_encode(uint8_t sender_id, uint8_t sequence, const Record& body, uint8_t* out,     \
-                       size_t capacity, size_t* size);                                            \
-  Error message_decode(const uint8_t* bytes, size_t length, MessageHeader* header, Record* body); \
-  constexpr MessageType message_type_of(const Record*) {                                          \
-    return MessageType::k##Name;                                                                  \
+#define EBUG_DECLARE_MESSAGE_API(id, Record, Name, json)                                                  \
+  inline Error message_encode(uint8_t sender_id, uint8_t sequence, const Record& body, uint8_t* out,      \
+                              size_t capacity, size_t* size) {                                            \
+    return message_encode_record(MessageType::k##Name, sender_id, sequence,                               \
+                                 record_index(SchemaTag(), &body), &body, out, capacity, size);           \
+  }                                                                                                       \
+  inline Error message_decode(const uint8_t* bytes, size_t length, MessageHeader* header, Record* body) { \
+    return message_decode_record(MessageType::k##Name, bytes, length, header,                             \
+                                 record_index(SchemaTag(), body), body);                                  \
+  }                                                                                                       \
+  constexpr MessageType message_type_of(const Record*) {                                                  \
+    return MessageType::k##Name;                                                                          \
   }
 EBUG_MESSAGES(EBUG_DECLARE_MESSAGE_API)
 #undef EBUG_DECLARE_MESSAGE_API

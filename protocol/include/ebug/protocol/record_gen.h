@@ -1,20 +1,26 @@
 // The generators that turn a record's field list (EBUG_RECORD_<Name>(F, A), see message_defs.h)
-// into a struct, its encoder and decoder, its constexpr schema hash and a visitor for host tools.
-// Every record of messages.h and stock_firmware.h goes through these, so there is one encoder and
-// one decoder per idea, not one per message.
+// into a struct, its ops (field_layout.h), its constexpr schema hash and a visitor for host tools.
+// Every record of messages.h and stock_firmware.h goes through these; encoding and decoding is the
+// one layout interpreter, so no record has code of its own.
+//
+// A family header (messages.h, stock_firmware.h) expands, in this order: FORWARD, the index enum
+// (EBUG_GEN_INDEX, then an end marker and the op count), DECLARE_SCHEMA, RECORD_API (naming the
+// family table), STRUCT, SCHEMA, OPS, VISIT; its .cpp defines the family table with FAMILY_PART.
 #ifndef EBUG_PROTOCOL_RECORD_GEN_H
 #define EBUG_PROTOCOL_RECORD_GEN_H
 
+#include <stddef.h>
 #include <stdint.h>
 
 #include "ebug/protocol/byte_io.h"
 #include "ebug/protocol/error.h"
+#include "ebug/protocol/field_layout.h"
 #include "ebug/protocol/schema_hash.h"
 
 namespace ebug {
 namespace protocol {
 
-struct SchemaTag {};  // brings record_schema into argument-dependent lookup for core types
+struct SchemaTag {};  // brings record_schema / record_index into argument-dependent lookup for core types
 
 template <bool kWide>
 struct CountType {
@@ -33,37 +39,25 @@ struct Nested {
   static constexpr uint32_t schema_word() {
     return record_schema(SchemaTag(), kSchemaSeed, static_cast<const Record*>(nullptr));
   }
-  static void write(ByteWriter& w, const Value& v) { record_write(w, v); }
-  static void read(ByteReader& r, Value* v) { record_read(r, v); }
+  static constexpr FieldOp op(uint16_t offset) {
+    return field_op(FieldKind::kNested, offset, 0, 0,
+                    record_index(SchemaTag(), static_cast<const Record*>(nullptr)));
+  }
 };
 
-// Arrays: the count (u8, or u16le when the capacity exceeds 255), then the items. The loops are
-// shared by every array (items passed by address and size); only the per-item call is typed.
-typedef void (*ItemWriter)(ByteWriter& w, const void* item);
-typedef void (*ItemReader)(ByteReader& r, void* item);
-void write_items(ByteWriter& w, uint16_t count, const void* items, uint16_t item_size, uint16_t capacity,
-                 ItemWriter write);
-// Returns the count read (0 on error).
-uint16_t read_items(ByteReader& r, void* items, uint16_t item_size, uint16_t capacity, ItemReader read);
-
-template <class Item>
-void write_one(ByteWriter& w, const void* item) {
-  record_write(w, *static_cast<const Item*>(item));
+// The count of an array, range-checked against its capacity (see field_layout.h).
+constexpr bool array_count_wide(uint32_t capacity) {
+  return capacity > 255;
 }
-template <class Item>
-void read_one(ByteReader& r, void* item) {
-  record_read(r, static_cast<Item*>(item));
+constexpr FieldOp array_count_op(uint16_t offset, uint32_t capacity) {
+  return array_count_wide(capacity)
+             ? field_op(FieldKind::kU16, offset, static_cast<uint8_t>(capacity & 0xFF),
+                        static_cast<uint8_t>(capacity >> 8))
+             : field_op(FieldKind::kU8, offset, 0, static_cast<uint8_t>(capacity + 1), 0);
 }
 
-template <class Count, class Item>
-void record_write_array(ByteWriter& w, Count count, const Item* items, uint16_t capacity) {
-  write_items(w, count, items, sizeof(Item), capacity, write_one<Item>);
-}
-
-template <class Count, class Item>
-void record_read_array(ByteReader& r, Count* count, Item* items, uint16_t capacity) {
-  *count = static_cast<Count>(read_items(r, items, sizeof(Item), capacity, read_one<Item>));
-}
+// Ends a family table: an empty record (see EBUG_GEN_FAMILY_PART).
+constexpr OpArray<1> kFamilyEnd = {{field_op(FieldKind::kRecord, 0, 0)}};
 
 }  // namespace protocol
 }  // namespace ebug
@@ -71,10 +65,27 @@ void record_read_array(ByteReader& r, Count* count, Item* items, uint16_t capaci
 // --- generators (use inside namespace ebug::protocol) ----------------------------------------------
 #define EBUG_GEN_FORWARD(Name) struct Name;
 
-#define EBUG_GEN_DECLARE_CODEC(Name)                \
-  void record_write(ByteWriter& w, const Name& in); \
-  void record_read(ByteReader& r, Name* out);       \
-  constexpr uint32_t record_schema(SchemaTag, uint32_t hash, const Name*);
+// The number of ops of a record: its header, one per field, two per array (count and items).
+#define EBUG_GEN_OPS_FIELD(codec, member) +1
+#define EBUG_GEN_OPS_ARRAY(Record, count, items, capacity) +2
+#define EBUG_GEN_OP_COUNT(Name) (1 EBUG_RECORD_##Name(EBUG_GEN_OPS_FIELD, EBUG_GEN_OPS_ARRAY))
+
+// Enumerators of a family's index enum: each record's first op follows the previous record's last.
+#define EBUG_GEN_INDEX(Name) kOpsOf##Name, kOpsOf##Name##Last = kOpsOf##Name + EBUG_GEN_OP_COUNT(Name) - 1,
+
+#define EBUG_GEN_DECLARE_SCHEMA(Name) constexpr uint32_t record_schema(SchemaTag, uint32_t hash, const Name*);
+
+// `family` is the family table (a const FieldOp*); the record is at its index in it.
+#define EBUG_GEN_RECORD_API(Name, family)                   \
+  constexpr uint8_t record_index(SchemaTag, const Name*) {  \
+    return kOpsOf##Name;                                    \
+  }                                                         \
+  inline void record_write(ByteWriter& w, const Name& in) { \
+    layout_write(w, family, kOpsOf##Name, &in);             \
+  }                                                         \
+  inline void record_read(ByteReader& r, Name* out) {       \
+    layout_read(r, family, kOpsOf##Name, out);              \
+  }
 
 #define EBUG_GEN_STRUCT_FIELD(codec, member) codec::Value member;
 #define EBUG_GEN_STRUCT_ARRAY(Record, count, items, capacity) \
@@ -118,28 +129,41 @@ void record_read_array(ByteReader& r, Count* count, Item* items, uint16_t capaci
     EBUG_RECORD_##Name(EBUG_GEN_VISIT_FIELD, EBUG_GEN_VISIT_ARRAY) \
   }
 
-// Definitions of record_write / record_read (in one .cpp per record family).
-#define EBUG_GEN_WRITE_FIELD(codec, member) codec::write(w, in.member);
-#define EBUG_GEN_WRITE_ARRAY(Record, count, items, capacity) \
-  record_write_array(w, in.count, in.items, capacity);
-#define EBUG_GEN_READ_FIELD(codec, member) codec::read(r, &out->member);
-#define EBUG_GEN_READ_ARRAY(Record, count, items, capacity) \
-  record_read_array(r, &out->count, out->items, capacity);
-#define EBUG_GEN_CODEC(Name)                                       \
-  void record_write(ByteWriter& w, const Name& in) {               \
-    (void)w, (void)in; /* a record may have no fields */           \
-    EBUG_RECORD_##Name(EBUG_GEN_WRITE_FIELD, EBUG_GEN_WRITE_ARRAY) \
-  }                                                                \
-  void record_read(ByteReader& r, Name* out) {                     \
-    (void)r, (void)out;                                            \
-    EBUG_RECORD_##Name(EBUG_GEN_READ_FIELD, EBUG_GEN_READ_ARRAY)   \
+// A record's ops, layout_of_<Name>::kOps (a constant: only the family table is stored).
+#define EBUG_GEN_OPS_OF_FIELD(codec, member) codec::op(offsetof(Self, member)),
+#define EBUG_GEN_OPS_OF_ARRAY(Record, count, items, capacity)       \
+  array_count_op(offsetof(Self, count), capacity),                  \
+      field_op(FieldKind::kArrayItems, offsetof(Self, items), 0, 0, \
+               record_index(SchemaTag(), static_cast<const Record*>(nullptr))),
+// A count member must be as wide as the count on the wire, and the capacity must fit its op.
+#define EBUG_GEN_CHECK_FIELD(codec, member)
+#define EBUG_GEN_CHECK_ARRAY(Record, count, items, capacity)                                            \
+  static_assert(sizeof(Self::count) == (array_count_wide(capacity) ? 2u : 1u), "count width");          \
+  static_assert(static_cast<uint32_t>(capacity) <= 0xFFFFu && static_cast<uint32_t>(capacity) != 0xFFu, \
+                "array capacity");
+// clang-format off
+#define EBUG_GEN_OPS(Name)                                                                     \
+  namespace layout_of_##Name {                                                                 \
+  typedef Name Self;                                                                           \
+  EBUG_RECORD_##Name(EBUG_GEN_CHECK_FIELD, EBUG_GEN_CHECK_ARRAY)                               \
+  static_assert(EBUG_GEN_OP_COUNT(Name) <= 256, "ops of one record");                          \
+  constexpr OpArray<EBUG_GEN_OP_COUNT(Name)> kOps = {{                                         \
+      field_op(FieldKind::kRecord, sizeof(Self), EBUG_GEN_OP_COUNT(Name) - 1),                 \
+      EBUG_RECORD_##Name(EBUG_GEN_OPS_OF_FIELD, EBUG_GEN_OPS_OF_ARRAY)}};                      \
   }
+// clang-format on
+
+// The family table: join_ops(EBUG_..._RECORDS(EBUG_GEN_FAMILY_PART) kFamilyEnd), where kFamilyEnd
+// is an empty record that ends the table (the index enum counts it).
+#define EBUG_GEN_FAMILY_PART(Name) layout_of_##Name::kOps,
 
 // Core types (R(Name, CoreType) lists) reuse the same generators.
 #define EBUG_GEN_CORE_TYPEDEF(Name, CoreType) typedef CoreType Name;
-#define EBUG_GEN_CORE_DECLARE_CODEC(Name, CoreType) EBUG_GEN_DECLARE_CODEC(Name)
+#define EBUG_GEN_CORE_INDEX(Name, CoreType) EBUG_GEN_INDEX(Name)
+#define EBUG_GEN_CORE_DECLARE_SCHEMA(Name, CoreType) EBUG_GEN_DECLARE_SCHEMA(Name)
+#define EBUG_GEN_CORE_OPS(Name, CoreType) EBUG_GEN_OPS(Name)
+#define EBUG_GEN_CORE_FAMILY_PART(Name, CoreType) EBUG_GEN_FAMILY_PART(Name)
 #define EBUG_GEN_CORE_SCHEMA(Name, CoreType) EBUG_GEN_SCHEMA(Name)
 #define EBUG_GEN_CORE_VISIT(Name, CoreType) EBUG_GEN_VISIT(Name)
-#define EBUG_GEN_CORE_CODEC(Name, CoreType) EBUG_GEN_CODEC(Name)
 
 #endif

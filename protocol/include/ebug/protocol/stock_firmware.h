@@ -119,10 +119,18 @@ uint8_t stock_drive_byte(StockMicrostep mode, bool forward, bool rgb_on);
   S(0, 0x03, 0x00, StockEmpty, temperature_request)          \
   S(1, 0x03, 0x00, StockTemperature, temperature_response)
 
+// One family, one table of ops: kStockOps.
 EBUG_STOCK_RECORDS(EBUG_GEN_FORWARD)
-EBUG_STOCK_RECORDS(EBUG_GEN_DECLARE_CODEC)
+enum StockIndex : uint16_t { EBUG_STOCK_RECORDS(EBUG_GEN_INDEX) kStockEnd, kStockOpCount };
+static_assert(kStockOpCount <= 256, "records are found by a one-byte index");
+extern const OpArray<kStockOpCount> kStockOps EBUG_FLASH;
+#define EBUG_STOCK_API(Name) EBUG_GEN_RECORD_API(Name, kStockOps.op)
+EBUG_STOCK_RECORDS(EBUG_GEN_DECLARE_SCHEMA)
+EBUG_STOCK_RECORDS(EBUG_STOCK_API)
+#undef EBUG_STOCK_API
 EBUG_STOCK_RECORDS(EBUG_GEN_STRUCT)
 EBUG_STOCK_RECORDS(EBUG_GEN_SCHEMA)
+EBUG_STOCK_RECORDS(EBUG_GEN_OPS)
 EBUG_STOCK_RECORDS(EBUG_GEN_VISIT)
 
 #define EBUG_STOCK_ENUMERATOR(klass, type, subtype, Record, name) name,
