@@ -125,8 +125,19 @@ const char* app_state_name(AppState state) {
 }
 
 void app_apply_settings(App* app) {
-  app->drive.limits = limits_of(app->settings.firmware);
-  // A new microstep setting reaches the drivers the next time they are enabled (from rest).
+  const Hal& hal = *app->hal;
+  const FirmwareSettings& s = app->settings.firmware;
+  app->drive.limits = limits_of(s);
+  hal.stepper_set_microstep(hal.context, s.microstep);
+  // The robot keeps its twist; the wheels take the step rates of the new geometry and limits.
+  if (app->drive.enabled) app_drive_twist(app, app->command_v_mm_s, app->command_omega_rad_s);
+  // A shorter period starts now instead of after the rest of the old one.
+  const uint32_t now = app_now(*app);
+  if (s.telemetry_period_ms != 0 && !reached(now + s.telemetry_period_ms, app->next_telemetry_ms)) {
+    app->next_telemetry_ms = now + s.telemetry_period_ms;
+  }
+  if (!reached(now + s.control_period_ms, app->next_control_ms))
+    app->next_control_ms = now + s.control_period_ms;
 }
 
 void app_drive_twist(App* app, float v_mm_s, float omega_rad_s) {

@@ -24,7 +24,9 @@ void app_drive_twist(App* app, float v_mm_s, float omega_rad_s);
 // A valid command arrived: link supervision restarts, an idle or stopped robot takes up `mode`.
 // False when the robot cannot act on commands now (boot, fault).
 bool app_accept_command(App* app, AppState mode);
-// Re-derives the stepper limits and the drive geometry after a settings change.
+// Puts changed settings in force at once: stepper limits, microstep, the wheel rates of the twist
+// being driven (new geometry), the telemetry and control schedules. The robot id, timeouts and
+// fault limits are read where they are used.
 void app_apply_settings(App* app);
 
 // app_receive.cpp: the XBee parser's callbacks.

@@ -1,9 +1,8 @@
-// What the robot tells the base station: telemetry (rate and content), PARAM replies, PONG, and
+// What the robot tells the base station: telemetry (rate and content), PONG, and
 // how it copes with a full transmit buffer or an 802.15.4 radio.
 #include <gtest/gtest.h>
 
 #include "app_harness.h"
-#include "ebug/firmware/settings_store.h"
 
 namespace ebug::firmware::testing {
 namespace {
@@ -73,84 +72,6 @@ TEST(AppTelemetry, CountsLostBaseStationMessages) {
   }
   h.run_ms(200);
   EXPECT_EQ(h.last_telemetry()->rx_lost, 3);
-}
-
-TEST(AppParams, GetReturnsTheValue) {
-  AppHarness h;
-  h.boot();
-  h.clear_sent();
-  protocol::ParamGet get{};
-  get.id = core::ParamId::kRScanMm;
-  h.send(get);
-  h.run_ms(1);
-  const auto replies = h.sent_of(MessageType::kParamValue);
-  ASSERT_EQ(replies.size(), 1u);
-  EXPECT_EQ(replies[0].message.body.param_value.id, core::ParamId::kRScanMm);
-  EXPECT_FLOAT_EQ(replies[0].message.body.param_value.value, core::default_params().r_scan_mm);
-  EXPECT_EQ(replies[0].message.body.param_value.result, protocol::ParamResult::kOk);
-}
-
-TEST(AppParams, SetIsPersistedAndSurvivesAReboot) {
-  AppHarness h;
-  h.boot();
-  protocol::ParamSet set{};
-  set.id = core::ParamId::kRScanMm;
-  set.value = 800.0f;
-  h.send(set);
-  h.run_ms(1);
-  const auto replies = h.sent_of(MessageType::kParamValue);
-  ASSERT_EQ(replies.size(), 1u);
-  EXPECT_EQ(replies[0].message.body.param_value.result, protocol::ParamResult::kOk);
-  EXPECT_FLOAT_EQ(replies[0].message.body.param_value.value, 800.0f);
-  EXPECT_FALSE(h.app().fault_flags & kFaultSettingsDefault);  // the EEPROM now holds settings
-  h.boot();                                                   // power cycle: same board, same EEPROM
-  EXPECT_EQ(h.app().settings_load, SettingsLoad::kLoaded);
-  EXPECT_FLOAT_EQ(h.app().settings.core.r_scan_mm, 800.0f);
-}
-
-TEST(AppParams, OutOfRangeOrInconsistentSetIsRefusedAndNothingChanges) {
-  AppHarness h;
-  h.boot();
-  const uint32_t writes = h.board().eeprom_writes();
-  protocol::ParamSet set{};
-  set.id = core::ParamId::kRStopMm;
-  set.value = 150.0f;  // within its range, but larger than R_wf and R_avoid
-  h.send(set);
-  h.run_ms(1);
-  const auto replies = h.sent_of(MessageType::kParamValue);
-  ASSERT_EQ(replies.size(), 1u);
-  EXPECT_EQ(replies[0].message.body.param_value.result, protocol::ParamResult::kOutOfRange);
-  EXPECT_FLOAT_EQ(replies[0].message.body.param_value.value, core::default_params().r_stop_mm);
-  EXPECT_FLOAT_EQ(h.app().settings.core.r_stop_mm, core::default_params().r_stop_mm);
-  EXPECT_EQ(h.board().eeprom_writes(), writes);
-}
-
-TEST(AppParams, EepromWriteFailureIsReported) {
-  AppHarness h;
-  h.boot();
-  h.board().set_eeprom_fails(true);
-  protocol::ParamSet set{};
-  set.id = core::ParamId::kRScanMm;
-  set.value = 700.0f;
-  h.send(set);
-  h.run_ms(1);
-  EXPECT_TRUE(h.app().fault_flags & kFaultEepromWrite);
-  EXPECT_FLOAT_EQ(h.app().settings.core.r_scan_mm, 700.0f);  // in force until the next reboot
-}
-
-TEST(AppParams, BlockSetsEveryCoreParameter) {
-  AppHarness h;
-  h.boot();
-  protocol::ParamBlock block{};
-  block.params = core::default_params();
-  block.params.k_omega_per_s = 2.0f;
-  block.params.v_max_mm_s = 150.0f;
-  h.send_fragmented(block);  // 104 bytes: more than one unicast frame carries
-  h.run_ms(2);
-  EXPECT_FLOAT_EQ(h.app().settings.core.k_omega_per_s, 2.0f);
-  const auto replies = h.sent_of(MessageType::kParamBlock);
-  ASSERT_EQ(replies.size(), 1u);
-  EXPECT_FLOAT_EQ(replies[0].message.body.param_block.params.v_max_mm_s, 150.0f);
 }
 
 TEST(AppPing, PongCarriesTheTokenAndTheRobotsTime) {

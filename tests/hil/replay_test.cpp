@@ -188,6 +188,43 @@ TEST(Replay, ALogReplaysBitForBitTheSame) {
   std::filesystem::remove(path);
 }
 
+TEST(Replay, AScriptedParamSetGivesTheRobotANewIdThatItAnswersTo) {
+  auto batch_for = [](int sequence, int robot_id) {
+    return rx_frame({{"type", "drive_batch"},
+                     {"sender_id", 254},
+                     {"sequence", sequence},
+                     {"body", {{"ttl_ms", 500}, {"entries", {{{"robot_id", robot_id}, {"v_mm_s", 50.0}}}}}}});
+  };
+  std::vector<TimedFrame> frames;
+  int sequence = 0;
+  frames.push_back(
+      at_ms(0, rx_frame({{"type", "param_set"},
+                         {"sender_id", 254},
+                         {"sequence", ++sequence},
+                         {"body", {{"id", 0x80}, {"value", 5.0}}}})));  // robot_id (blank EEPROM: 0)
+  for (int t = 100; t < 2000; t += 100) frames.push_back(at_ms(t, batch_for(++sequence, t < 1000 ? 0 : 5)));
+  const ReplayResult result = replay(frames);
+
+  EXPECT_EQ(at(result, 1000).left_steps, 0);  // entries for the old id: another robot's
+  EXPECT_NEAR(distance_mm(at(result, 1200).pose, at(result, 1800).pose), 50.0 * 0.6, 1.0);
+  int replies = 0;
+  for (const std::string& line : frame_json_lines(capture_frames(result.sent))) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    if (!j.contains("frame") || !j["frame"].contains("message")) continue;
+    const nlohmann::json& message = j["frame"]["message"];
+    if (message["type"] == "param_value") {
+      ++replies;
+      EXPECT_EQ(message["sender_id"], 5);  // already from the new id
+      EXPECT_EQ(message["body"]["id"], 0x80);
+      EXPECT_EQ(message["body"]["value"], 5.0);
+      EXPECT_EQ(message["body"]["result"], 0);  // kOk
+    } else if (message["type"] == "telemetry" && j["t_ms"].get<double>() > 10.0) {
+      EXPECT_EQ(message["sender_id"], 5);
+    }
+  }
+  EXPECT_EQ(replies, 1);
+}
+
 TEST(Replay, DrivingFasterThanTheMotorsPullOutLosesSteps) {
   std::vector<TimedFrame> frames;
   int sequence = 0;

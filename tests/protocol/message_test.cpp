@@ -378,6 +378,35 @@ TEST(Messages, AnglesStayInHalfOpenRange) {
   }
 }
 
+TEST(Messages, ParamKeysBeyondTheCoreParametersStillDecode) {
+  // Device settings (from kDeviceParamBase) and keys nobody defines travel as they are: the device
+  // answers a key it lacks with kNotFound; the decoder does not drop the message.
+  for (const uint8_t key : {param_key(core::ParamId::kRScanMm), device_param_key(0), device_param_key(2),
+                            static_cast<uint8_t>(core::ParamId::kCount), uint8_t{0x7F}, uint8_t{0xFF}}) {
+    MessageHeader header;
+    const Bytes set_wire = encode(ParamSet{key, 41.5f});
+    ASSERT_EQ(set_wire.size(), kMessageOverhead + 5u);
+    EXPECT_EQ(set_wire[6], key);
+    ParamSet set{};
+    ASSERT_EQ(message_decode(set_wire.data(), set_wire.size(), &header, &set), Error::kOk) << int{key};
+    EXPECT_EQ(set.id, key);
+    EXPECT_FLOAT_EQ(set.value, 41.5f);
+
+    const Bytes get_wire = encode(ParamGet{key});
+    ParamGet get{};
+    ASSERT_EQ(message_decode(get_wire.data(), get_wire.size(), &header, &get), Error::kOk) << int{key};
+    EXPECT_EQ(get.id, key);
+
+    const Bytes value_wire = encode(ParamValue{key, 0.0f, ParamResult::kNotFound});
+    ParamValue value{};
+    ASSERT_EQ(message_decode(value_wire.data(), value_wire.size(), &header, &value), Error::kOk) << int{key};
+    EXPECT_EQ(value.id, key);
+    EXPECT_EQ(value.result, ParamResult::kNotFound);
+  }
+  EXPECT_EQ(device_param_key(0), 0x80);
+  EXPECT_EQ(param_key(core::ParamId::kRScanMm), static_cast<uint8_t>(core::ParamId::kRScanMm));
+}
+
 // --- schema hash ------------------------------------------------------------------------------------
 }  // namespace
 
@@ -397,6 +426,9 @@ namespace schema_test {
 #define EBUG_RECORD_Rescaled(F, A) \
   F(U8, x)                         \
   F(RateRadS, y)
+#define EBUG_RECORD_Rekeyed(F, A) \
+  F(ParamKeyU8, x)                \
+  F(U16, y)
 #define EBUG_RECORD_Listed4(F, A) A(Base, count, items, 4)
 #define EBUG_RECORD_Listed5(F, A) A(Base, count, items, 5)
 #define EBUG_SCHEMA_TEST_RECORDS(R) \
@@ -405,6 +437,7 @@ namespace schema_test {
   R(Retyped)                        \
   R(Reordered)                      \
   R(Rescaled)                       \
+  R(Rekeyed)                        \
   R(Listed4)                        \
   R(Listed5)
 EBUG_SCHEMA_TEST_RECORDS(EBUG_GEN_FORWARD)
@@ -419,8 +452,8 @@ constexpr uint32_t hash_of() {
 
 TEST(SchemaHash, AnyChangeToADefinitionChangesIt) {
   constexpr uint32_t hashes[] = {hash_of<Base>(),      hash_of<Renamed>(),  hash_of<Retyped>(),
-                                 hash_of<Reordered>(), hash_of<Rescaled>(), hash_of<Listed4>(),
-                                 hash_of<Listed5>()};
+                                 hash_of<Reordered>(), hash_of<Rescaled>(), hash_of<Rekeyed>(),
+                                 hash_of<Listed4>(),   hash_of<Listed5>()};
   for (size_t i = 0; i < std::size(hashes); ++i) {
     for (size_t j = i + 1; j < std::size(hashes); ++j) {
       EXPECT_NE(hashes[i], hashes[j]) << i << " vs " << j;

@@ -142,7 +142,7 @@ int main() {
       static Telemetry telemetry;
       send(telemetry);
       send(g_in.peer);
-      send(ParamValue{ebug::core::ParamId::kRAvoidMm, 1.0f, ParamResult::kOk});
+      send(ParamValue{param_key(ebug::core::ParamId::kRAvoidMm), 1.0f, ParamResult::kOk});
     }
   }
 }

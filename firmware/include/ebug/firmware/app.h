@@ -54,6 +54,12 @@ constexpr uint8_t kFirmwareVersionMajor = 0;
 constexpr uint8_t kFirmwareVersionMinor = 1;
 constexpr uint8_t kFirmwareVersionPatch = 0;
 
+// The PARAM key of a firmware setting: the device keys of the protocol, numbered by FirmwareParamId
+// (robot_id is key 0x80). Keys below protocol::kDeviceParamBase are the core's ParamId.
+constexpr uint8_t firmware_param_key(FirmwareParamId id) {
+  return protocol::device_param_key(static_cast<uint8_t>(id));
+}
+
 // The states are protocol::RobotMode, so what telemetry carries is what the application is in.
 typedef protocol::RobotMode AppState;
 

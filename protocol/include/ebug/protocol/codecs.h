@@ -158,7 +158,26 @@ struct EnumU8 {
 };
 
 typedef EnumU8<core::PeerKind, 1, static_cast<uint8_t>(core::PeerKind::kCount)> PeerKindU8;
-typedef EnumU8<core::ParamId, 0, static_cast<uint8_t>(core::ParamId::kCount)> ParamIdU8;
+
+// The id of a PARAM message: keys below kDeviceParamBase are core::ParamId values, keys from it on
+// name the device's own settings (the firmware's, which the protocol does not know). Every byte
+// decodes, so a device answers a key it lacks with ParamResult::kNotFound instead of the message
+// being dropped as malformed.
+constexpr uint8_t kDeviceParamBase = 0x80;
+static_assert(static_cast<uint8_t>(core::ParamId::kCount) <= kDeviceParamBase,
+              "core parameters must stay below the device keys");
+constexpr uint8_t param_key(core::ParamId id) {
+  return static_cast<uint8_t>(id);
+}
+constexpr uint8_t device_param_key(uint8_t device_index) {
+  return static_cast<uint8_t>(kDeviceParamBase + device_index);
+}
+struct ParamKeyU8 : U8 {
+  static constexpr const char* tag() { return "u8 param key"; }
+  static constexpr uint32_t schema_word() {
+    return static_cast<uint32_t>(core::ParamId::kCount) | (static_cast<uint32_t>(kDeviceParamBase) << 8);
+  }
+};
 
 // A float carried as a scaled integer: wire = round(value * kUnits). Int is int16_t or uint16_t.
 template <class Int, int32_t kLo, int32_t kHi, uint32_t kUnits>

@@ -103,14 +103,14 @@
   F(AngleQ15, heading_rad)     \
   F(SpeedMmS, speed_mm_s)
 
-#define EBUG_RECORD_ParamGet(F, A) F(ParamIdU8, id)
+#define EBUG_RECORD_ParamGet(F, A) F(ParamKeyU8, id)
 
 #define EBUG_RECORD_ParamSet(F, A) \
-  F(ParamIdU8, id)                 \
+  F(ParamKeyU8, id)                \
   F(F32, value)
 
 #define EBUG_RECORD_ParamValue(F, A) \
-  F(ParamIdU8, id)                   \
+  F(ParamKeyU8, id)                  \
   F(F32, value)                      \
   F(ParamResultU8, result)
 
