@@ -26,7 +26,9 @@ set(_ebug_avr_common "-Os -ffunction-sections -fdata-sections -fshort-enums -Wal
 set(CMAKE_C_FLAGS_INIT "${_ebug_avr_common}")
 set(CMAKE_CXX_FLAGS_INIT
     "${_ebug_avr_common} -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit")
-set(CMAKE_EXE_LINKER_FLAGS_INIT "-Wl,--gc-sections")
+# Linker relaxation turns calls and jumps within reach into their short forms: about 2.5 % less
+# flash and a few cycles less per call (docs/performance.md).
+set(CMAKE_EXE_LINKER_FLAGS_INIT "-Wl,--gc-sections -mrelax")
 
 # Nothing from the host may leak into the cross build.
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)

@@ -10,6 +10,9 @@ ebug_avr_image(ebug-firmware)
 # Issue budget: flash <= 64 KiB of the 128, static RAM (data + bss) <= 4 KiB of the 8; the rest of
 # the RAM is the stack.
 ebug_avr_image_checks(ebug-firmware FLASH_MAX 65536 RAM_MAX 4096 EEPROM_MAX 2048)
+# The protocol's own budget (its issue: 8 KiB flash, 512 B static RAM), as the firmware links it.
+ebug_avr_share_check(protocol-in-firmware IMAGE ebug-firmware NAMESPACE ebug::protocol
+  FLASH_MAX 8192 RAM_MAX 512)
 
 # --- flash: avrdude over PDI ------------------------------------------------------------------
 find_program(EBUG_AVRDUDE avrdude)

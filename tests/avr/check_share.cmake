@@ -1,7 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
 # cmake -DNM=avr-nm -DELF=image.elf -DNAMESPACE=ebug::protocol -DFLASH_MAX=n -DRAM_MAX=n -P check_share.cmake
 # What one part of an image costs: the symbols of one C++ namespace (its functions, template
-# instances and tables, e.g. ebug::protocol::...), counted from the sizes avr-nm reports. Flash =
+# instances and tables, e.g. ebug::protocol::...), counted from the sizes avr-nm reports. A
+# function of another namespace that takes the namespace's types is not counted. Flash =
 # code and constant tables (text) + initialised data; static RAM = initialised data + bss. Code the
 # compiler inlined into a caller outside the namespace counts for the caller.
 execute_process(COMMAND ${NM} -S -C ${ELF} OUTPUT_VARIABLE symbols RESULT_VARIABLE rc)
@@ -17,13 +18,17 @@ foreach(line IN LISTS lines)
   if(NOT line MATCHES "^[0-9a-fA-F]+ ([0-9a-fA-F]+) ([A-Za-z]) (.*)$")
     continue()
   endif()
+  set(size_hex ${CMAKE_MATCH_1})
   set(type ${CMAKE_MATCH_2})
   set(name "${CMAKE_MATCH_3}")
-  string(FIND "${name}" "${NAMESPACE}::" at)
-  if(at LESS 0)
+  # The symbol's own qualified name: before its parameters or template arguments (which may name
+  # the namespace's types without being its code), after a return type if there is one.
+  string(REPLACE "(anonymous namespace)" "{anonymous}" name "${name}")
+  string(REGEX REPLACE "[(<].*$" "" name "${name}")
+  if(NOT name MATCHES "^(.* )?${NAMESPACE}::")
     continue()
   endif()
-  math(EXPR size "0x${CMAKE_MATCH_1}")
+  math(EXPR size "0x${size_hex}")
   if(type MATCHES "^[TtWwRrVv]$")
     math(EXPR flash "${flash} + ${size}")
   elseif(type MATCHES "^[Dd]$")

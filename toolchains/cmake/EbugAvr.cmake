@@ -102,6 +102,18 @@ function(ebug_avr_image_checks target)
   set_tests_properties(avr_symbols_${target} avr_size_${target} PROPERTIES LABELS "avr")
 endfunction()
 
+# ebug_avr_share_check(<name> IMAGE <target> NAMESPACE <ns> FLASH_MAX <bytes> RAM_MAX <bytes>)
+# CTest avr_share_<name>: the symbols of C++ namespace <ns> in image <target> (code, tables,
+# data) within budget, so that one part's budget holds inside the whole image.
+function(ebug_avr_share_check name)
+  cmake_parse_arguments(ARG "" "IMAGE;NAMESPACE;FLASH_MAX;RAM_MAX" "" ${ARGN})
+  add_test(NAME avr_share_${name}
+    COMMAND ${CMAKE_COMMAND} -DNM=${AVR_NM} -DELF=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${ARG_IMAGE}.elf
+            -DNAMESPACE=${ARG_NAMESPACE} -DFLASH_MAX=${ARG_FLASH_MAX} -DRAM_MAX=${ARG_RAM_MAX}
+            -P ${EBUG_AVR_TESTS_DIR}/check_share.cmake)
+  set_tests_properties(avr_share_${name} PROPERTIES LABELS "avr")
+endfunction()
+
 # ebug_avr_proof_image(<name> SOURCES <src>... LIBS <lib>... FLASH_MAX <bytes> RAM_MAX <bytes>)
 # An image for the eBug's MCU that links a portable library the way the firmware uses it, so that
 # its size and symbols can be checked (ebug_avr_image_checks) without the rest of the firmware.
