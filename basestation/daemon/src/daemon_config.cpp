@@ -11,127 +11,18 @@
 
 #include "ebug/core/capacity.h"
 #include "ebug/daemon/course.h"
+#include "ebug/tracking/toml_fields.h"
 
 namespace ebug::basestation::daemon {
 namespace {
 
-constexpr double kMaxLengthMm = 1.0e6;
-
-std::string at(const std::string& file, const toml::source_region& where) {
-  return file + ":" + std::to_string(where.begin.line) + ":" + std::to_string(where.begin.column);
-}
+using tracking::toml_where;
+using tracking::TomlFields;
+constexpr double kMaxLengthMm = tracking::kMaxConfigLengthMm;
 
 // The daemon's own tables. Tracking's reader rejects tables it does not know, so these are read here
 // and blanked out (line numbers kept) before the rest goes to parse_tracking_config().
 const char* const kDaemonTables[] = {"course", "run", "params", "drive"};
-
-// Fields of one of the daemon's tables: FILE:LINE:COLUMN: TABLE.FIELD: problem, unknown keys rejected.
-class TableReader {
- public:
-  TableReader(const toml::table& table, std::string name, const std::string& file)
-      : table_(table), name_(std::move(name)), file_(file) {}
-
-  [[noreturn]] void fail(const toml::node* node, std::string_view key, const std::string& problem) const {
-    const toml::source_region& where = node != nullptr ? node->source() : table_.source();
-    throw ConfigError(at(file_, where) + ": " + name_ + "." + std::string(key) + ": " + problem);
-  }
-
-  const toml::node* find(std::string_view key) {
-    used_.insert(std::string(key));
-    return table_.get(key);
-  }
-
-  std::optional<double> number(std::string_view key, double min, double max) {
-    const toml::node* node = find(key);
-    if (node == nullptr) {
-      return std::nullopt;
-    }
-    if (!(node->is_integer() || node->is_floating_point())) {
-      fail(node, key, "expected a number");
-    }
-    const double value = node->value<double>().value_or(NAN);
-    if (!std::isfinite(value) || value < min || value > max) {
-      std::ostringstream range;
-      range << "must be within " << min << " .. " << max << ", got " << value;
-      fail(node, key, range.str());
-    }
-    return value;
-  }
-
-  std::optional<int64_t> integer(std::string_view key, int64_t min, int64_t max) {
-    const toml::node* node = find(key);
-    if (node == nullptr) {
-      return std::nullopt;
-    }
-    if (!node->is_integer()) {
-      fail(node, key, "expected an integer");
-    }
-    const int64_t value = node->value<int64_t>().value_or(0);
-    if (value < min || value > max) {
-      fail(node, key,
-           "must be within " + std::to_string(min) + " .. " + std::to_string(max) + ", got " +
-               std::to_string(value));
-    }
-    return value;
-  }
-
-  std::optional<std::string> string(std::string_view key) {
-    const toml::node* node = find(key);
-    if (node == nullptr) {
-      return std::nullopt;
-    }
-    if (!node->is_string()) {
-      fail(node, key, "expected a string");
-    }
-    return node->value<std::string>();
-  }
-
-  // A point or pose written as an inline table { x_mm = ..., y_mm = ... [, theta_deg = ...] }.
-  std::optional<tracking::Pose2> pose(std::string_view key, bool with_heading) {
-    const toml::node* node = find(key);
-    if (node == nullptr) {
-      return std::nullopt;
-    }
-    if (!node->is_table()) {
-      fail(node, key,
-           with_heading ? "expected { x_mm = ..., y_mm = ..., theta_deg = ... }"
-                        : "expected { x_mm = ..., y_mm = ... }");
-    }
-    TableReader inner(*node->as_table(), name_ + "." + std::string(key), file_);
-    tracking::Pose2 pose;
-    pose.x_mm = inner.required_number("x_mm", -kMaxLengthMm, kMaxLengthMm);
-    pose.y_mm = inner.required_number("y_mm", -kMaxLengthMm, kMaxLengthMm);
-    if (with_heading) {
-      pose.theta_rad =
-          tracking::wrap_angle_rad(inner.number("theta_deg", -360.0, 360.0).value_or(0.0) * M_PI / 180.0);
-    }
-    inner.reject_unknown();
-    return pose;
-  }
-
-  double required_number(std::string_view key, double min, double max) {
-    if (const auto value = number(key, min, max)) {
-      return *value;
-    }
-    fail(nullptr, key, "missing (required)");
-  }
-
-  void reject_unknown() const {
-    for (const auto& [key, node] : table_) {
-      if (!used_.contains(std::string(key.str()))) {
-        fail(&node, key.str(), "unknown field");
-      }
-    }
-  }
-
-  const toml::table& table() const { return table_; }
-
- private:
-  const toml::table& table_;
-  std::string name_;
-  const std::string& file_;
-  std::set<std::string> used_;
-};
 
 const toml::table* own_table(const toml::table& document, const char* name, const std::string& file) {
   const toml::node* node = document.get(name);
@@ -139,36 +30,37 @@ const toml::table* own_table(const toml::table& document, const char* name, cons
     return nullptr;
   }
   if (!node->is_table()) {
-    throw ConfigError(at(file, node->source()) + ": " + name + ": expected a table: write it as [" + name +
-                      "]");
+    throw ConfigError(toml_where(file, node->source()) + ": " + name + ": expected a table: write it as [" +
+                      name + "]");
   }
   return node->as_table();
 }
 
 void read_course(const toml::table& table, const std::string& file, Course* course) {
-  TableReader fields(table, "course", file);
+  TomlFields fields(table, "course", file);
   course->arena_length_mm =
-      fields.number("arena_length_mm", 1.0, kMaxLengthMm).value_or(course->arena_length_mm);
+      fields.optional_number("arena_length_mm", 1.0, kMaxLengthMm).value_or(course->arena_length_mm);
   course->arena_width_mm =
-      fields.number("arena_width_mm", 1.0, kMaxLengthMm).value_or(course->arena_width_mm);
-  course->exit_x_mm = fields.number("exit_x_mm", -kMaxLengthMm, kMaxLengthMm).value_or(course->exit_x_mm);
-  if (const auto destination = fields.pose("destination", false)) {
+      fields.optional_number("arena_width_mm", 1.0, kMaxLengthMm).value_or(course->arena_width_mm);
+  course->exit_x_mm =
+      fields.optional_number("exit_x_mm", -kMaxLengthMm, kMaxLengthMm).value_or(course->exit_x_mm);
+  if (const auto destination = fields.optional_pose("destination", false)) {
     course->destination_mm = destination->position_mm();
   }
   course->leader_speed_mm_s =
-      fields.number("leader_speed_mm_s", 1.0, 5000.0).value_or(course->leader_speed_mm_s);
-  if (const auto start = fields.pose("leader_start", true)) {
+      fields.optional_number("leader_speed_mm_s", 1.0, 5000.0).value_or(course->leader_speed_mm_s);
+  if (const auto start = fields.optional_pose("leader_start", true)) {
     course->leader_start = *start;
   }
-  if (const auto gap = fields.number("funnel_gap_mm", 1.0, kMaxLengthMm)) {
+  if (const auto gap = fields.optional_number("funnel_gap_mm", 1.0, kMaxLengthMm)) {
     course->funnel_gap_mm = *gap;
   }
   fields.reject_unknown();
 }
 
 void read_run(const toml::table& table, const std::string& file, RunSettings* run) {
-  TableReader fields(table, "run", file);
-  if (const auto shape = fields.string("shape")) {
+  TomlFields fields(table, "run", file);
+  if (const auto shape = fields.optional_string("shape")) {
     const auto kind = shape_from_option(*shape);
     if (!kind) {
       fields.fail(fields.find("shape"), "shape",
@@ -176,17 +68,17 @@ void read_run(const toml::table& table, const std::string& file, RunSettings* ru
     }
     run->shape = *kind;
   }
-  run->robots = static_cast<int>(fields.integer("robots", 1, core::kMaxFps).value_or(run->robots));
-  run->duration_s = fields.number("duration_s", 0.05, 86400.0).value_or(run->duration_s);
-  run->control_period_ms =
-      static_cast<uint32_t>(fields.integer("control_period_ms", 1, 10000).value_or(run->control_period_ms));
-  run->leader_id =
-      static_cast<uint8_t>(fields.integer("leader_id", 0, core::kNoRobot - 1).value_or(run->leader_id));
+  run->robots = static_cast<int>(fields.optional_integer("robots", 1, core::kMaxFps).value_or(run->robots));
+  run->duration_s = fields.optional_number("duration_s", 0.05, 86400.0).value_or(run->duration_s);
+  run->control_period_ms = static_cast<uint32_t>(
+      fields.optional_integer("control_period_ms", 1, 10000).value_or(run->control_period_ms));
+  run->leader_id = static_cast<uint8_t>(
+      fields.optional_integer("leader_id", 0, core::kNoRobot - 1).value_or(run->leader_id));
   fields.reject_unknown();
 }
 
 void read_params(const toml::table& table, const std::string& file, core::Params* params) {
-  TableReader fields(table, "params", file);
+  TomlFields fields(table, "params", file);
   for (const auto& [key, node] : table) {
     const std::string name(key.str());
     core::ParamId id{};
@@ -195,7 +87,7 @@ void read_params(const toml::table& table, const std::string& file, core::Params
     }
     const core::ParamInfo info = core::param_info(id);
     const double value =
-        fields.number(name, static_cast<double>(info.min_value), static_cast<double>(info.max_value))
+        fields.optional_number(name, static_cast<double>(info.min_value), static_cast<double>(info.max_value))
             .value_or(0.0);
     if (core::param_set(params, id, static_cast<float>(value)) != core::Status::kOk) {
       fields.fail(&node, name, "rejected by the parameter's range check");
@@ -204,17 +96,17 @@ void read_params(const toml::table& table, const std::string& file, core::Params
 }
 
 void read_drive(const toml::table& table, const std::string& file, core::DriveGeometry* drive) {
-  TableReader fields(table, "drive", file);
-  drive->wheel_diameter_mm = static_cast<float>(fields.number("wheel_diameter_mm", 1.0, 10000.0)
+  TomlFields fields(table, "drive", file);
+  drive->wheel_diameter_mm = static_cast<float>(fields.optional_number("wheel_diameter_mm", 1.0, 10000.0)
                                                     .value_or(static_cast<double>(drive->wheel_diameter_mm)));
-  drive->track_width_mm = static_cast<float>(
-      fields.number("track_width_mm", 1.0, 10000.0).value_or(static_cast<double>(drive->track_width_mm)));
-  drive->steps_per_rev =
-      static_cast<uint16_t>(fields.integer("steps_per_rev", 1, 65535).value_or(drive->steps_per_rev));
-  drive->min_step_rate_hz =
-      static_cast<uint16_t>(fields.integer("min_step_rate_hz", 1, 32767).value_or(drive->min_step_rate_hz));
-  drive->max_step_rate_hz =
-      static_cast<uint16_t>(fields.integer("max_step_rate_hz", 1, 32767).value_or(drive->max_step_rate_hz));
+  drive->track_width_mm = static_cast<float>(fields.optional_number("track_width_mm", 1.0, 10000.0)
+                                                 .value_or(static_cast<double>(drive->track_width_mm)));
+  drive->steps_per_rev = static_cast<uint16_t>(
+      fields.optional_integer("steps_per_rev", 1, 65535).value_or(drive->steps_per_rev));
+  drive->min_step_rate_hz = static_cast<uint16_t>(
+      fields.optional_integer("min_step_rate_hz", 1, 32767).value_or(drive->min_step_rate_hz));
+  drive->max_step_rate_hz = static_cast<uint16_t>(
+      fields.optional_integer("max_step_rate_hz", 1, 32767).value_or(drive->max_step_rate_hz));
   if (drive->min_step_rate_hz > drive->max_step_rate_hz) {
     fields.fail(fields.find("min_step_rate_hz"), "min_step_rate_hz", "must not exceed max_step_rate_hz");
   }
@@ -223,12 +115,12 @@ void read_drive(const toml::table& table, const std::string& file, core::DriveGe
 
 void reject_live_devices(const toml::table& document, const std::string& file) {
   if (const toml::node* camera = document.get("camera")) {
-    throw UnsupportedDevice(at(file, camera->source()) +
+    throw UnsupportedDevice(toml_where(file, camera->source()) +
                             ": camera: a live camera is not implemented in this version of ebug-basestation; "
                             "remove [camera] to run the embedded simulated arena");
   }
   if (const toml::node* radio = document.get("radio")) {
-    throw UnsupportedDevice(at(file, radio->source()) +
+    throw UnsupportedDevice(toml_where(file, radio->source()) +
                             ": radio: a live XBee radio is not implemented in this version of "
                             "ebug-basestation; remove [radio] to run the embedded simulated arena");
   }
@@ -242,7 +134,7 @@ void reject_shared_scan_fields(const toml::table& document, const std::string& f
   }
   for (const char* key : {"r_scan_mm", "body_diameter_mm"}) {
     if (const toml::node* node = scan->get(key)) {
-      throw ConfigError(at(file, node->source()) + ": scan." + key + ": set it as [params] " + key +
+      throw ConfigError(toml_where(file, node->source()) + ": scan." + key + ": set it as [params] " + key +
                         " (one value for the controller and the pseudo-laser)");
     }
   }
@@ -321,7 +213,7 @@ DaemonConfig parse_daemon_config(std::string_view toml_text, const std::string& 
   try {
     document = toml::parse(toml_text, source_name);
   } catch (const toml::parse_error& error) {
-    throw ConfigError(at(source_name, error.source()) + ": " + std::string(error.description()));
+    throw ConfigError(toml_where(source_name, error.source()) + ": " + std::string(error.description()));
   }
   reject_live_devices(document, source_name);
   reject_shared_scan_fields(document, source_name);
