@@ -1,29 +1,13 @@
 #include "ebug/hil/plot.h"
 
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <fcntl.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 
+#include "ebug/hil/gnuplot.h"
+
 namespace ebug::hil {
-namespace {
-
-// Quotes text for a gnuplot double-quoted string.
-std::string gnuplot_quoted(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
-}  // namespace
 
 std::string trajectory_gnuplot_script(const std::string& csv_name, const std::string& png_name,
                                       const std::string& title,
@@ -86,21 +70,7 @@ std::string plot_trajectory(const std::filesystem::path& dir, const std::string&
     out << trajectory_gnuplot_script("trajectory.csv", "trajectory.png", title, samples);
     if (!out) return script.string() + ": cannot write the gnuplot script";
   }
-  const pid_t child = ::fork();
-  if (child < 0) return "cannot start gnuplot";
-  if (child == 0) {
-    if (::chdir(dir.c_str()) != 0) ::_exit(126);
-    const int log_fd = ::open("gnuplot.log", O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (log_fd >= 0) ::dup2(log_fd, STDERR_FILENO);
-    ::execlp("gnuplot", "gnuplot", "trajectory.gp", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  int status = 0;
-  if (::waitpid(child, &status, 0) < 0) return "cannot wait for gnuplot";
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-    return "gnuplot is not installed (Debian: gnuplot-nox)";
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return "gnuplot failed on " + script.string();
-  return "";
+  return run_gnuplot(dir, "trajectory.gp", "gnuplot.log");
 }
 
 }  // namespace ebug::hil

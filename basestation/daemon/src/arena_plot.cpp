@@ -1,15 +1,10 @@
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <variant>
 
 #include "ebug/daemon/run_outputs.h"
-
-extern char** environ;
+#include "ebug/hil/gnuplot.h"
 
 namespace ebug::basestation::daemon {
 namespace {
@@ -34,36 +29,6 @@ void write_obstacles(std::ofstream& out, const tracking::World& world) {
     }
     out << '\n';
   }
-}
-
-// gnuplot in `dir`, its messages into arena-gnuplot.log.
-std::string run_gnuplot(const std::filesystem::path& dir) {
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  const std::string log = (dir / "arena-gnuplot.log").string();
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  const std::string script = (dir / "arena.gp").string();
-  const std::string chdir_script = "cd '" + dir.string() + "' && exec gnuplot arena.gp";
-  char* const argv[] = {const_cast<char*>("sh"), const_cast<char*>("-c"),
-                        const_cast<char*>(chdir_script.c_str()), nullptr};
-  pid_t child = 0;
-  const int spawned = posix_spawnp(&child, "sh", &actions, nullptr, argv, environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) {
-    return "cannot start gnuplot";
-  }
-  int status = 0;
-  if (waitpid(child, &status, 0) < 0) {
-    return "cannot wait for gnuplot";
-  }
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 127) {
-    return "gnuplot is not installed (Debian package gnuplot-nox)";
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    return "gnuplot failed on " + script + " (see " + log + ")";
-  }
-  return "";
 }
 
 }  // namespace
@@ -109,7 +74,7 @@ std::string plot_arena(const std::filesystem::path& dir, const ArenaSim& sim, co
                 formation.mean_fp_deviation_mm);
   gp << "set terminal pngcairo size 1400,800 noenhanced\n"
      << "set output 'arena.png'\n"
-     << "set title '" << title << "'\n"
+     << "set title " << hil::gnuplot_quoted(title) << "\n"
      << "set size ratio -1\n"
      << "set xrange [0:" << length << "]\nset yrange [0:" << width << "]\n"
      << "set xlabel 'x (mm)'\nset ylabel 'y (mm)'\nset grid\nset key outside right top\n"
@@ -137,7 +102,7 @@ std::string plot_arena(const std::filesystem::path& dir, const ArenaSim& sim, co
   if (!gp) {
     return (dir / "arena.gp").string() + ": cannot write";
   }
-  return run_gnuplot(dir);
+  return hil::run_gnuplot(dir, "arena.gp", "arena-gnuplot.log");
 }
 
 }  // namespace ebug::basestation::daemon
