@@ -11,3 +11,9 @@ add_test(NAME avr_size_check_rejects_over_budget
           -DFLASH_MAX=100 -DRAM_MAX=10 -DEEPROM_MAX=0 -P ${EBUG_AVR_TESTS_DIR}/check_size.cmake)
 set_tests_properties(avr_symbols_audit_rejects_heap avr_size_check_rejects_over_budget
   PROPERTIES WILL_FAIL TRUE LABELS "avr")
+
+# Proof that a failed self-check of a cycle bench fails its test.
+ebug_avr_cycle_bench(ebug-check-canary SOURCES ${CMAKE_CURRENT_LIST_DIR}/check_canary.cpp)
+if(TEST avr_cycles_ebug-check-canary)
+  set_tests_properties(avr_cycles_ebug-check-canary PROPERTIES WILL_FAIL TRUE)
+endif()

@@ -21,6 +21,14 @@ static inline void cycle_mark_end(void) {
   __asm__ __volatile__("" ::: "memory");
 }
 
+/* A self-check of a bench: what the measured code computed must be right, or its cycles mean
+ * nothing. A failed check writes its id (1-255) to GPIOR1 and the runner fails. */
+static inline void bench_check(int ok, uint8_t check_id) {
+  if (!ok) {
+    GPIOR1 = check_id;
+  }
+}
+
 /* Ends the simulation: simavr stops when the CPU sleeps with interrupts disabled. */
 static inline void cycle_bench_done(void) {
   __asm__ __volatile__("cli");

@@ -4,8 +4,9 @@
  *   ebug-avr-cycles IMAGE.elf [--max-cycles N] [--budget ID:MAX_MEAN] [--budget-max ID:MAX]
  *
  * Prints one line per segment: id, count, min, mean, max cycles. Exits 1 when the image crashes,
- * runs past --max-cycles, records no segment, or a segment exceeds a --budget (mean) or
- * --budget-max (worst case); 2 on bad usage. */
+ * runs past --max-cycles, records no segment, reports a failed self-check (bench_check in
+ * cycle_mark.h: the image checks what the measured code computed), or a segment exceeds a --budget
+ * (mean) or --budget-max (worst case); 2 on bad usage. */
 #include <inttypes.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,6 +19,7 @@
 #define MAX_SEGMENTS 256
 #define MAX_BUDGETS 32
 #define GPIOR0_DATA_ADDR 0x3E  /* atmega1284p: GPIOR0 is I/O 0x1E */
+#define GPIOR1_DATA_ADDR 0x4A  /* GPIOR1 is I/O 0x2A: the id of a failed self-check */
 #define MARK_OVERHEAD_CYCLES 2 /* the two `out` instructions of a begin/end pair */
 
 struct segment {
@@ -34,6 +36,16 @@ static struct segment segments[MAX_SEGMENTS];
 static int open_id = -1;
 static uint64_t open_cycle;
 static int mark_error;
+static int checks_failed;
+
+static void on_check_failed(struct avr_t* avr, avr_io_addr_t addr, uint8_t value, void* param) {
+  (void)param;
+  avr->data[addr] = value;
+  if (value != 0) {
+    fprintf(stderr, "ebug-avr-cycles: self-check %u failed at cycle %" PRIu64 "\n", value, (uint64_t)avr->cycle);
+    checks_failed++;
+  }
+}
 
 static void on_mark(struct avr_t* avr, avr_io_addr_t addr, uint8_t value, void* param) {
   (void)param;
@@ -127,13 +139,14 @@ int main(int argc, char** argv) {
   avr->log = LOG_ERROR;
   avr_load_firmware(avr, &firmware);
   avr_register_io_write(avr, GPIOR0_DATA_ADDR, on_mark, NULL);
+  avr_register_io_write(avr, GPIOR1_DATA_ADDR, on_check_failed, NULL);
 
   int state = cpu_Running;
   while (state != cpu_Done && state != cpu_Crashed && avr->cycle < max_cycles) {
     state = avr_run(avr);
   }
 
-  int failed = mark_error;
+  int failed = mark_error || checks_failed > 0;
   if (state == cpu_Crashed) {
     fprintf(stderr, "ebug-avr-cycles: %s crashed at cycle %" PRIu64 "\n", image, (uint64_t)avr->cycle);
     failed = 1;
