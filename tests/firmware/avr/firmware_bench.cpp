@@ -5,10 +5,14 @@
 //   3 = app_poll that runs the onboard control step (3 robots and 16 obstacles in view)
 //   4 = app_poll that parses and executes one DRIVE frame
 //   5 = app_poll that sends a TELEMETRY frame
+// Self-checks (bench_check ids): 1 the DRIVEs were decoded and executed, 2 TELEMETRY went out,
+// 3 CONFIG put the robot into onboard mode, 4 the fragmented SENSEs became its observation, 5 a
+// message or frame the bench sends could be encoded, 6 no received frame was refused.
 #include <string.h>
 
 #include "cycle_mark.h"
 #include "ebug/firmware/app.h"
+#include "ebug/protocol/fragment.h"
 #include "ebug/protocol/messages.h"
 #include "ebug/protocol/xbee_frame.h"
 
@@ -27,6 +31,7 @@ size_t g_rx_at = 0;
 uint8_t g_eeprom[2048];
 volatile uint8_t g_sink;
 uint8_t g_sequence = 0;
+uint8_t g_fragment_group = 0;
 
 size_t bench_read(void*, uint8_t* buffer, size_t capacity) {
   size_t n = g_rx_length - g_rx_at;
@@ -79,24 +84,30 @@ const Hal kBenchHal = {
     [](void*) { return static_cast<uint8_t>(ebug::firmware::kResetPowerOn); },
 };
 
-// Queues one base-station message as a Zigbee RX frame (API mode 2) for the next poll.
+// Queues RF data as a Zigbee RX frame (API mode 2) for the next poll.
+void receive_data(const uint8_t* data, size_t size) {
+  ebug::protocol::XbeeFrame frame = ebug::protocol::frame_make(ebug::protocol::FrameType::kZbRx);
+  frame.address64 = ebug::protocol::address64_from_u32(0, 0);
+  frame.options = ebug::protocol::kRxOptionAcknowledged;
+  frame.data = data;
+  frame.data_length = static_cast<uint16_t>(size);
+  const ebug::protocol::RadioSettings radio = {false};
+  bench_check(ebug::protocol::frame_encode(frame, ebug::protocol::ApiMode::kEscaped, radio, g_rx,
+                                           sizeof(g_rx), &g_rx_length) == ebug::protocol::Error::kOk,
+              5);
+  g_rx_at = 0;
+}
+
+// Queues one base-station message for the next poll.
 template <class Record>
 void receive(const Record& body) {
   uint8_t payload[ebug::protocol::kMaxFrameData];
   size_t size = 0;
-  ebug::protocol::message_encode(ebug::protocol::kBaseStationId, g_sequence++, body, payload, sizeof(payload),
-                                 &size);
-  ebug::protocol::XbeeFrame frame = ebug::protocol::frame_make(ebug::protocol::FrameType::kZbRx);
-  frame.address64 = ebug::protocol::address64_from_u32(0, 0);
-  frame.options = ebug::protocol::kRxOptionAcknowledged;
-  frame.data = payload;
-  frame.data_length = static_cast<uint16_t>(size);
-  const ebug::protocol::RadioSettings radio = {false};
-  ebug::protocol::frame_encode(frame, ebug::protocol::ApiMode::kEscaped, radio, g_rx, sizeof(g_rx),
-                               &g_rx_length);
-  g_rx_at = 0;
+  bench_check(ebug::protocol::message_encode(ebug::protocol::kBaseStationId, g_sequence++, body, payload,
+                                             sizeof(payload), &size) == ebug::protocol::Error::kOk,
+              5);
+  receive_data(payload, size);
 }
-
 void poll(uint8_t segment) {
   ++g_now_ms;
   if (segment != 0) cycle_mark_begin(segment);
@@ -116,6 +127,29 @@ ebug::protocol::Sense busy_sense() {
   return sense;
 }
 
+// A SENSE this large does not fit one unicast frame (84 bytes of RF data): the base station sends
+// it as FRAGMENTs, one frame each, and the robot reassembles it.
+void receive_fragmented(const ebug::protocol::Sense& sense) {
+  uint8_t message[320];
+  size_t size = 0;
+  bench_check(ebug::protocol::message_encode(ebug::protocol::kBaseStationId, g_sequence++, sense, message,
+                                             sizeof(message), &size) == ebug::protocol::Error::kOk,
+              5);
+  ebug::protocol::FragmentPlan plan;
+  bench_check(ebug::protocol::fragment_plan(size, 84, &plan) == ebug::protocol::Error::kOk, 5);
+  const uint8_t group = g_fragment_group++;  // one group for all fragments of the message
+  for (uint8_t i = 0; i < plan.count; ++i) {
+    uint8_t fragment[ebug::protocol::kMaxFrameData];
+    size_t fragment_size = 0;
+    bench_check(ebug::protocol::fragment_encode(message, size, plan, group, i, ebug::protocol::kBaseStationId,
+                                                g_sequence++, fragment, sizeof(fragment),
+                                                &fragment_size) == ebug::protocol::Error::kOk,
+                5);
+    receive_data(fragment, fragment_size);
+    poll(0);
+  }
+}
+
 }  // namespace
 
 int main() {
@@ -133,15 +167,18 @@ int main() {
     poll(4);
     for (int j = 0; j < 20; ++j) poll(0);
   }
+  bench_check(g_app.state == ebug::firmware::AppState::kOffboard && g_app.command_v_mm_s == 120.0f, 1);
   for (int i = 0; i < 50; ++i) {
     cycle_mark_begin(1);
     ebug::firmware::stepper_update(&g_app.drive, 1);
     cycle_mark_end();
   }
+  const uint8_t sequence_before = g_app.tx_sequence;
   for (int i = 0; i < 10; ++i) {
     g_app.next_telemetry_ms = g_now_ms + 1;
     poll(5);
   }
+  bench_check(static_cast<uint8_t>(g_app.tx_sequence - sequence_before) >= 10, 2);
 
   ebug::protocol::Config config;
   memset(&config, 0, sizeof(config));
@@ -154,10 +191,12 @@ int main() {
   receive(config);
   poll(0);
   for (int i = 0; i < 20; ++i) {
-    receive(busy_sense());
-    poll(0);
+    receive_fragmented(busy_sense());
     g_app.next_control_ms = g_now_ms + 1;
     poll(3);
   }
+  bench_check(g_app.state == ebug::firmware::AppState::kOnboard, 3);
+  bench_check(g_app.have_observation && g_app.observation.object_count == 19, 4);
+  bench_check(g_app.counters.rx_errors == 0, 6);
   cycle_bench_done();
 }
