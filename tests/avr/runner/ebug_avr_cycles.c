@@ -42,7 +42,8 @@ static void on_check_failed(struct avr_t* avr, avr_io_addr_t addr, uint8_t value
   (void)param;
   avr->data[addr] = value;
   if (value != 0) {
-    fprintf(stderr, "ebug-avr-cycles: self-check %u failed at cycle %" PRIu64 "\n", value, (uint64_t)avr->cycle);
+    fprintf(stderr, "ebug-avr-cycles: self-check %u failed at cycle %" PRIu64 "\n", value,
+            (uint64_t)avr->cycle);
     checks_failed++;
   }
 }
