@@ -14,9 +14,13 @@ namespace {
 constexpr float kAngleUnits = 32768.0f / core::kPi;
 constexpr uint8_t kParamCount = static_cast<uint8_t>(core::ParamId::kCount);
 
+// Every op the walk visits is read from program memory: two word reads, not a memcpy_P call.
+static_assert(sizeof(FieldOp) == 8 || sizeof(FieldOp) == 6, "an op is kind, three bytes, offset");
 FieldOp load_op(const FieldOp* flash) {
   FieldOp op;
-  flash_copy(&op, flash, sizeof(op));
+  const uint32_t head = flash_u32(flash);
+  memcpy(&op, &head, sizeof(head));
+  op.offset = flash_u16(&flash->offset);
   return op;
 }
 
@@ -60,7 +64,8 @@ const float kPowersOfTen[] EBUG_FLASH = {1.0f, 10.0f, 100.0f, 1000.0f, 10000.0f}
 
 float decimal_units(const FieldOp& op) {
   float units;
-  flash_copy(&units, &kPowersOfTen[op.end], sizeof(units));
+  const uint32_t bits = flash_u32(&kPowersOfTen[op.end]);
+  memcpy(&units, &bits, sizeof(units));
   return units;
 }
 
@@ -75,7 +80,10 @@ const Range kScaled16Ranges[] EBUG_FLASH = {{0.0f, 65535.0f}, {-32767.0f, 32767.
 void write_scaled16(ByteWriter& w, const FieldOp& op, float value) {
   const Scaled16 how = static_cast<Scaled16>(op.lo);
   Range range;
-  flash_copy(&range, &kScaled16Ranges[op.lo], sizeof(range));
+  const uint32_t lo_bits = flash_u32(&kScaled16Ranges[op.lo].lo);
+  const uint32_t hi_bits = flash_u32(&kScaled16Ranges[op.lo].hi);
+  memcpy(&range.lo, &lo_bits, sizeof(range.lo));
+  memcpy(&range.hi, &hi_bits, sizeof(range.hi));
   float units = kAngleUnits;
   if (how == Scaled16::kAngle) {
     value = core::wrap_rad(value);

@@ -40,8 +40,10 @@ Error decode_body(const uint8_t* bytes, size_t length, uint8_t record, void* bod
 
 uint8_t message_record(MessageType type) {
   for (const MessageRecord& entry : kMessageRecords) {
+    static_assert(sizeof(MessageRecord) == 2, "one word of program memory per entry");
+    const uint16_t word = flash_u16(&entry);
     MessageRecord candidate;
-    flash_copy(&candidate, &entry, sizeof(candidate));
+    memcpy(&candidate, &word, sizeof(candidate));
     if (candidate.type == type) {
       return candidate.record;
     }
