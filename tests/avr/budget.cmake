@@ -1,0 +1,16 @@
+# ebug_fail_over_budget(<what> <label> <measured> <max> [<label> <measured> <max>]...)
+# For the image check scripts (check_size.cmake, check_share.cmake): fails with one message naming
+# every figure of <what> that is over its maximum.
+function(ebug_fail_over_budget what)
+  set(figures ${ARGN})
+  set(over "")
+  while(figures)
+    list(POP_FRONT figures label measured max)
+    if(measured GREATER max)
+      string(APPEND over " ${label} ${measured} > ${max};")
+    endif()
+  endwhile()
+  if(over)
+    message(FATAL_ERROR "${what} over budget:${over}")
+  endif()
+endfunction()
