@@ -1,10 +1,7 @@
 #include "ebug/daemon/daemon_config.h"
 
 #include <cmath>
-#include <fstream>
-#include <map>
 #include <set>
-#include <sstream>
 #include <vector>
 
 #include <toml++/toml.h>
@@ -241,13 +238,7 @@ DaemonConfig parse_daemon_config(std::string_view toml_text, const std::string& 
 }
 
 DaemonConfig load_daemon_config(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    throw ConfigError(path + ": cannot open the configuration file");
-  }
-  std::ostringstream text;
-  text << file.rdbuf();
-  return parse_daemon_config(text.str(), path);
+  return parse_daemon_config(tracking::read_config_text(path), path);
 }
 
 void finalize_daemon_config(DaemonConfig* config) {

@@ -1,9 +1,20 @@
 #include "ebug/tracking/toml_fields.h"
 
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 namespace ebug::basestation::tracking {
+
+std::string read_config_text(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    throw ConfigError(path + ": cannot open the configuration file");
+  }
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
 
 std::string toml_where(const std::string& file, const toml::source_region& where) {
   return file + ":" + std::to_string(where.begin.line) + ":" + std::to_string(where.begin.column);

@@ -1,10 +1,7 @@
 #include "ebug/tracking/tracking_config.h"
 
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <set>
-#include <sstream>
 
 #include <toml++/toml.h>
 
@@ -259,13 +256,7 @@ TrackingConfig parse_tracking_config(std::string_view toml_text, const std::stri
 }
 
 TrackingConfig load_tracking_config(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    throw ConfigError(path + ": cannot open the configuration file");
-  }
-  std::ostringstream text;
-  text << file.rdbuf();
-  return parse_tracking_config(text.str(), path);
+  return parse_tracking_config(read_config_text(path), path);
 }
 
 }  // namespace ebug::basestation::tracking

@@ -20,6 +20,9 @@ namespace ebug::basestation::tracking {
 
 constexpr double kMaxConfigLengthMm = 1.0e6;  // 1 km: far beyond any arena, but catches unit mistakes
 
+// The whole text of a configuration file; ConfigError "PATH: cannot open the configuration file".
+std::string read_config_text(const std::string& path);
+
 // "FILE:LINE:COLUMN" of a place in a TOML file.
 std::string toml_where(const std::string& file, const toml::source_region& where);
 
