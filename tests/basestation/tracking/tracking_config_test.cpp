@@ -79,6 +79,16 @@ pose = { x_mm = 1, y_mm = 2, theta_deg = 270 }
   EXPECT_NEAR(config.robots[0].true_pose->theta_rad, -M_PI / 2.0, 1e-6);  // wrapped to (-pi, pi]
 }
 
+TEST(TrackingConfig, AFileThatCannotBeOpenedIsNamed) {
+  const std::string path = "/nonexistent/ebug/arena.toml";
+  try {
+    load_tracking_config(path);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), path + ": cannot open the configuration file");
+  }
+}
+
 TEST(TrackingConfig, SyntaxErrorNamesFileAndLine) {
   EXPECT_THAT(error_of("[scan]\nr_scan_mm = = 3\n"), HasSubstr("arena.toml:2:"));
 }
