@@ -62,11 +62,17 @@ bool u8_valid(const FieldOp& op, uint8_t v) {
 // A table, not a loop of multiplications: each float multiply costs the AVR ~150 cycles.
 const float kPowersOfTen[] EBUG_FLASH = {1.0f, 10.0f, 100.0f, 1000.0f, 10000.0f};
 
+float float_of_bits(uint32_t bits) {
+  return load_float(reinterpret_cast<const uint8_t*>(&bits));
+}
+
+// A float constant in program memory.
+float flash_float(const float* from_flash) {
+  return float_of_bits(flash_u32(from_flash));
+}
+
 float decimal_units(const FieldOp& op) {
-  float units;
-  const uint32_t bits = flash_u32(&kPowersOfTen[op.end]);
-  memcpy(&units, &bits, sizeof(units));
-  return units;
+  return flash_float(&kPowersOfTen[op.end]);
 }
 
 // The integers each Scaled16 may send, as floats so that the range check needs no conversion.
@@ -79,11 +85,8 @@ const Range kScaled16Ranges[] EBUG_FLASH = {{0.0f, 65535.0f}, {-32767.0f, 32767.
 
 void write_scaled16(ByteWriter& w, const FieldOp& op, float value) {
   const Scaled16 how = static_cast<Scaled16>(op.lo);
-  Range range;
-  const uint32_t lo_bits = flash_u32(&kScaled16Ranges[op.lo].lo);
-  const uint32_t hi_bits = flash_u32(&kScaled16Ranges[op.lo].hi);
-  memcpy(&range.lo, &lo_bits, sizeof(range.lo));
-  memcpy(&range.hi, &hi_bits, sizeof(range.hi));
+  const float lo = flash_float(&kScaled16Ranges[op.lo].lo);
+  const float hi = flash_float(&kScaled16Ranges[op.lo].hi);
   float units = kAngleUnits;
   if (how == Scaled16::kAngle) {
     value = core::wrap_rad(value);
@@ -93,7 +96,7 @@ void write_scaled16(ByteWriter& w, const FieldOp& op, float value) {
   const float scaled = floorf(value * units + 0.5f);
   int32_t q = 0;
   // The negated comparison also rejects NaN.
-  if (!(scaled >= range.lo && scaled <= range.hi)) {
+  if (!(scaled >= lo && scaled <= hi)) {
     w.fail(Error::kFieldOutOfRange);
   } else {
     q = static_cast<int32_t>(scaled);
@@ -122,8 +125,7 @@ void write_params(ByteWriter& w, const core::Params& params) {
 void read_params(ByteReader& r, core::Params* params) {
   *params = core::default_params();
   for (uint8_t i = 0; i < kParamCount; ++i) {
-    const uint32_t bits = r.u32_le();
-    const float value = load_float(reinterpret_cast<const uint8_t*>(&bits));
+    const float value = float_of_bits(r.u32_le());
     if (r.ok() && core::param_set(params, static_cast<core::ParamId>(i), value) != core::Status::kOk) {
       r.fail(Error::kFieldOutOfRange);
     }

@@ -63,9 +63,9 @@ struct DocVisitor {
 
   template <class Record, class Count, class Item>
   void array(const char* items_name, const char* count_name, const Count&, const Item*, uint16_t capacity) {
-    const int count_bytes = capacity > 255 ? 2 : 1;
-    rows.push_back(
-        {where(), count_name, capacity > 255 ? "u16le count" : "u8 count", std::to_string(count_bytes)});
+    const bool wide = array_count_wide(capacity);
+    const int count_bytes = wide ? 2 : 1;
+    rows.push_back({where(), count_name, wide ? "u16le count" : "u8 count", std::to_string(count_bytes)});
     offset += count_bytes;
     static const Record sample{};
     DocVisitor element{{}, 0, true, nested_notes};

@@ -22,6 +22,12 @@ namespace protocol {
 
 struct SchemaTag {};  // brings record_schema / record_index into argument-dependent lookup for core types
 
+// An array's count is a u8, or a u16le when the capacity does not fit a byte: in the struct as on
+// the wire.
+constexpr bool array_count_wide(uint32_t capacity) {
+  return capacity > 255;
+}
+
 template <bool kWide>
 struct CountType {
   typedef uint8_t Type;
@@ -46,9 +52,6 @@ struct Nested {
 };
 
 // The count of an array, range-checked against its capacity (see field_layout.h).
-constexpr bool array_count_wide(uint32_t capacity) {
-  return capacity > 255;
-}
 constexpr FieldOp array_count_op(uint16_t offset, uint32_t capacity) {
   return array_count_wide(capacity)
              ? field_op(FieldKind::kU16, offset, static_cast<uint8_t>(capacity & 0xFF),
@@ -89,7 +92,7 @@ constexpr OpArray<1> kFamilyEnd = {{field_op(FieldKind::kRecord, 0, 0)}};
 
 #define EBUG_GEN_STRUCT_FIELD(codec, member) codec::Value member;
 #define EBUG_GEN_STRUCT_ARRAY(Record, count, items, capacity) \
-  CountType<(capacity > 255)>::Type count;                    \
+  CountType<array_count_wide(capacity)>::Type count;          \
   Record items[capacity];
 #define EBUG_GEN_STRUCT(Name)                                        \
   struct Name {                                                      \
