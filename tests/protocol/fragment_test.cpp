@@ -49,6 +49,20 @@ std::vector<Fragment> split(const Bytes& message, uint16_t max_payload, uint8_t 
   return fragments;
 }
 
+// One sender's reassembler over its own buffer, and where the last completed message is.
+struct Receiver {
+  std::vector<uint8_t> buffer;
+  Reassembler r;
+  const uint8_t* whole = nullptr;
+  uint16_t length = 0;
+
+  explicit Receiver(uint16_t buffer_bytes, uint16_t timeout_ms = 300) : buffer(buffer_bytes) {
+    reassembler_init(&r, buffer.data(), buffer_bytes, timeout_ms);
+  }
+  Error add(const Fragment& f, uint32_t now_ms) { return reassembler_add(&r, 2, f, now_ms, &whole, &length); }
+  Bytes message() const { return Bytes(whole, whole + length); }
+};
+
 TEST(Fragment, FullScanSplitsAndReassemblesInAnyOrder) {
   const Bytes message = scan_message(kMaxScanBeams);
   std::vector<Fragment> fragments = split(message, 84);
@@ -56,86 +70,66 @@ TEST(Fragment, FullScanSplitsAndReassemblesInAnyOrder) {
   std::mt19937 rng(7);
   std::shuffle(fragments.begin(), fragments.end(), rng);
   fragments.insert(fragments.begin() + 2, fragments[0]);  // a duplicate changes nothing
-  static uint8_t buffer[1024];
-  Reassembler r;
-  reassembler_init(&r, buffer, sizeof(buffer), 500);
-  const uint8_t* whole = nullptr;
-  uint16_t length = 0;
+  Receiver rx(1024, 500);
   for (size_t i = 0; i + 1 < fragments.size(); ++i) {
-    EXPECT_EQ(reassembler_add(&r, 2, fragments[i], 10, &whole, &length), Error::kReassemblyIncomplete);
+    EXPECT_EQ(rx.add(fragments[i], 10), Error::kReassemblyIncomplete);
   }
-  ASSERT_EQ(reassembler_add(&r, 2, fragments.back(), 20, &whole, &length), Error::kOk);
-  EXPECT_EQ(Bytes(whole, whole + length), message);
-  EXPECT_EQ(r.counters.completed, 1u);
+  ASSERT_EQ(rx.add(fragments.back(), 20), Error::kOk);
+  EXPECT_EQ(rx.message(), message);
+  EXPECT_EQ(rx.r.counters.completed, 1u);
   static Scan scan;
   MessageHeader header;
-  ASSERT_EQ(message_decode(whole, length, &header, &scan), Error::kOk);
+  ASSERT_EQ(message_decode(rx.whole, rx.length, &header, &scan), Error::kOk);
   EXPECT_EQ(scan.beam_count, kMaxScanBeams);
 }
 
 TEST(Fragment, IncompleteMessageTimesOut) {
   const std::vector<Fragment> fragments = split(scan_message(100), 84);
-  static uint8_t buffer[512];
-  Reassembler r;
-  reassembler_init(&r, buffer, sizeof(buffer), 300);
-  const uint8_t* whole = nullptr;
-  uint16_t length = 0;
-  EXPECT_EQ(reassembler_add(&r, 2, fragments[0], 1000, &whole, &length), Error::kReassemblyIncomplete);
-  EXPECT_EQ(reassembler_poll(&r, 1300), Error::kOk);
-  EXPECT_EQ(reassembler_poll(&r, 1301), Error::kReassemblyTimeout);
-  EXPECT_EQ(r.counters.timed_out, 1u);
+  Receiver rx(512);
+  EXPECT_EQ(rx.add(fragments[0], 1000), Error::kReassemblyIncomplete);
+  EXPECT_EQ(reassembler_poll(&rx.r, 1300), Error::kOk);
+  EXPECT_EQ(reassembler_poll(&rx.r, 1301), Error::kReassemblyTimeout);
+  EXPECT_EQ(rx.r.counters.timed_out, 1u);
   // The rest alone can no longer complete it.
   for (size_t i = 1; i < fragments.size(); ++i) {
-    EXPECT_EQ(reassembler_add(&r, 2, fragments[i], 1400, &whole, &length), Error::kReassemblyIncomplete);
+    EXPECT_EQ(rx.add(fragments[i], 1400), Error::kReassemblyIncomplete);
   }
 }
 
 TEST(Fragment, MessageLargerThanTheBufferIsRefused) {
   const std::vector<Fragment> fragments = split(scan_message(200), 84);
-  uint8_t buffer[100];
-  Reassembler r;
-  reassembler_init(&r, buffer, sizeof(buffer), 300);
-  const uint8_t* whole = nullptr;
-  uint16_t length = 0;
-  EXPECT_EQ(reassembler_add(&r, 2, fragments[0], 0, &whole, &length), Error::kReassemblyOverflow);
-  EXPECT_EQ(r.counters.overflow, 1u);
+  Receiver rx(100);
+  EXPECT_EQ(rx.add(fragments[0], 0), Error::kReassemblyOverflow);
+  EXPECT_EQ(rx.r.counters.overflow, 1u);
 }
 
 TEST(Fragment, InconsistentFragmentsAreRejected) {
   const std::vector<Fragment> fragments = split(scan_message(100), 84);
-  static uint8_t buffer[512];
-  Reassembler r;
-  reassembler_init(&r, buffer, sizeof(buffer), 300);
-  const uint8_t* whole = nullptr;
-  uint16_t length = 0;
+  Receiver rx(512);
   Fragment bad = fragments[1];
   bad.offset = static_cast<uint16_t>(bad.offset + 1);  // would leave a gap
-  EXPECT_EQ(reassembler_add(&r, 2, bad, 0, &whole, &length), Error::kFragmentInvalid);
+  EXPECT_EQ(rx.add(bad, 0), Error::kFragmentInvalid);
   bad = fragments[0];
   bad.index = bad.count;
-  EXPECT_EQ(reassembler_add(&r, 2, bad, 0, &whole, &length), Error::kFragmentInvalid);
+  EXPECT_EQ(rx.add(bad, 0), Error::kFragmentInvalid);
   bad = fragments.back();
   bad.total_length = static_cast<uint16_t>(bad.total_length + 5);
-  EXPECT_EQ(reassembler_add(&r, 2, bad, 0, &whole, &length), Error::kFragmentInvalid);
-  EXPECT_EQ(r.counters.invalid, 3u);
+  EXPECT_EQ(rx.add(bad, 0), Error::kFragmentInvalid);
+  EXPECT_EQ(rx.r.counters.invalid, 3u);
 }
 
 TEST(Fragment, AnotherMessageFromTheSenderSupersedes) {
   const std::vector<Fragment> first = split(scan_message(100), 84, 1);
   const std::vector<Fragment> second = split(scan_message(50), 84, 2);
-  static uint8_t buffer[512];
-  Reassembler r;
-  reassembler_init(&r, buffer, sizeof(buffer), 300);
-  const uint8_t* whole = nullptr;
-  uint16_t length = 0;
-  EXPECT_EQ(reassembler_add(&r, 2, first[0], 0, &whole, &length), Error::kReassemblyIncomplete);
+  Receiver rx(512);
+  EXPECT_EQ(rx.add(first[0], 0), Error::kReassemblyIncomplete);
   Error last = Error::kOk;
   for (const Fragment& f : second) {
-    last = reassembler_add(&r, 2, f, 1, &whole, &length);
+    last = rx.add(f, 1);
   }
   EXPECT_EQ(last, Error::kOk);
-  EXPECT_EQ(Bytes(whole, whole + length), scan_message(50));
-  EXPECT_EQ(r.counters.superseded, 1u);
+  EXPECT_EQ(rx.message(), scan_message(50));
+  EXPECT_EQ(rx.r.counters.superseded, 1u);
 }
 
 TEST(Fragment, PlanLimits) {
