@@ -101,7 +101,9 @@ RadioLoad radio_load(const SessionLogContents& log, uint32_t period_ms, const Ra
   load.period_ms = period_ms;
   std::vector<const SessionRecord*> records;
   for (const SessionRecord& record : log.records) {
-    if ((record.flags & kSessionLogFlagAtRobot) == 0) records.push_back(&record);
+    // Neither the robots' copies of the frames nor the daemon's view records are on the air again.
+    if ((record.flags & kSessionLogFlagAtRobot) == 0 && record.direction != Direction::kView)
+      records.push_back(&record);
   }
   if (records.empty()) return load;
   uint64_t first_us = UINT64_MAX;

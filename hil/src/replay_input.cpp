@@ -149,7 +149,12 @@ std::vector<TimedFrame> frames_from_log(const SessionLogContents& log, const std
   const bool at_robot = std::any_of(log.records.begin(), log.records.end(), [](const SessionRecord& r) {
     return (r.flags & kSessionLogFlagAtRobot) != 0;
   });
-  const uint64_t start_us = at_robot ? 0 : log.records.front().time_us;
+  // A lab log's time counts from its first radio record (view records are not replayed).
+  const auto first_frame = std::find_if(log.records.begin(), log.records.end(), [](const SessionRecord& r) {
+    return r.direction != Direction::kView;
+  });
+  if (first_frame == log.records.end()) return frames;
+  const uint64_t start_us = at_robot ? 0 : first_frame->time_us;
   for (size_t i = 0; i < log.records.size(); ++i) {
     const SessionRecord& record = log.records[i];
     if (record.direction != Direction::kToRobot) continue;

@@ -23,6 +23,11 @@ constexpr uint8_t kMarker1 = 0x5A;
 constexpr size_t kRecordFixedBytes = 16;  // marker .. frame length
 constexpr uint8_t kKnownFlags = kSessionLogFlagEscaped | kSessionLogFlagAtRobot;
 
+size_t max_frame_bytes(uint8_t direction) {
+  return direction == static_cast<uint8_t>(Direction::kView) ? kSessionLogMaxViewBytes
+                                                             : kSessionLogMaxFrameBytes;
+}
+
 bool header_valid(std::span<const uint8_t> bytes) {
   if (bytes.size() < kSessionLogHeaderBytes) return false;
   if (std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) return false;
@@ -77,11 +82,14 @@ std::vector<uint8_t> encode_session_log_header() {
 }
 
 std::vector<uint8_t> encode_session_record(const SessionRecord& record) {
-  if (record.frame.empty() || record.frame.size() > kSessionLogMaxFrameBytes) {
-    throw std::invalid_argument("session log frame must hold 1.." + std::to_string(kSessionLogMaxFrameBytes) +
+  const size_t max_bytes = max_frame_bytes(static_cast<uint8_t>(record.direction));
+  if (record.frame.empty() || record.frame.size() > max_bytes) {
+    throw std::invalid_argument("session log frame must hold 1.." + std::to_string(max_bytes) +
                                 " bytes, got " + std::to_string(record.frame.size()));
   }
   if ((record.flags & ~kKnownFlags) != 0) throw std::invalid_argument("undefined session log flags");
+  if (record.direction == Direction::kView && record.flags != 0)
+    throw std::invalid_argument("a session log view record has no flags");
   std::vector<uint8_t> out;
   out.reserve(kSessionLogRecordOverheadBytes + record.frame.size());
   out.push_back(kMarker0);
@@ -122,7 +130,7 @@ SessionLogContents parse_session_log(std::span<const uint8_t> bytes) {
       return contents;
     }
     const uint16_t frame_bytes = get_le<uint16_t>(rest.data() + 14);
-    if (frame_bytes == 0 || frame_bytes > kSessionLogMaxFrameBytes) {
+    if (frame_bytes == 0 || frame_bytes > max_frame_bytes(rest[10])) {
       contents.stop = LogStop::kBadLength;
       return contents;
     }
@@ -138,8 +146,9 @@ SessionLogContents parse_session_log(std::span<const uint8_t> bytes) {
     }
     const uint8_t direction = rest[10];
     const uint8_t flags = rest[12];
-    if (direction > static_cast<uint8_t>(Direction::kFromRobot) || (flags & ~kKnownFlags) != 0 ||
-        rest[13] != 0) {
+    const bool view = direction == static_cast<uint8_t>(Direction::kView);
+    if (direction > static_cast<uint8_t>(Direction::kView) || (flags & ~kKnownFlags) != 0 ||
+        (view && flags != 0) || rest[13] != 0) {
       contents.stop = LogStop::kBadField;
       return contents;
     }

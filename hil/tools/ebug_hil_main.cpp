@@ -206,6 +206,11 @@ int run_log_command(const LogOptions& options) {
   for (const SessionRecord& record : log.records) {
     // Signed: a wall clock that stepped back during the recording gives a negative time, not 2^64 us.
     const int64_t since_start_us = static_cast<int64_t>(record.time_us - start_us);
+    if (record.direction == Direction::kView) {  // the daemon's own state, not a frame (docs/session-log.md)
+      std::printf("# %.3f view record, %zu bytes\n", static_cast<double>(since_start_us) / 1000.0,
+                  record.frame.size());
+      continue;
+    }
     std::printf("%s%.3f ", record.direction == Direction::kToRobot ? "" : "# ",
                 static_cast<double>(since_start_us) / 1000.0);
     for (uint8_t byte : record.frame) std::printf("%02X", byte);

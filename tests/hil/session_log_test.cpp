@@ -34,6 +34,13 @@ std::vector<uint8_t> log_of(const std::vector<SessionRecord>& records) {
   return bytes;
 }
 
+// Recomputes the CRC of the record at `at` with `frame_bytes` bytes, after a test changed a field.
+void put_crc(std::vector<uint8_t>& bytes, size_t at, size_t frame_bytes) {
+  const size_t crc_at = at + 16 + frame_bytes;
+  const uint32_t crc = crc32(std::span<const uint8_t>(bytes.data() + at, crc_at - at));
+  for (int i = 0; i < 4; ++i) bytes[crc_at + static_cast<size_t>(i)] = static_cast<uint8_t>(crc >> (8 * i));
+}
+
 const std::vector<SessionRecord> kThree = {
     make_record(1000, Direction::kToRobot, 3, {0x7E, 0x00, 0x01, 0x10, 0xEF}),
     make_record(2500, Direction::kFromRobot, 3, {0x7E, 0x00, 0x02, 0x90, 0x01, 0x6E}),
@@ -118,6 +125,51 @@ TEST(SessionLog, EncoderRefusesEmptyAndOversizedFrames) {
   EXPECT_THROW(encode_session_record(make_record(0, Direction::kToRobot, 1,
                                                  std::vector<uint8_t>(kSessionLogMaxFrameBytes + 1, 0))),
                std::invalid_argument);
+}
+
+// View records (Direction::kView, the daemon's state for `ebug-basestation view`): longer than a radio
+// frame may be, no flags, and a torn one is a torn tail like any other.
+TEST(SessionLog, ViewRecordsRoundTripUpToTheirOwnLimit) {
+  SessionRecord view = make_record(5000, Direction::kView, kAnyRobot, std::vector<uint8_t>(3000, 0x42));
+  view.flags = 0;
+  const SessionLogContents contents = parse_session_log(log_of({kThree[0], view, kThree[1]}));
+  EXPECT_TRUE(contents.clean()) << contents.summary();
+  ASSERT_EQ(contents.records.size(), 3u);
+  EXPECT_EQ(contents.records[1], view);
+  // At 2048 bytes a radio frame is refused, a view record is not.
+  EXPECT_THROW(encode_session_record(make_record(0, Direction::kFromRobot, 1, std::vector<uint8_t>(3000, 0))),
+               std::invalid_argument);
+  EXPECT_THROW(encode_session_record(make_record(0, Direction::kView, kAnyRobot,
+                                                 std::vector<uint8_t>(kSessionLogMaxViewBytes + 1, 0))),
+               std::invalid_argument);
+  view.flags = kSessionLogFlagEscaped;
+  EXPECT_THROW(encode_session_record(view), std::invalid_argument);
+}
+
+TEST(SessionLog, AViewRecordWithFlagsOrAnUnknownDirectionIsABadField) {
+  SessionRecord view = make_record(5000, Direction::kView, kAnyRobot, {1, 2, 3});
+  view.flags = 0;
+  std::vector<uint8_t> bytes = log_of({kThree[0], view});
+  const size_t at = bytes.size() - (kSessionLogRecordOverheadBytes + 3);
+  bytes[at + 12] = kSessionLogFlagEscaped;  // flags
+  put_crc(bytes, at, 3);
+  EXPECT_EQ(parse_session_log(bytes).stop, LogStop::kBadField);
+  bytes[at + 12] = 0;
+  bytes[at + 10] = 3;  // direction
+  put_crc(bytes, at, 3);
+  const SessionLogContents contents = parse_session_log(bytes);
+  EXPECT_EQ(contents.stop, LogStop::kBadField);
+  EXPECT_EQ(contents.records.size(), 1u);
+}
+
+TEST(SessionLog, ATornViewRecordKeepsWhatCameBefore) {
+  SessionRecord view = make_record(5000, Direction::kView, kAnyRobot, std::vector<uint8_t>(2500, 7));
+  view.flags = 0;
+  std::vector<uint8_t> bytes = log_of({kThree[0], view, view});
+  bytes.resize(bytes.size() - 100);
+  const SessionLogContents contents = parse_session_log(bytes);
+  EXPECT_EQ(contents.stop, LogStop::kTornRecord);
+  EXPECT_EQ(contents.records.size(), 2u);
 }
 
 TEST(SessionLogWriter, EveryAppendIsOnDiskAtOnce) {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "ebug/core/angle.h"
+#include "ebug/daemon/lab_run.h"
 #include "ebug/daemon/rendered_camera.h"
 #include "ebug/daemon/simulated_camera.h"
 
@@ -91,7 +92,12 @@ void ArenaSim::sample_world() {
 
 int ArenaSim::step() {
   base_station_->receive(now_ms_);
-  const int errors = base_station_->tick(now_ms_);
+  int errors = 0;
+  if (!stop_requested_) {
+    errors = base_station_->tick(now_ms_);
+  } else if (stop_periods_++ < config_.run.lab.stop_repeats) {
+    broadcast_operator_stop(base_station_->links(), now_ms_);
+  }
   std::vector<core::PlanarPose> before;
   for (const SimRobot& robot : robots_) before.push_back(robot.pose);
 
@@ -146,6 +152,7 @@ int ArenaSim::robots_left_arena() const {
 }
 
 bool ArenaSim::done() const {
+  if (stop_requested_ && stop_periods_ > config_.run.lab.stop_repeats) return true;
   return metrics_.summary().rebuilt_s.has_value() ||
          static_cast<double>(now_ms_) >= config_.run.duration_s * 1000.0;
 }

@@ -29,8 +29,8 @@ constexpr double kCreatedMarkerHeightMm = 75.0;
 
 // The daemon's own tables. Tracking's reader rejects tables it does not know, so these are read here
 // and blanked out (line numbers kept) before the rest goes to parse_tracking_config().
-const char* const kDaemonTables[] = {"course", "run",   "params",   "drive",
-                                     "sil",    "radio", "tracking", "pose_feed"};
+const char* const kDaemonTables[] = {"course", "run",      "params",    "drive", "sil",
+                                     "radio",  "tracking", "pose_feed", "web"};
 
 // Remembers where the fields that finalize_daemon_config() checks against each other came from.
 void note_origins(const toml::table& table, const char* table_name, const std::string& file,
@@ -169,6 +169,19 @@ void read_sil(const toml::table& table, const std::string& file, SilSettings* si
     radio.seed = static_cast<uint64_t>(*seed);
   }
   fields.reject_unknown();
+}
+
+WebAddress read_web(const toml::table& table, const std::string& file) {
+  TomlFields fields(table, "web", file);
+  WebAddress address;
+  if (const std::optional<std::string> listen = fields.optional_string("listen")) {
+    std::string problem;
+    const std::optional<WebAddress> parsed = parse_web_address(*listen, &problem);
+    if (!parsed) fields.fail(fields.find("listen"), "listen", problem);
+    address = *parsed;
+  }
+  fields.reject_unknown();
+  return address;
 }
 
 // The controller and the pseudo-laser share one sensing range and one body size: [params] holds them.
@@ -398,6 +411,9 @@ DaemonConfig parse_daemon_config(std::string_view toml_text, const std::string& 
   }
   if (const toml::table* table = own_table(document, "radio", source_name)) {
     config.radio = read_radio_settings(*table, source_name);
+  }
+  if (const toml::table* table = own_table(document, "web", source_name)) {
+    config.web = read_web(*table, source_name);
   }
   read_pose_source_tables(document, source_name, &config);
   config.arena = tracking::parse_tracking_config(without_daemon_tables(toml_text, document), source_name,

@@ -257,11 +257,15 @@ void LabRun::begin_stop(LabEnd reason) {
   stops_sent_ = 0;
 }
 
-void LabRun::broadcast_stop() {
+void broadcast_operator_stop(RobotLinks& links, uint32_t now_ms) {
   protocol::Stop stop{};
   stop.reason = protocol::StopReason::kOperator;
   stop.target_id = core::kNoRobot;  // every robot
-  base_station_.links().broadcast(stop, us_of(now_ms_));
+  links.broadcast(stop, us_of(now_ms));
+}
+
+void LabRun::broadcast_stop() {
+  broadcast_operator_stop(base_station_.links(), now_ms_);
   ++stops_sent_;
 }
 

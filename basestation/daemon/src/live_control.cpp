@@ -24,14 +24,25 @@ std::string_view terminal_bytes(const std::string& key) {
 }  // namespace
 
 std::string LiveControl::apply(const LiveCommand& command, LabRun& lab) {
-  BaseStation& station = lab.base_station();
+  if (command.kind != LiveCommandKind::kStop) return apply_to(command, lab.base_station());
+  const bool again = lab.phase() == LabPhase::kStopping;
+  lab.request_stop();
+  return again ? "stop requested (live view): ending at once"
+               : "stop requested (live view): stopping the robots; a second stop ends at once";
+}
+
+std::string LiveControl::apply(const LiveCommand& command, ArenaSim& sim) {
+  if (command.kind != LiveCommandKind::kStop) return apply_to(command, sim.base_station());
+  const bool again = sim.stopping();
+  sim.request_stop();
+  return again ? "stop requested (live view): already stopping"
+               : "stop requested (live view): STOP broadcast to every robot, the SIL run ends";
+}
+
+std::string LiveControl::apply_to(const LiveCommand& command, BaseStation& station) {
   switch (command.kind) {
-    case LiveCommandKind::kStop: {
-      const bool again = lab.phase() == LabPhase::kStopping;
-      lab.request_stop();
-      return again ? "stop requested (live view): ending at once"
-                   : "stop requested (live view): stopping the robots; a second stop ends at once";
-    }
+    case LiveCommandKind::kStop:
+      break;  // the caller's
     case LiveCommandKind::kPause:
       paused_ = true;
       station.set_leader_drive(LeaderDrive{});

@@ -85,29 +85,6 @@ std::optional<LiveCommand> parse_control(const std::string& body, std::string* p
 
 }  // namespace
 
-std::optional<WebAddress> parse_web_address(std::string_view text, std::string* problem) {
-  WebAddress address;
-  std::string_view port_text = text;
-  const size_t colon = text.rfind(':');
-  if (colon != std::string_view::npos) {
-    address.host = std::string(text.substr(0, colon));
-    port_text = text.substr(colon + 1);
-    if (address.host.empty()) {
-      *problem = "\"" + std::string(text) + "\": no host before ':' (HOST:PORT, or PORT for 127.0.0.1)";
-      return std::nullopt;
-    }
-  }
-  int port = -1;
-  const auto [end, error] = std::from_chars(port_text.data(), port_text.data() + port_text.size(), port);
-  if (error != std::errc() || end != port_text.data() + port_text.size() || port < 0 || port > 65535) {
-    *problem =
-        "\"" + std::string(text) + "\": the port must be a whole number in [0 .. 65535] (0: any free port)";
-    return std::nullopt;
-  }
-  address.port = port;
-  return address;
-}
-
 std::string new_session_token() {
   std::random_device random;  // /dev/urandom (getrandom) with libstdc++ on Linux
   static const char kHex[] = "0123456789abcdef";
@@ -133,6 +110,7 @@ struct LiveServer::Impl {
       : feed(feed_in), arena_json(std::move(arena)), settings(std::move(settings_in)) {}
 
   void routes();
+  void replay_routes();
   void stream(httplib::Response& res);
   bool stream_chunk(httplib::DataSink& sink, uint64_t* sent_sequence);
 
@@ -161,6 +139,7 @@ void LiveServer::Impl::routes() {
     res.set_header("Cache-Control", "no-store");
     res.set_content(arena_json, "application/json");
   });
+  if (settings.replay) return replay_routes();
   server.Get("/snapshot.json", [this](const httplib::Request&, httplib::Response& res) {
     const std::shared_ptr<const LiveSnapshot> latest = feed.latest();
     if (!latest) return reply_error(res, 503, "no snapshot yet: the run has not started");
@@ -188,6 +167,34 @@ void LiveServer::Impl::routes() {
     } else {
       reply_error(res, res.status, "the request was refused (" + std::to_string(res.status) + ")");
     }
+  });
+}
+
+void LiveServer::Impl::replay_routes() {
+  const SessionReplay& replay = *settings.replay;
+  server.Get("/replay.json", [&replay](const httplib::Request&, httplib::Response& res) {
+    json times = json::array();
+    for (const LiveSnapshot& snapshot : replay.snapshots) times.push_back(snapshot.time_ms);
+    reply_json(res, 200,
+               json{{"frames", replay.snapshots.size()},
+                    {"times_ms", std::move(times)},
+                    {"log", replay.log_summary}});
+  });
+  server.Get("/replay/frame", [&replay](const httplib::Request& req, httplib::Response& res) {
+    const std::string text = req.get_param_value("index");
+    size_t index = 0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), index);
+    if (text.empty() || error != std::errc() || end != text.data() + text.size())
+      return reply_error(res, 400, "index must be a whole number in [0 .. frames - 1] (/replay.json)");
+    if (index >= replay.snapshots.size())
+      return reply_error(res, 404,
+                         "no frame " + text + ": the replay has " + std::to_string(replay.snapshots.size()));
+    res.set_header("Cache-Control", "no-store");
+    res.set_content(live_snapshot_json(replay.snapshots[index]), "application/json");
+  });
+  server.Post("/control", [](const httplib::Request&, httplib::Response& res) {
+    reply_error(res, 409,
+                "this is a replay of a session log (ebug-basestation view): there is nothing to drive");
   });
 }
 
@@ -258,7 +265,7 @@ LiveServer::LiveServer(LiveFeed& feed, std::string arena_json, LiveServerSetting
     impl.port = -1;
   }
   if (impl.port <= 0) {
-    throw std::runtime_error("--web " + address.host + ":" + std::to_string(address.port) +
+    throw std::runtime_error("--web " + web_address_text(address.host, address.port) +
                              ": cannot listen there (address in use, or not an address of this host)");
   }
   impl.thread = std::thread([&impl] {

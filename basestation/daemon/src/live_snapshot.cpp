@@ -5,6 +5,7 @@
 #include <cmath>
 #include <variant>
 
+#include "ebug/daemon/arena_sim.h"
 #include "ebug/daemon/course.h"
 #include "ebug/daemon/lab_run.h"
 #include "ebug/firmware/app.h"
@@ -48,22 +49,48 @@ json footprint_json(const tracking::Footprint& footprint) {
 }  // namespace
 
 LiveSnapshot live_snapshot(const LabRun& lab, bool paused) {
-  const DaemonConfig& config = lab.config();
-  const BaseStation& station = lab.base_station();
+  LiveRunState run;
+  run.now_ms = lab.now_ms();
+  run.phase = lab_phase_name(lab.phase());
+  run.end = lab_end_name(lab.end());
+  run.controllers_running = lab.phase() != LabPhase::kStartup;
+  run.formation = &lab.formation();
+  run.taking_part = &lab.taking_part();
+  return live_snapshot(lab.config(), lab.base_station(), lab.shapes(), run, paused);
+}
+
+LiveSnapshot live_snapshot(const ArenaSim& sim, bool paused) {
+  const bool ended = sim.done();
+  LiveRunState run;
+  run.now_ms = sim.now_ms();
+  run.phase = lab_phase_name(ended            ? LabPhase::kEnded
+                             : sim.stopping() ? LabPhase::kStopping
+                                              : LabPhase::kRunning);
+  const LabEnd end = sim.stopping()                          ? LabEnd::kStopRequest
+                     : sim.formation().rebuilt_s.has_value() ? LabEnd::kRebuilt
+                                                             : LabEnd::kDuration;
+  run.end = lab_end_name(ended ? end : LabEnd::kNone);
+  const std::vector<bool> all(sim.robots().size(), true);
+  run.formation = &sim.formation();
+  run.taking_part = &all;
+  return live_snapshot(sim.config(), sim.base_station(), sim.shapes(), run, paused);
+}
+
+LiveSnapshot live_snapshot(const DaemonConfig& config, const BaseStation& station,
+                           const core::ShapeTable& shapes, const LiveRunState& run, bool paused) {
   const tracking::World& tracked = station.tracked();
   const std::vector<RobotLink>& links = station.links().robots();
   const std::vector<RobotControl>& control = station.control().robots();
-  const bool offboard_controllers =
-      config.run.mode != ControlMode::kOnboard && lab.phase() != LabPhase::kStartup;
+  const bool offboard_controllers = config.run.mode != ControlMode::kOnboard && run.controllers_running;
 
   LiveSnapshot snapshot;
-  snapshot.time_ms = lab.now_ms();
-  snapshot.phase = lab_phase_name(lab.phase());
-  snapshot.end = lab_end_name(lab.end());
+  snapshot.time_ms = run.now_ms;
+  snapshot.phase = run.phase;
+  snapshot.end = run.end;
   snapshot.paused = paused;
   snapshot.leader_drive = station.leader_drive();
   snapshot.leader_id = config.run.leader_id;
-  snapshot.formation = lab.formation();
+  snapshot.formation = *run.formation;
 
   const int leader_seen = tracked.robot_index(config.run.leader_id);
   std::optional<core::PlanarPose> leader_pose;
@@ -82,13 +109,12 @@ LiveSnapshot live_snapshot(const LabRun& lab, bool paused) {
     robot.robot_id = link.robot_id;
     const int seen = tracked.robot_index(link.robot_id);
     if (seen >= 0) robot.pose = tracked.robots[static_cast<size_t>(seen)].pose;
-    robot.taking_part = lab.taking_part()[i];
+    robot.taking_part = (*run.taking_part)[i];
     if (offboard_controllers) {
       robot.output = control[i].output;
       const core::FpLinks& fp_links = control[i].state.links;
       robot.local_leaders.assign(fp_links.leader_id, fp_links.leader_id + fp_links.count);
       const bool follower = robot.output->fp_index != core::kNoFp && robot.output->fp_index != 0;
-      const core::ShapeTable& shapes = lab.shapes();
       if (follower && leader_pose && leader_output && leader_output->shape_index < shapes.count) {
         const core::PlanarPose fp =
             fp_arena_pose(shapes.shapes[leader_output->shape_index], robot.output->fp_index, *leader_pose,
@@ -102,7 +128,7 @@ LiveSnapshot live_snapshot(const LabRun& lab, bool paused) {
     robot.lost = link.sequence.lost;
     robot.round_trip_ms = link.round_trip_ms;
     robot.telemetry = link.telemetry;
-    robot.mode = mode_of(robot, station.silent(i, lab.now_ms()));
+    robot.mode = mode_of(robot, station.silent(i, run.now_ms));
     snapshot.robots.push_back(std::move(robot));
   }
   return snapshot;

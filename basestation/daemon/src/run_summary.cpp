@@ -121,6 +121,7 @@ std::string summary_json(const ArenaSim& sim) {
       {"all_past_exit_s", optional_seconds(formation.all_past_exit_s)},
       {"rebuilt_s", optional_seconds(formation.rebuilt_s)},
       {"completed", formation.rebuilt_s.has_value()},
+      {"stopped_by_operator", sim.stopping()},  // STOP ALL in the live view, or a signal (--web)
       {"completion_time_s", optional_seconds(formation.completion_time_s)},
       {"rebuilt_tolerance_mm", tenth(formation.rebuilt_tolerance_mm)},
       {"rebuilt_l_constraint_mm", formation.rebuilt_s

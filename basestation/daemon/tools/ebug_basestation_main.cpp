@@ -17,8 +17,14 @@
 
 #include "ebug/daemon/arena_sim.h"
 #include "ebug/daemon/daemon_config.h"
+#include "ebug/daemon/keyboard_leader.h"
 #include "ebug/daemon/lab_edges.h"
+#include "ebug/daemon/live_control.h"
+#include "ebug/daemon/live_feed.h"
+#include "ebug/daemon/live_server.h"
 #include "ebug/daemon/run_outputs.h"
+#include "ebug/daemon/stop_signals.h"
+#include "ebug/daemon/view_record.h"
 #include "ebug/tools/command_line.h"
 #include "ebug/tools/number_option.h"
 #include "ebug/tools/output_file.h"
@@ -32,6 +38,7 @@ using namespace ebug::basestation::daemon;
 constexpr int kExitBadInput = 2;
 constexpr int kExitUnsupportedDevice = 3;
 constexpr int kExitRunFailed = 1;
+constexpr float kKeyboardMaxOmegaRadS = 1.0f;  // the page's arrow keys, as lab_main.cpp's
 
 struct Options {
   std::string config_file;
@@ -51,7 +58,17 @@ struct Options {
   std::string leader = "course";
   std::string web;
   std::string log_level = "info";
+  std::string view_session;  // `view SESSION`: replay a session log in the browser
 };
+
+// --web, else the configuration's [web] listen, else none.
+std::optional<WebAddress> web_address(const Options& options, const DaemonConfig* config) {
+  if (options.web.empty()) return config ? config->web : std::nullopt;
+  std::string problem;
+  std::optional<WebAddress> address = parse_web_address(options.web, &problem);
+  if (!address) throw ConfigError("--web " + problem);
+  return address;
+}
 
 DaemonConfig build_config(const Options& options) {
   DaemonConfig config =
@@ -109,19 +126,53 @@ void log_progress(const ArenaSim& sim) {
                leader->pose.x_mm, leader->pose.y_mm, leader->output.l_constraint_mm, modes);
 }
 
+// `ebug-basestation view SESSION`: the live view's page on a session log's view records, with a scrub
+// bar instead of the controls, until SIGINT / SIGTERM.
+int view(const Options& options) {
+  const std::optional<WebAddress> address = web_address(options, nullptr);
+  auto replay = std::make_shared<const SessionReplay>(load_session_replay(options.view_session));
+  if (!replay->log_clean)
+    spdlog::warn("{}: {}; viewing what was kept", options.view_session, replay->log_summary);
+  if (replay->skipped_records > 0)
+    spdlog::warn("{}: {} view records of another version skipped", options.view_session,
+                 replay->skipped_records);
+  StopSignals signals;
+  LiveFeed unused;
+  const std::unique_ptr<LiveServer> web =
+      start_live_view(unused, replay->arena_json, address.value_or(WebAddress{}), false, replay);
+  spdlog::info("{}: {} frames, {:.1f} s; Ctrl-C ends", options.view_session, replay->snapshots.size(),
+               replay->snapshots.back().time_ms / 1000.0);
+  while (signals.take() == 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  return 0;
+}
+
+// Real time while a page watches (or with --realtime), else as fast as the computer runs; switching
+// keeps the simulated time where it is.
+class Pacing {
+ public:
+  void wait(bool paced, uint32_t sim_ms) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!paced) {
+      anchor_.reset();
+      return;
+    }
+    if (!anchor_) anchor_ = now - std::chrono::milliseconds(sim_ms);
+    std::this_thread::sleep_until(*anchor_ + std::chrono::milliseconds(sim_ms));
+  }
+
+ private:
+  std::optional<std::chrono::steady_clock::time_point> anchor_;
+};
+
 int run(const Options& options) {
+  if (!options.view_session.empty()) return view(options);
   const DaemonConfig config = build_config(options);
-  // The live view runs with the lab loop (wall clock, STOP sequence): without real edges that is the
-  // rehearsal on the SIL world.
-  if (options.rehearsal || lab_edges_selected(config) || !options.web.empty()) {
+  const std::optional<WebAddress> web_at = web_address(options, &config);
+  if (options.rehearsal || lab_edges_selected(config)) {
     LabOptions lab;
     lab.out_dir = options.out_dir;
     lab.rehearsal = options.rehearsal || !lab_edges_selected(config);
-    if (!options.web.empty()) {
-      std::string problem;
-      lab.web = parse_web_address(options.web, &problem);
-      if (!lab.web) throw ConfigError("--web " + problem);
-    }
+    lab.web = web_at;
     lab.keyboard = options.leader == "keyboard";
     lab.quiet = options.quiet;
     return run_lab(lab, config);
@@ -153,20 +204,57 @@ int run(const Options& options) {
         config.course.leader_speed_mm_s, config.arena.scan.eta, config.arena.scan.seed,
         camera_option_name(config.sil.camera.kind));
   }
+  // The live view (--web or [web]): SIGINT / SIGTERM end the run as STOP ALL does, then the results
+  // are written as at the run's end.
+  std::optional<StopSignals> signals;
+  LiveFeed feed;
+  KeyboardLeader keys(static_cast<float>(config.course.leader_speed_mm_s), kKeyboardMaxOmegaRadS);
+  LiveControl live_control(keys, false);
+  const std::string arena_json = live_arena_json(config);
+  std::unique_ptr<LiveServer> web;
+  if (web_at) {
+    signals.emplace();
+    web = start_live_view(feed, arena_json, *web_at, true);
+  }
+  // The view records (view_record.h), for `ebug-basestation view`; their size per tick: --log-level debug.
+  sim.append_to_log(view_arena_record(arena_json, sim.now_ms()));
+  uint64_t view_bytes = 0;
+  uint64_t view_records = 0;
+  auto record_view = [&] {
+    LiveSnapshot snapshot = live_snapshot(sim, live_control.paused());
+    const ebug::hil::SessionRecord record = view_state_record(snapshot);
+    view_bytes += record.frame.size() + ebug::hil::kSessionLogRecordOverheadBytes;
+    ++view_records;
+    sim.append_to_log(record);
+    if (web) feed.publish(std::move(snapshot));
+  };
+  record_view();
   const auto wall_start = std::chrono::steady_clock::now();
   const uint32_t progress_every_ms = 1000;
+  Pacing pacing;
   while (!sim.done()) {
     sim.step();
     for (const std::string& event : sim.take_events())
       spdlog::warn("t={:6.1f} s  {}", sim.now_ms() / 1000.0, event);
     trajectory.write_step(sim);
     paths.record(sim);
-    if (config.run.realtime) {
-      std::this_thread::sleep_until(wall_start + std::chrono::milliseconds(sim.now_ms()));
-    }
+    record_view();
+    pacing.wait(config.run.realtime || (web && web->open_streams() > 0), sim.now_ms());
     if (!options.quiet && sim.now_ms() % progress_every_ms < config.run.control_period_ms) {
       log_progress(sim);
     }
+    if (signals && signals->take() > 0 && !sim.stopping()) {
+      spdlog::warn("stop requested (signal): STOP broadcast to every robot, the SIL run ends");
+      sim.request_stop();
+    }
+    for (const LiveCommand& command : feed.take_commands())
+      spdlog::warn("{}", live_control.apply(command, sim));
+  }
+  spdlog::debug("view records: {} bytes in {} records, {:.0f} bytes per control period", view_bytes,
+                view_records, static_cast<double>(view_bytes) / static_cast<double>(view_records));
+  if (web && web->open_streams() > 0) {
+    // The pages get the run's end (their streams send at most every push period) before they go.
+    std::this_thread::sleep_for(std::chrono::milliseconds(4 * LiveServerSettings{}.push_period_ms));
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   ebug::tools::write_output_file(out_dir / "summary.json", summary_json(sim));
@@ -257,10 +345,19 @@ int main(int argc, char** argv) {
                  "space stands still; needs a terminal on stdin); default course")
       ->check(CLI::IsMember({"course", "keyboard"}));
   app.add_option("--web", options.web,
-                 "serve the live view (the arena, the links, STOP ALL; docs/user-guide.md) at HOST:PORT, or "
-                 "PORT for 127.0.0.1; port in [0 .. 65535], 0 picks a free one. The controls need the "
-                 "session token printed at "
-                 "start. Runs the lab loop: on the SIL arena that is --rehearsal (paced to the wall clock)")
+                 "serve the live view (the arena, the links, STOP ALL; docs/user-guide.md) at HOST:PORT, "
+                 "[IPV6]:PORT, or PORT for 127.0.0.1; port in [0 .. 65535], 0 picks a free one; overrides "
+                 "the config's [web] listen. The controls need the session token printed at start. The SIL "
+                 "run is paced to the wall clock while a page watches (else as with --realtime or not)")
+      ->type_name("HOST:PORT");
+  CLI::App* view_command = app.add_subcommand(
+      "view",
+      "replay a session log in the browser: the live view's page with a scrub bar (play, pause, seek, "
+      "speed), no controls, at --web (default 127.0.0.1:8080) until Ctrl-C");
+  view_command->add_option("SESSION", options.view_session, "a session.slog written by ebug-basestation")
+      ->required()
+      ->check(CLI::ExistingFile);
+  view_command->add_option("--web", options.web, "where the page is served: HOST:PORT, [IPV6]:PORT or PORT")
       ->type_name("HOST:PORT");
   app.add_option("--log-level", options.log_level,
                  "messages on stderr from this level up: trace, debug, info, warn, error, off; default info")

@@ -19,6 +19,7 @@
 #include "ebug/daemon/live_server.h"
 #include "ebug/daemon/sil_lab_edges.h"
 #include "ebug/daemon/stop_signals.h"
+#include "ebug/daemon/view_record.h"
 
 namespace ebug::basestation::daemon {
 namespace {
@@ -82,6 +83,24 @@ void print_summary(const LabRun& lab, const std::filesystem::path& log_path) {
 
 }  // namespace
 
+std::unique_ptr<LiveServer> start_live_view(LiveFeed& feed, std::string arena_json, const WebAddress& address,
+                                            bool with_token, std::shared_ptr<const SessionReplay> replay) {
+  LiveServerSettings settings;
+  settings.address = address;
+  settings.token = with_token ? new_session_token() : std::string();
+  settings.replay = std::move(replay);
+  auto web = std::make_unique<LiveServer>(feed, std::move(arena_json), settings);
+  const std::string base = web_url(settings.address.host, web->port());
+  if (settings.replay) {
+    spdlog::info("replay view: {}", base);
+  } else if (with_token) {
+    spdlog::info("live view: {} (view only); with the controls: {}#token={}", base, base, settings.token);
+  } else {
+    spdlog::info("live view: {} (view only)", base);
+  }
+  return web;
+}
+
 int run_lab(const LabOptions& options, const DaemonConfig& config) {
   // Before the terminal goes raw: a Ctrl-C from then on is a stop request, and the terminal's
   // settings come back on the way out.
@@ -136,22 +155,20 @@ int run_lab(const LabOptions& options, const DaemonConfig& config) {
   if (terminal) lab.base_station().set_leader_drive(keys.drive());  // standing until a key is pressed
   LiveFeed feed;
   LiveControl live_control(keys, terminal.has_value());
+  const std::string arena_json = live_arena_json(config);
   std::unique_ptr<LiveServer> web;
-  if (options.web) {
-    LiveServerSettings settings;
-    settings.address = *options.web;
-    settings.token = new_session_token();
-    web = std::make_unique<LiveServer>(feed, live_arena_json(config), settings);
-    const std::string base = "http://" + settings.address.host + ":" + std::to_string(web->port()) + "/";
-    spdlog::info("live view: {} (view only); with the controls: {}#token={}", base, base, settings.token);
-  }
+  if (options.web) web = start_live_view(feed, arena_json, *options.web, true);
+  // The view records (view_record.h): what `ebug-basestation view` replays.
+  log->append(view_arena_record(arena_json, lab.now_ms()));
   uint32_t next_status_ms = 0;
   uint32_t published_due_ms = UINT32_MAX;  // a snapshot after each control period
   while (lab.poll()) {
     log_events(lab);
     if (radio.link) log_link_events(lab, *radio.link);
-    if (web && lab.next_due_ms() != published_due_ms) {
-      feed.publish(live_snapshot(lab, live_control.paused()));
+    if (lab.next_due_ms() != published_due_ms) {
+      LiveSnapshot snapshot = live_snapshot(lab, live_control.paused());
+      log->append(view_state_record(snapshot));
+      if (web) feed.publish(std::move(snapshot));
       published_due_ms = lab.next_due_ms();
     }
     if (!options.quiet && lab.now_ms() >= next_status_ms) {
@@ -177,6 +194,7 @@ int run_lab(const LabOptions& options, const DaemonConfig& config) {
     }
   }
   log_events(lab);
+  log->append(view_state_record(live_snapshot(lab, live_control.paused())));  // the end
   if (web) {
     feed.publish(live_snapshot(lab, live_control.paused()));
     // The pages get the run's end (their streams send at most every push period) before they go.

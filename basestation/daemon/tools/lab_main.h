@@ -4,6 +4,7 @@
 #ifndef EBUG_DAEMON_TOOLS_LAB_MAIN_H
 #define EBUG_DAEMON_TOOLS_LAB_MAIN_H
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -19,6 +20,12 @@ struct LabOptions {
   bool quiet = false;             // no status line
   std::optional<WebAddress> web;  // the live view (live_server.h) there
 };
+
+// The live view at `address` for `feed` (or a replay, settings.replay): listens, and logs the page's
+// address, with the session token when `with_token` (the controls need it).
+std::unique_ptr<LiveServer> start_live_view(LiveFeed& feed, std::string arena_json, const WebAddress& address,
+                                            bool with_token,
+                                            std::shared_ptr<const SessionReplay> replay = {});
 
 // Runs until the experiment ends, a stop request, or start-up refuses. Returns the exit status: 0, or
 // 1 when start-up refused (missing_robot = "stop"). Throws ConfigError for keyboard mode without a

@@ -1,6 +1,8 @@
 // The eBug live view: draws the arena from /arena.json, then every snapshot that /events pushes
 // (live_server.h). The controls POST to /control with the session token from the page's address
-// (#token=...); without it the page only watches.
+// (#token=...); without it the page only watches. In a replay (`ebug-basestation view`, /replay.json
+// answers) the same drawing shows the recorded snapshots, fetched one by one from /replay/frame as the
+// scrub bar plays or seeks; the controls that move robots are disabled.
 "use strict";
 
 const SVG = "http://www.w3.org/2000/svg";
@@ -21,6 +23,9 @@ let arena = null;
 let selected = new URLSearchParams(location.search).has("select")
   ? Number(new URLSearchParams(location.search).get("select")) : null;
 const trails = {};
+// ?at=I: a replay opens at frame I (paused); ?play: it starts playing.
+const AT = Number(new URLSearchParams(location.search).get("at")) || 0;
+const AUTOPLAY = new URLSearchParams(location.search).has("play");
 
 function el(name, attrs, parent) {
   const node = document.createElementNS(SVG, name);
@@ -226,19 +231,93 @@ function setUpControls() {
   });
 }
 
+function draw(snapshot) {
+  document.body.setAttribute("data-sequence", snapshot.sequence);
+  drawRobots(snapshot);
+  drawPanel(snapshot);
+}
+
+function clearTrails() {
+  for (const id of Object.keys(trails)) {
+    trails[id] = [];
+    document.getElementById(`trail-${id}`).setAttribute("points", "");
+  }
+}
+
+// The replay: `info` is /replay.json. One frame request at a time; a seek while one is on its way
+// asks for the newest index once it is back.
+function startReplay(info) {
+  document.getElementById("replay").hidden = false;
+  for (const node of document.querySelectorAll("#controls button, #controls select")) node.disabled = true;
+  text("access", "replay: no controls");
+  const connection = document.getElementById("connection");
+  connection.textContent = `replay, ${info.frames} frames`;
+  connection.className = "good";
+  const times = info.times_ms;
+  const scrub = document.getElementById("scrub");
+  const play = document.getElementById("play");
+  const speed = document.getElementById("speed");
+  scrub.max = info.frames - 1;
+  let shown = -1, wanted = -1, loading = false, playing = false, clock_ms = times[0], last = 0;
+  async function load() {
+    if (loading || wanted === shown) return;
+    loading = true;
+    const index = wanted;
+    try {
+      const snapshot = await (await fetch(`/replay/frame?index=${index}`)).json();
+      shown = index;
+      document.body.setAttribute("data-frame", index);
+      draw(snapshot);
+      text("replay-time", `frame ${index + 1} of ${info.frames}, t = ${(times[index] / 1000).toFixed(2)} s` +
+           ` of ${(times[times.length - 1] / 1000).toFixed(2)} s`);
+    } finally {
+      loading = false;
+    }
+    load();
+  }
+  function show(index, seek) {
+    wanted = Math.max(0, Math.min(info.frames - 1, index));
+    scrub.value = wanted;
+    if (seek) { clearTrails(); clock_ms = times[wanted]; }
+    load();
+  }
+  function frameAt(ms) {  // the last frame at or before ms
+    let lo = 0, hi = times.length - 1;
+    while (lo < hi) { const mid = (lo + hi + 1) >> 1; if (times[mid] <= ms) lo = mid; else hi = mid - 1; }
+    return lo;
+  }
+  function setPlaying(on) {
+    playing = on;
+    play.textContent = on ? "Pause" : "Play";
+    last = performance.now();
+    if (on && wanted >= info.frames - 1) show(0, true);
+  }
+  play.addEventListener("click", () => setPlaying(!playing));
+  scrub.addEventListener("input", () => show(Number(scrub.value), true));
+  setInterval(() => {
+    const now = performance.now();
+    if (!playing) return;
+    clock_ms += (now - last) * Number(speed.value);
+    last = now;
+    show(frameAt(clock_ms), false);
+    if (wanted >= info.frames - 1) setPlaying(false);
+  }, 50);
+  show(AT, true);
+  if (AUTOPLAY) setPlaying(true);
+}
+
 async function start() {
-  setUpControls();
   arena = await (await fetch("/arena.json")).json();
   drawArena();
+  const replay = await fetch("/replay.json");
+  if (replay.ok) return startReplay(await replay.json());
+  setUpControls();
   const events = new EventSource("/events");
   const connection = document.getElementById("connection");
   events.onopen = () => { connection.textContent = "live"; connection.className = "good"; };
   events.onerror = () => { connection.textContent = "reconnecting..."; connection.className = "bad"; };
   events.onmessage = (message) => {
-    const snapshot = JSON.parse(message.data);
-    document.body.setAttribute("data-sequence", snapshot.sequence);
-    drawRobots(snapshot);
-    drawPanel(snapshot);
+    draw(JSON.parse(message.data));
     if (FRAMES > 0 && ++frames >= FRAMES) {
       events.close();
       connection.textContent = `stopped after ${frames} snapshots (?frames)`;

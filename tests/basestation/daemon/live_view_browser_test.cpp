@@ -1,14 +1,21 @@
-// The live view in a real browser: ebug-basestation --web on the SIL arena (the lab loop on the wall
-// clock), headless Chromium (Debian `chromium`) loads the page and the test reads the page's DOM as
-// the browser built it from the event stream: the three robots drawn, and moving between two loads;
-// the link table filled. Then STOP ALL as the page sends it (a POST to /control, from the test's HTTP
-// client rather than a click): refused without the session token, and with it the robots stop and
-// the session log holds the STOP broadcasts. Loads are retried and every wait has a generous deadline
-// (a 2-core CI machine); nothing is timed.
+// The live view in a real browser: ebug-basestation --rehearsal --web (the lab loop on the wall clock
+// against the SIL world), headless Chromium (Debian `chromium`) loads the page and the test reads the
+// page's DOM as the browser built it from the event stream: the three robots drawn, and moving between
+// two loads; the link table filled. Then STOP ALL as the page sends it (a POST to /control, from the
+// test's HTTP client rather than a click): refused without the session token, and with it the robots
+// stop and the session log holds the STOP broadcasts. The SIL run with --web: the normal run (summary,
+// plot), STOP ALL ends it the same way. The replay (`ebug-basestation view`): the page opens a recorded
+// session at a chosen frame and draws the robots where that frame has them. Loads are retried and
+// every wait has a generous deadline (a 2-core CI machine); nothing is timed.
+// The project's headers first: a system header of the sockets (resolv.h's _res) would break Eigen's.
+#include "ebug/daemon/view_record.h"
+
 #include <gtest/gtest.h>
 #include <httplib.h>
 #include <signal.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +23,8 @@
 #include <optional>
 #include <regex>
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 #include "child_process.h"
 #include "ebug/hil/session_log.h"
@@ -67,9 +76,9 @@ TEST(LiveViewBrowser, ShowsTheRobotsAndTheirLinksAndStopAllNeedsTheToken) {
   const fs::path dir = fs::temp_directory_path() / ("ebug-live-view-" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
-  Child child =
-      start({"--web", "127.0.0.1:0", "--quiet", "--duration-s", "600", "--out", (dir / "run").string()},
-            dir / "stdout.txt");
+  Child child = start({"--rehearsal", "--web", "127.0.0.1:0", "--quiet", "--duration-s", "600", "--out",
+                       (dir / "run").string()},
+                      dir / "stdout.txt");
   ASSERT_TRUE(child.read_until("#token=", std::chrono::seconds(60))) << child.stderr_text;
   ASSERT_TRUE(child.read_until("\n", std::chrono::seconds(5)));
   std::smatch match;
@@ -130,6 +139,143 @@ TEST(LiveViewBrowser, ShowsTheRobotsAndTheirLinksAndStopAllNeedsTheToken) {
   EXPECT_TRUE(log.clean()) << log.summary();
   const std::vector<SentMessage> sent = decode_sent(logged_at_coordinator(log));
   EXPECT_GE(count_of(sent, protocol::MessageType::kStop, true), 1u);
+  fs::remove_all(dir);
+}
+
+std::string file_text(const fs::path& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// "http://127.0.0.1:PORT/" in what the child printed after `label`, and PORT.
+int port_after(const std::string& text, const std::string& label) {
+  std::smatch match;
+  if (!std::regex_search(text, match, std::regex(label + " http://127\\.0\\.0\\.1:([0-9]+)/"))) return -1;
+  return std::stoi(match[1]);
+}
+
+// The SIL default run (the funnel) with --web and no browser: as fast as it runs, and its results as
+// without --web, the view records in its session log.
+TEST(LiveViewSil, TheDefaultRunWithWebCompletesAndWritesItsResults) {
+  const fs::path dir = fs::temp_directory_path() / ("ebug-live-view-sil-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  Child child =
+      start({"--web", "127.0.0.1:0", "--quiet", "--out", (dir / "run").string()}, dir / "stdout.txt");
+  EXPECT_EQ(child.wait_exit(), 0) << child.stderr_text;
+  EXPECT_GT(port_after(child.stderr_text, "live view:"), 0) << child.stderr_text;
+  const nlohmann::json summary = nlohmann::json::parse(file_text(dir / "run" / "summary.json"));
+  EXPECT_EQ(summary["result"]["completed"], true) << summary.dump(2);
+  EXPECT_EQ(summary["result"]["stopped_by_operator"], false);
+  EXPECT_TRUE(fs::exists(dir / "run" / "arena.png"));
+  EXPECT_TRUE(fs::exists(dir / "run" / "trajectory.csv"));
+  const SessionReplay replay = load_session_replay(dir / "run" / "session.slog");
+  const double simulated_ms = 1000.0 * summary["result"]["simulated_s"].get<double>();
+  EXPECT_EQ(replay.snapshots.size(),
+            static_cast<size_t>(std::lround(simulated_ms / 50.0)) + 1);  // one per period
+  EXPECT_EQ(replay.snapshots.back().phase, "ended");
+  fs::remove_all(dir);
+}
+
+// STOP ALL on the SIL run: refused without the token; with it STOP goes to every robot and the run
+// ends, writing its results.
+TEST(LiveViewSil, StopAllEndsTheSilRunWithItsResults) {
+  const fs::path dir = fs::temp_directory_path() / ("ebug-live-view-stop-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Child child = start({"--web", "127.0.0.1:0", "--quiet", "--realtime", "--duration-s", "600", "--out",
+                       (dir / "run").string()},
+                      dir / "stdout.txt");
+  ASSERT_TRUE(child.read_until("#token=", std::chrono::seconds(60))) << child.stderr_text;
+  ASSERT_TRUE(child.read_until("\n", std::chrono::seconds(5)));
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(child.stderr_text, match, std::regex("#token=([0-9a-f]{32})")));
+  httplib::Client client("127.0.0.1", port_after(child.stderr_text, "live view:"));
+  client.set_read_timeout(10);
+  const std::string stop = R"({"action": "stop"})";
+  const auto refused = client.Post("/control", stop, "application/json");
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 403);
+  const auto accepted = client.Post("/control", {{"X-Ebug-Token", match[1].str()}}, stop, "application/json");
+  ASSERT_TRUE(accepted);
+  EXPECT_EQ(accepted->status, 202);
+  EXPECT_EQ(child.wait_exit(), 0) << child.stderr_text;
+  EXPECT_NE(child.stderr_text.find("stop requested (live view)"), std::string::npos) << child.stderr_text;
+  const nlohmann::json summary = nlohmann::json::parse(file_text(dir / "run" / "summary.json"));
+  EXPECT_EQ(summary["result"]["stopped_by_operator"], true);
+  EXPECT_LT(summary["result"]["simulated_s"].get<double>(), 600.0);
+  const hil::SessionLogContents log = hil::read_session_log(dir / "run" / "session.slog");
+  EXPECT_TRUE(log.clean()) << log.summary();
+  EXPECT_EQ(count_of(decode_sent(logged_at_coordinator(log)), protocol::MessageType::kStop, true), 3u);
+  fs::remove_all(dir);
+}
+
+// The drawn position the page gives a robot at `pose`: translate(x, arena width - y).
+std::pair<double, double> expected_at(const core::PlanarPose& pose, double width_mm) {
+  return {pose.x_mm, width_mm - pose.y_mm};
+}
+
+TEST(LiveViewReplay, ThePageDrawsTheRobotsWhereTheChosenFrameHasThem) {
+  ASSERT_TRUE(chromium_installed()) << "chromium is in toolchains/packages.txt: toolchains/install-deps";
+  const fs::path dir = fs::temp_directory_path() / ("ebug-live-view-replay-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Child run = start({"--quiet", "--duration-s", "8", "--out", (dir / "run").string()}, dir / "stdout.txt");
+  ASSERT_EQ(run.wait_exit(), 0) << run.stderr_text;
+  const fs::path log = dir / "run" / "session.slog";
+  const SessionReplay replay = load_session_replay(log);
+  ASSERT_GT(replay.snapshots.size(), 100u);
+  const double width_mm = nlohmann::json::parse(replay.arena_json)["width_mm"].get<double>();
+
+  Child view = start({"view", log.string(), "--web", "127.0.0.1:0"}, dir / "view-stdout.txt");
+  ASSERT_TRUE(view.read_until("Ctrl-C ends", std::chrono::seconds(60))) << view.stderr_text;
+  const int port = port_after(view.stderr_text, "replay view:");
+  ASSERT_GT(port, 0) << view.stderr_text;
+  // An early frame with every robot tracked (the very first has none yet), and the last one.
+  size_t early = 0;
+  while (early < replay.snapshots.size() &&
+         !std::all_of(replay.snapshots[early].robots.begin(), replay.snapshots[early].robots.end(),
+                      [](const LiveRobot& robot) { return robot.pose.has_value(); }))
+    ++early;
+  early += 5;
+  const size_t last = replay.snapshots.size() - 1;
+  ASSERT_LT(early, last);
+  const std::string base = "http://127.0.0.1:" + std::to_string(port) + "/?at=";
+  const std::string first = dump_dom(base + std::to_string(early));
+  const std::string end = dump_dom(base + std::to_string(last));
+  EXPECT_NE(first.find("data-frame=\"" + std::to_string(early) + "\""), std::string::npos) << first;
+  EXPECT_NE(end.find("data-frame=\"" + std::to_string(last) + "\""), std::string::npos) << end;
+  EXPECT_NE(end.find("replay: no controls"), std::string::npos);
+  EXPECT_TRUE(std::regex_search(end, std::regex("<button id=\"stop-all\"[^>]*disabled")));
+  for (int robot = 0; robot < 3; ++robot) {
+    SCOPED_TRACE("robot " + std::to_string(robot));
+    const auto a = drawn_at(first, robot);
+    const auto b = drawn_at(end, robot);
+    ASSERT_TRUE(a) << first;
+    ASSERT_TRUE(b) << end;
+    EXPECT_NE(*a, *b) << "the robot is drawn at the same place at the first and the last frame";
+    const auto want_a = expected_at(*replay.snapshots[early].robots[robot].pose, width_mm);
+    const auto want_b = expected_at(*replay.snapshots[last].robots[robot].pose, width_mm);
+    EXPECT_NEAR(a->first, want_a.first, 1e-3);
+    EXPECT_NEAR(a->second, want_a.second, 1e-3);
+    EXPECT_NEAR(b->first, want_b.first, 1e-3);
+    EXPECT_NEAR(b->second, want_b.second, 1e-3);
+  }
+  ::kill(view.pid, SIGINT);
+  EXPECT_EQ(view.wait_exit(), 0) << view.stderr_text;
+  fs::remove_all(dir);
+}
+
+TEST(LiveViewReplay, ALogWithoutViewRecordsIsBadInput) {
+  const fs::path dir = fs::temp_directory_path() / ("ebug-live-view-old-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    hil::SessionLogWriter writer(dir / "old.slog");
+    writer.append(hil::SessionRecord{0, hil::Direction::kToRobot, 1, hil::kSessionLogFlagEscaped, {0x7E}});
+  }
+  Child view = start({"view", (dir / "old.slog").string(), "--web", "127.0.0.1:0"}, dir / "stdout.txt");
+  EXPECT_EQ(view.wait_exit(), 2) << view.stderr_text;
+  EXPECT_NE(view.stderr_text.find("no view records"), std::string::npos) << view.stderr_text;
   fs::remove_all(dir);
 }
 

@@ -1,6 +1,8 @@
 // The session log: an append-only file of every frame that crossed a radio link, one record per
-// frame with its time, direction, robot id and raw bytes, each record guarded by a CRC-32. The
-// base station writes it while it runs; `ebug-hil replay` reads it. Byte layout: docs/session-log.md.
+// frame with its time, direction, robot id and raw bytes, each record guarded by a CRC-32; beside
+// them the daemon writes view records (Direction::kView: its own state per control period, not a
+// radio frame) for the replay in the browser. The base station writes it while it runs;
+// `ebug-hil replay` and `ebug-basestation view` read it. Byte layout: docs/session-log.md.
 #ifndef EBUG_HIL_SESSION_LOG_H
 #define EBUG_HIL_SESSION_LOG_H
 
@@ -16,10 +18,14 @@ namespace ebug::hil {
 constexpr size_t kSessionLogHeaderBytes = 16;
 constexpr size_t kSessionLogRecordOverheadBytes = 20;  // fixed fields before the frame + CRC after it
 constexpr size_t kSessionLogMaxFrameBytes = 2048;      // larger than any XBee API frame, escaped
+constexpr size_t kSessionLogMaxViewBytes = 65535;      // a view record's bytes (its 16-bit length field)
 
 enum class Direction : uint8_t {
   kToRobot = 0,    // written to a radio by the base station (or the harness)
   kFromRobot = 1,  // read from a radio
+  // Not a radio frame: the daemon's view of the run (basestation/daemon/view_record.h), for
+  // `ebug-basestation view`. Radio readers (replay, load, listing) skip these records.
+  kView = 2,
 };
 
 constexpr uint8_t kSessionLogFlagEscaped = 0x01;  // frame bytes are API mode 2 (escaped) as on the wire
@@ -33,7 +39,7 @@ struct SessionRecord {
   Direction direction = Direction::kToRobot;
   uint8_t robot_id = kAnyRobot;
   uint8_t flags = kSessionLogFlagEscaped;
-  std::vector<uint8_t> frame;  // 1 .. kSessionLogMaxFrameBytes bytes
+  std::vector<uint8_t> frame;  // 1 .. kSessionLogMaxFrameBytes bytes (kView: kSessionLogMaxViewBytes)
 
   bool operator==(const SessionRecord&) const = default;
 };
@@ -44,8 +50,8 @@ enum class LogStop : uint8_t {
   kBadHeader,   // not a session log (or an unknown version); no record was read
   kTornRecord,  // the file ends inside a record (e.g. the writer died mid-write)
   kBadMarker,   // a record does not start with the record marker
-  kBadLength,   // a record's frame length is 0 or above kSessionLogMaxFrameBytes
-  kBadField,    // direction or flags hold a value this version does not define
+  kBadLength,   // a record's frame length is 0 or above kSessionLogMaxFrameBytes (kView: ...MaxViewBytes)
+  kBadField,    // direction or flags hold a value this version does not define (flags on a kView record)
   kBadCrc,      // a record's CRC does not match its bytes
 };
 

@@ -57,9 +57,14 @@ class ArenaSim {
   // One control period. Returns the number of robots whose controller_step reported an error.
   int step();
 
-  // The formation completed the course (rebuilt past the exit, docs/experiments.md), or the time limit
-  // is reached.
+  // The formation completed the course (rebuilt past the exit, docs/experiments.md), the time limit
+  // is reached, or a stop requested has been sent.
   bool done() const;
+  // The operator's STOP (the live view's STOP ALL): from the next step the controllers send nothing
+  // and STOP is broadcast run.lab.stop_repeats times, one per period, as the lab run's stop does; the
+  // run is done one period after the last one (without waiting for TELEMETRY).
+  void request_stop() { stop_requested_ = true; }
+  bool stopping() const { return stop_requested_; }
   uint32_t now_ms() const { return now_ms_; }
   const std::vector<SimRobot>& robots() const { return robots_; }
   const tracking::World& world() const { return world_; }  // obstacles and robots, true poses
@@ -77,6 +82,12 @@ class ArenaSim {
   hil::SilWorld& sil() { return *sil_; }
   const hil::SilWorld& sil() const { return *sil_; }
   const BaseStation& base_station() const { return *base_station_; }
+  BaseStation& base_station() { return *base_station_; }  // the live view's controls (live_control.h)
+  // Appends a record of the caller's (the view records, view_record.h) to the session log; nothing
+  // without one.
+  void append_to_log(const hil::SessionRecord& record) {
+    if (log_) log_->append(record);
+  }
   // The base station's link events since the last call (robots silent, heard again, wrong schema).
   std::vector<std::string> take_events() { return base_station_->take_events(); }
 
@@ -98,6 +109,8 @@ class ArenaSim {
   uint32_t now_ms_ = 0;
   std::vector<uint8_t> left_arena_;  // per robot index, latched
   int64_t controller_errors_ = 0;
+  bool stop_requested_ = false;
+  uint32_t stop_periods_ = 0;  // periods since the stop request
 };
 
 // The shape table every run uses: the three built-in shapes of Fig. 8 for `robots` robots (index =

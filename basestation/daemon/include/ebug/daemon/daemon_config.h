@@ -23,6 +23,7 @@
 #include "ebug/daemon/pose_source_settings.h"
 #include "ebug/daemon/radio_settings.h"
 #include "ebug/daemon/robot_settings.h"
+#include "ebug/daemon/web_address.h"
 #include "ebug/hil/simulated_radio.h"
 #include "ebug/tracking/pose.h"
 #include "ebug/tracking/tracking_config.h"
@@ -133,6 +134,9 @@ struct DaemonConfig {
   std::map<uint8_t, RobotSettings> robot_settings;
   std::optional<RadioPortSettings> radio;  // [radio]: the lab's XBee coordinator; none: the SIL radio
   PoseSourceSettings poses;                // [tracking] source, [pose_feed]; the camera is arena.camera
+  // [web] listen: serve the live view there (web_address.h; an empty [web] table: 127.0.0.1:8080);
+  // none: only with --web.
+  std::optional<WebAddress> web;
   // Where a field's value came from, for errors that only the whole configuration can find:
   // "arena.toml:4:8" for a file's line, "--robots" for an option. Missing: the source as a whole.
   std::map<std::string, std::string> origin;

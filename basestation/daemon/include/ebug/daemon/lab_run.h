@@ -45,6 +45,8 @@ enum class LabEnd : uint8_t {
 };
 
 const char* lab_phase_name(LabPhase phase);
+// STOP (reason operator) to every robot, one broadcast at `now_ms` of the daemon's clock.
+void broadcast_operator_stop(RobotLinks& links, uint32_t now_ms);
 const char* lab_end_name(LabEnd end);
 
 struct LabEvent {

@@ -9,6 +9,13 @@
 //   POST /control                             {"action": "stop" | "pause" | "resume" | "key" | "shape",
 //                                             "key": ..., "shape": ...} with header X-Ebug-Token: the
 //                                             session token; 403 without it or with another one
+// In replay (`ebug-basestation view SESSION`, settings.replay set) the same page plays a session log's
+// view records (view_record.h) instead:
+//   GET  /arena.json                          the arena the log recorded
+//   GET  /replay.json                         {"frames": N, "times_ms": [...], "log": summary}
+//   GET  /replay/frame?index=I                snapshot I (0 .. N-1), as /events sends them; 400 for an
+//                                             index that is not a number, 404 past the end
+//   /events, /snapshot.json                   404 (nothing live); POST /control 409 (nothing to drive)
 // Anything else is 404. The control loop only meets it through LiveFeed.
 #ifndef EBUG_DAEMON_LIVE_SERVER_H
 #define EBUG_DAEMON_LIVE_SERVER_H
@@ -20,16 +27,10 @@
 #include <string_view>
 
 #include "ebug/daemon/live_feed.h"
+#include "ebug/daemon/view_record.h"
+#include "ebug/daemon/web_address.h"
 
 namespace ebug::basestation::daemon {
-
-struct WebAddress {
-  std::string host = "127.0.0.1";
-  int port = 8080;  // 0: any free port (LiveServer::port() tells which)
-};
-
-// "HOST:PORT", or "PORT" alone for the loopback address. nullopt with `problem` set otherwise.
-std::optional<WebAddress> parse_web_address(std::string_view text, std::string* problem);
 
 // 32 hex digits from std::random_device (the kernel's random source on Linux).
 std::string new_session_token();
@@ -38,9 +39,10 @@ bool token_matches(std::string_view given, std::string_view expected);
 
 struct LiveServerSettings {
   WebAddress address;
-  std::string token;             // the session token the controls need
-  uint32_t push_period_ms = 50;  // 20 Hz
-  int max_streams = 24;          // /events at once; one more is answered 503
+  std::string token;                            // the session token the controls need
+  uint32_t push_period_ms = 50;                 // 20 Hz
+  int max_streams = 24;                         // /events at once; one more is answered 503
+  std::shared_ptr<const SessionReplay> replay;  // set: replay mode (the feed is not read)
 };
 
 class LiveServer {

@@ -18,6 +18,7 @@
 
 namespace ebug::basestation::daemon {
 
+class ArenaSim;
 class LabRun;
 
 struct LiveRobot {
@@ -55,6 +56,21 @@ struct LiveSnapshot {
 
 // The run as it is after its last poll().
 LiveSnapshot live_snapshot(const LabRun& lab, bool paused);
+// The SIL arena after its last step(), as its base station sees it (tracked poses, not the true ones);
+// phase "running", or "ended" once done() or stopped (lab_phase_name, lab_end_name).
+LiveSnapshot live_snapshot(const ArenaSim& sim, bool paused);
+
+// What either run adds to its base station's state.
+struct LiveRunState {
+  uint32_t now_ms = 0;
+  std::string phase;
+  std::string end;
+  bool controllers_running = true;  // offboard controllers have outputs to show (past start-up)
+  const FormationSummary* formation = nullptr;
+  const std::vector<bool>* taking_part = nullptr;  // configuration order
+};
+LiveSnapshot live_snapshot(const DaemonConfig& config, const BaseStation& station,
+                           const core::ShapeTable& shapes, const LiveRunState& run, bool paused);
 
 // The JSON the page reads: the snapshot (each /events message), and the arena that does not change
 // during a run (size, obstacles, exit line, destination, robot ids, body size, shapes).
