@@ -23,6 +23,7 @@ using nlohmann::json;
 constexpr const char* kTokenHeader = "X-Ebug-Token";
 constexpr size_t kMaxControlBodyBytes = 4096;
 constexpr uint32_t kKeepAliveCommentMs = 1000;  // a stream with no news still writes: a gone client shows
+constexpr size_t kReplayTrailFrames = 600;      // live.js's TRAIL_POINTS
 constexpr int kOtherRequestThreads = 4;         // beside the streams: page, JSON, controls
 
 void reply_json(httplib::Response& res, int status, const json& body) {
@@ -191,6 +192,23 @@ void LiveServer::Impl::replay_routes() {
                          "no frame " + text + ": the replay has " + std::to_string(replay.snapshots.size()));
     res.set_header("Cache-Control", "no-store");
     res.set_content(live_snapshot_json(replay.snapshots[index]), "application/json");
+  });
+  // Where each robot was tracked in the frames before a seek's, for its trail.
+  server.Get("/replay/trails", [&replay](const httplib::Request& req, httplib::Response& res) {
+    const std::string text = req.get_param_value("index");
+    size_t index = 0;
+    const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), index);
+    if (text.empty() || error != std::errc() || end != text.data() + text.size() ||
+        index >= replay.snapshots.size())
+      return reply_error(res, 400, "index must be a whole number in [0 .. frames - 1] (/replay.json)");
+    json robots = json::object();
+    for (size_t i = index >= kReplayTrailFrames ? index + 1 - kReplayTrailFrames : 0; i <= index; ++i) {
+      for (const LiveRobot& robot : replay.snapshots[i].robots) {
+        if (robot.pose)
+          robots[std::to_string(robot.robot_id)].push_back({robot.pose->x_mm, robot.pose->y_mm});
+      }
+    }
+    reply_json(res, 200, json{{"robots", std::move(robots)}});
   });
   server.Post("/control", [](const httplib::Request&, httplib::Response& res) {
     reply_error(res, 409,

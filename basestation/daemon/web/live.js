@@ -23,7 +23,8 @@ let arena = null;
 let selected = new URLSearchParams(location.search).has("select")
   ? Number(new URLSearchParams(location.search).get("select")) : null;
 const trails = {};
-// ?at=I: a replay opens at frame I (paused); ?play: it starts playing.
+// ?at=I: a replay opens at frame I (paused); ?play: it starts playing. A seek draws that frame, then
+// the trails recorded before it (/replay/trails).
 const AT = Number(new URLSearchParams(location.search).get("at")) || 0;
 const AUTOPLAY = new URLSearchParams(location.search).has("play");
 
@@ -259,6 +260,7 @@ function startReplay(info) {
   const speed = document.getElementById("speed");
   scrub.max = info.frames - 1;
   let shown = -1, wanted = -1, loading = false, playing = false, clock_ms = times[0], last = 0;
+  let trailsFrom = -1;  // after a seek: the frame whose trails are to be fetched
   async function load() {
     if (loading || wanted === shown) return;
     loading = true;
@@ -268,6 +270,15 @@ function startReplay(info) {
       shown = index;
       document.body.setAttribute("data-frame", index);
       draw(snapshot);
+      if (trailsFrom === index) {  // the trails as the live page would have drawn them
+        trailsFrom = -1;
+        const recorded = (await (await fetch(`/replay/trails?index=${index}`)).json()).robots;
+        for (const [id, points] of Object.entries(recorded)) {
+          if (!(id in trails)) continue;
+          trails[id] = points.map(([x, y]) => `${x.toFixed(0)},${flipY(y).toFixed(0)}`);
+          document.getElementById(`trail-${id}`).setAttribute("points", trails[id].join(" "));
+        }
+      }
       text("replay-time", `frame ${index + 1} of ${info.frames}, t = ${(times[index] / 1000).toFixed(2)} s` +
            ` of ${(times[times.length - 1] / 1000).toFixed(2)} s`);
     } finally {
@@ -278,7 +289,7 @@ function startReplay(info) {
   function show(index, seek) {
     wanted = Math.max(0, Math.min(info.frames - 1, index));
     scrub.value = wanted;
-    if (seek) { clearTrails(); clock_ms = times[wanted]; }
+    if (seek) { clearTrails(); clock_ms = times[wanted]; trailsFrom = wanted; }
     load();
   }
   function frameAt(ms) {  // the last frame at or before ms

@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include "ebug/daemon/view_record.h"
+#include "ebug/hil/session_log.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -94,7 +97,18 @@ TEST(EbugBasestationCli, TheExampleScenarioFileIsTheDefaultRun) {
                 .status,
             0);
   EXPECT_EQ(read_file(embedded / "trajectory.csv"), read_file(file / "trajectory.csv"));
-  EXPECT_EQ(read_file(embedded / "session.slog"), read_file(file / "session.slog"));
+  // The same records, but for the view's arena record, which names the configuration's source.
+  const auto without_arena = [](const fs::path& path) {
+    std::vector<ebug::hil::SessionRecord> records = ebug::hil::read_session_log(path).records;
+    std::erase_if(records, [](const ebug::hil::SessionRecord& record) {
+      return record.direction == ebug::hil::Direction::kView &&
+             record.frame[0] == static_cast<uint8_t>(ebug::basestation::daemon::ViewRecordKind::kArena);
+    });
+    return records;
+  };
+  const std::vector<ebug::hil::SessionRecord> embedded_records = without_arena(embedded / "session.slog");
+  EXPECT_GT(embedded_records.size(), 80u);
+  EXPECT_TRUE(embedded_records == without_arena(file / "session.slog"));
   std::string a = read_file(embedded / "summary.json");
   std::string b = read_file(file / "summary.json");
   const auto without_source = [](std::string text) {

@@ -260,6 +260,10 @@ TEST(LiveViewReplay, ThePageDrawsTheRobotsWhereTheChosenFrameHasThem) {
     EXPECT_NEAR(b->first, want_b.first, 1e-3);
     EXPECT_NEAR(b->second, want_b.second, 1e-3);
   }
+  // The trails as the live page drew them: the positions recorded before the frame seeked to.
+  std::smatch trail;
+  ASSERT_TRUE(std::regex_search(end, trail, std::regex("id=\"trail-0\"[^>]*points=\"([^\"]*)\"")));
+  EXPECT_GT(std::count(trail[1].first, trail[1].second, ','), 100) << trail[1];
   ::kill(view.pid, SIGINT);
   EXPECT_EQ(view.wait_exit(), 0) << view.stderr_text;
   fs::remove_all(dir);

@@ -253,6 +253,14 @@ TEST_F(ReplayServerTest, ServesTheFramesByIndexAndNothingLive) {
     ASSERT_TRUE(refused);
     EXPECT_EQ(refused->status, 400) << bad;
   }
+  const auto trails = client().Get("/replay/trails?index=2");
+  ASSERT_TRUE(trails);
+  EXPECT_EQ(trails->status, 200);
+  const json trail = json::parse(trails->body)["robots"]["0"];
+  EXPECT_EQ(trail, json::parse("[[0.0, 500.5], [100.0, 500.5], [200.0, 500.5]]"));
+  const auto bad_trails = client().Get("/replay/trails?index=3");
+  ASSERT_TRUE(bad_trails);
+  EXPECT_EQ(bad_trails->status, 400);
   const auto past = client().Get("/replay/frame?index=3");
   ASSERT_TRUE(past);
   EXPECT_EQ(past->status, 404);

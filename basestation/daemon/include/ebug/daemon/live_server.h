@@ -15,6 +15,8 @@
 //   GET  /replay.json                         {"frames": N, "times_ms": [...], "log": summary}
 //   GET  /replay/frame?index=I                snapshot I (0 .. N-1), as /events sends them; 400 for an
 //                                             index that is not a number, 404 past the end
+//   GET  /replay/trails?index=I               {"robots": {"ID": [[x_mm, y_mm], ...]}}: each robot's
+//                                             tracked positions in the 600 frames up to I (its trail)
 //   /events, /snapshot.json                   404 (nothing live); POST /control 409 (nothing to drive)
 // Anything else is 404. The control loop only meets it through LiveFeed.
 #ifndef EBUG_DAEMON_LIVE_SERVER_H
