@@ -23,6 +23,9 @@ let arena = null;
 let selected = new URLSearchParams(location.search).has("select")
   ? Number(new URLSearchParams(location.search).get("select")) : null;
 const trails = {};
+// ?press=stop-all: the page presses its STOP ALL button once it is set up, as a click does (the
+// browser test's way of clicking it; STOP is the one control a link may press).
+const PRESS = new URLSearchParams(location.search).get("press");
 // ?at=I: a replay opens at frame I (paused); ?play: it starts playing. A seek draws that frame, then
 // the trails recorded before it (/replay/trails).
 const AT = Number(new URLSearchParams(location.search).get("at")) || 0;
@@ -323,6 +326,7 @@ async function start() {
   const replay = await fetch("/replay.json");
   if (replay.ok) return startReplay(await replay.json());
   setUpControls();
+  if (PRESS === "stop-all") document.getElementById("stop-all").click();
   const events = new EventSource("/events");
   const connection = document.getElementById("connection");
   events.onopen = () => { connection.textContent = "live"; connection.className = "good"; };

@@ -1,9 +1,9 @@
 // The live view in a real browser: ebug-basestation --rehearsal --web (the lab loop on the wall clock
 // against the SIL world), headless Chromium (Debian `chromium`) loads the page and the test reads the
 // page's DOM as the browser built it from the event stream: the three robots drawn, and moving between
-// two loads; the link table filled. Then STOP ALL as the page sends it (a POST to /control, from the
-// test's HTTP client rather than a click): refused without the session token, and with it the robots
-// stop and the session log holds the STOP broadcasts. The SIL run with --web: the normal run (summary,
+// two loads; the link table filled. Then STOP ALL pressed in the page (its button clicked by the
+// page itself, ?press=stop-all): refused without the session token, and with it the robots stop and
+// the session log holds the STOP broadcasts. The SIL run with --web: the normal run (summary,
 // plot), STOP ALL ends it the same way. The replay (`ebug-basestation view`): the page opens a recorded
 // session at a chosen frame and draws the robots where that frame has them. Loads are retried and
 // every wait has a generous deadline (a 2-core CI machine); nothing is timed.
@@ -121,17 +121,19 @@ TEST(LiveViewBrowser, ShowsTheRobotsAndTheirLinksAndStopAllNeedsTheToken) {
   EXPECT_TRUE(moved) << "no robot moved between two loads of the page";
   EXPECT_NE(second.find("view only"), std::string::npos);
 
-  const std::string stop = R"({"action": "stop"})";
-  const auto refused = client.Post("/control", stop, "application/json");
-  ASSERT_TRUE(refused);
-  EXPECT_EQ(refused->status, 403);
-  const auto accepted = client.Post("/control", with_token, stop, "application/json");
-  ASSERT_TRUE(accepted);
-  EXPECT_EQ(accepted->status, 202);
+  // STOP ALL pressed in the page (?press=stop-all clicks the button): without the token the daemon
+  // refuses it and the page says so; with it the robots stop and the run ends.
+  const std::string refused = dump_dom(url + "&press=stop-all");
+  EXPECT_NE(refused.find("stop refused: the controls need the session token"), std::string::npos) << refused;
+  const std::string pressed = dump_dom(url + "&press=stop-all#token=" + token);
+  EXPECT_NE(pressed.find("stop: sent"), std::string::npos) << pressed;
   EXPECT_EQ(child.wait_exit(), 0) << child.stderr_text;
   EXPECT_NE(child.stderr_text.find("leader (live view): 18 mm/s, 0.25 rad/s"), std::string::npos)
       << child.stderr_text;
-  EXPECT_NE(child.stderr_text.find("stop requested (live view)"), std::string::npos) << child.stderr_text;
+  // Once: the press without the token never reached the loop.
+  const size_t stop_line = child.stderr_text.find("stop requested (live view)");
+  EXPECT_NE(stop_line, std::string::npos) << child.stderr_text;
+  EXPECT_EQ(child.stderr_text.find("stop requested", stop_line + 1), std::string::npos) << child.stderr_text;
   EXPECT_NE(child.stderr_text.find("every robot heard reports standing"), std::string::npos)
       << child.stderr_text;
 
