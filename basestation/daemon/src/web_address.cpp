@@ -7,7 +7,9 @@ namespace ebug::basestation::daemon {
 std::optional<WebAddress> parse_web_address(std::string_view text, std::string* problem) {
   WebAddress address;
   std::string_view port_text = text;
-  const std::string quoted = "\"" + std::string(text) + "\"";
+  std::string quoted(1, '"');
+  quoted.append(text);
+  quoted.push_back('"');
   if (!text.empty() && text.front() == '[') {
     const size_t close = text.find(']');
     if (close == std::string_view::npos || close == 1 || close + 1 >= text.size() || text[close + 1] != ':') {
@@ -39,9 +41,16 @@ std::optional<WebAddress> parse_web_address(std::string_view text, std::string* 
   return address;
 }
 
+// Appended piece by piece: GCC 12 at -O3 warns (-Wrestrict, a false positive) on "[" + host + "]".
 std::string web_address_text(const std::string& host, int port) {
   const bool v6 = host.find(':') != std::string::npos;
-  return (v6 ? "[" + host + "]" : host) + ":" + std::to_string(port);
+  std::string text;
+  if (v6) text.push_back('[');
+  text.append(host);
+  if (v6) text.push_back(']');
+  text.push_back(':');
+  text.append(std::to_string(port));
+  return text;
 }
 
 std::string web_url(const std::string& host, int port) {

@@ -67,26 +67,45 @@ std::optional<std::pair<double, double>> drawn_at(const std::string& dom, int ro
   return std::make_pair(std::stod(match[1]), std::stod(match[2]));
 }
 
+// An empty folder of its own under the temporary folder.
+fs::path fresh_dir(const std::string& prefix) {
+  const fs::path dir = fs::temp_directory_path() / (prefix + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// The live view's port and session token from the line a daemon logs at start.
+bool read_address(Child& child, int* port, std::string* token) {
+  if (!child.read_until("#token=", std::chrono::seconds(60)) ||
+      !child.read_until("\n", std::chrono::seconds(5))) {
+    ADD_FAILURE() << child.stderr_text;
+    return false;
+  }
+  std::smatch match;
+  if (!std::regex_search(child.stderr_text, match,
+                         std::regex("http://127\\.0\\.0\\.1:([0-9]+)/#token=([0-9a-f]{32})"))) {
+    ADD_FAILURE() << child.stderr_text;
+    return false;
+  }
+  *port = std::stoi(match[1]);
+  *token = match[2];
+  return true;
+}
+
 bool chromium_installed() {
   return std::system("command -v chromium >/dev/null 2>&1") == 0;
 }
 
 TEST(LiveViewBrowser, ShowsTheRobotsAndTheirLinksAndStopAllNeedsTheToken) {
   ASSERT_TRUE(chromium_installed()) << "chromium is in toolchains/packages.txt: toolchains/install-deps";
-  const fs::path dir = fs::temp_directory_path() / ("ebug-live-view-" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_dir("ebug-live-view-");
   Child child = start({"--rehearsal", "--web", "127.0.0.1:0", "--quiet", "--duration-s", "600", "--out",
                        (dir / "run").string()},
                       dir / "stdout.txt");
-  ASSERT_TRUE(child.read_until("#token=", std::chrono::seconds(60))) << child.stderr_text;
-  ASSERT_TRUE(child.read_until("\n", std::chrono::seconds(5)));
-  std::smatch match;
-  ASSERT_TRUE(std::regex_search(child.stderr_text, match,
-                                std::regex("http://127\\.0\\.0\\.1:([0-9]+)/#token=([0-9a-f]{32})")))
-      << child.stderr_text;
-  const int port = std::stoi(match[1]);
-  const std::string token = match[2];
+  int port = 0;
+  std::string token;
+  ASSERT_TRUE(read_address(child, &port, &token));
   ASSERT_TRUE(child.read_until("all 3 robots answered HELLO", std::chrono::seconds(60))) << child.stderr_text;
   httplib::Client client("127.0.0.1", port);
   client.set_read_timeout(10);
@@ -159,8 +178,7 @@ int port_after(const std::string& text, const std::string& label) {
 // The SIL default run (the funnel) with --web and no browser: as fast as it runs, and its results as
 // without --web, the view records in its session log.
 TEST(LiveViewSil, TheDefaultRunWithWebCompletesAndWritesItsResults) {
-  const fs::path dir = fs::temp_directory_path() / ("ebug-live-view-sil-" + std::to_string(getpid()));
-  fs::remove_all(dir);
+  const fs::path dir = fresh_dir("ebug-live-view-sil-");
   Child child =
       start({"--web", "127.0.0.1:0", "--quiet", "--out", (dir / "run").string()}, dir / "stdout.txt");
   EXPECT_EQ(child.wait_exit(), 0) << child.stderr_text;
@@ -181,23 +199,20 @@ TEST(LiveViewSil, TheDefaultRunWithWebCompletesAndWritesItsResults) {
 // STOP ALL on the SIL run: refused without the token; with it STOP goes to every robot and the run
 // ends, writing its results.
 TEST(LiveViewSil, StopAllEndsTheSilRunWithItsResults) {
-  const fs::path dir = fs::temp_directory_path() / ("ebug-live-view-stop-" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_dir("ebug-live-view-stop-");
   Child child = start({"--web", "127.0.0.1:0", "--quiet", "--realtime", "--duration-s", "600", "--out",
                        (dir / "run").string()},
                       dir / "stdout.txt");
-  ASSERT_TRUE(child.read_until("#token=", std::chrono::seconds(60))) << child.stderr_text;
-  ASSERT_TRUE(child.read_until("\n", std::chrono::seconds(5)));
-  std::smatch match;
-  ASSERT_TRUE(std::regex_search(child.stderr_text, match, std::regex("#token=([0-9a-f]{32})")));
-  httplib::Client client("127.0.0.1", port_after(child.stderr_text, "live view:"));
+  int port = 0;
+  std::string token;
+  ASSERT_TRUE(read_address(child, &port, &token));
+  httplib::Client client("127.0.0.1", port);
   client.set_read_timeout(10);
   const std::string stop = R"({"action": "stop"})";
   const auto refused = client.Post("/control", stop, "application/json");
   ASSERT_TRUE(refused);
   EXPECT_EQ(refused->status, 403);
-  const auto accepted = client.Post("/control", {{"X-Ebug-Token", match[1].str()}}, stop, "application/json");
+  const auto accepted = client.Post("/control", {{"X-Ebug-Token", token}}, stop, "application/json");
   ASSERT_TRUE(accepted);
   EXPECT_EQ(accepted->status, 202);
   EXPECT_EQ(child.wait_exit(), 0) << child.stderr_text;
@@ -218,9 +233,7 @@ std::pair<double, double> expected_at(const core::PlanarPose& pose, double width
 
 TEST(LiveViewReplay, ThePageDrawsTheRobotsWhereTheChosenFrameHasThem) {
   ASSERT_TRUE(chromium_installed()) << "chromium is in toolchains/packages.txt: toolchains/install-deps";
-  const fs::path dir = fs::temp_directory_path() / ("ebug-live-view-replay-" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_dir("ebug-live-view-replay-");
   Child run = start({"--quiet", "--duration-s", "8", "--out", (dir / "run").string()}, dir / "stdout.txt");
   ASSERT_EQ(run.wait_exit(), 0) << run.stderr_text;
   const fs::path log = dir / "run" / "session.slog";
@@ -272,9 +285,7 @@ TEST(LiveViewReplay, ThePageDrawsTheRobotsWhereTheChosenFrameHasThem) {
 }
 
 TEST(LiveViewReplay, ALogWithoutViewRecordsIsBadInput) {
-  const fs::path dir = fs::temp_directory_path() / ("ebug-live-view-old-" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = fresh_dir("ebug-live-view-old-");
   {
     hil::SessionLogWriter writer(dir / "old.slog");
     writer.append(hil::SessionRecord{0, hil::Direction::kToRobot, 1, hil::kSessionLogFlagEscaped, {0x7E}});
