@@ -1,5 +1,6 @@
 #include "ebug/daemon/view_record.h"
 
+#include <algorithm>
 #include <cstring>
 #include <type_traits>
 
@@ -323,8 +324,11 @@ hil::SessionRecord view_arena_record(const std::string& arena_json, uint32_t tim
   record.direction = hil::Direction::kView;
   record.robot_id = hil::kAnyRobot;
   record.flags = 0;
-  record.frame = {static_cast<uint8_t>(ViewRecordKind::kArena), kViewRecordVersion};
-  record.frame.insert(record.frame.end(), arena_json.begin(), arena_json.end());
+  // Sized once and filled (an insert after a 2-byte list trips GCC 12's -Warray-bounds at -O3).
+  record.frame.resize(2 + arena_json.size());
+  record.frame[0] = static_cast<uint8_t>(ViewRecordKind::kArena);
+  record.frame[1] = kViewRecordVersion;
+  std::copy(arena_json.begin(), arena_json.end(), record.frame.begin() + 2);
   return record;
 }
 

@@ -153,15 +153,17 @@ class Pacing {
   void wait(bool paced, uint32_t sim_ms) {
     const auto now = std::chrono::steady_clock::now();
     if (!paced) {
-      anchor_.reset();
+      anchored_ = false;
       return;
     }
-    if (!anchor_) anchor_ = now - std::chrono::milliseconds(sim_ms);
-    std::this_thread::sleep_until(*anchor_ + std::chrono::milliseconds(sim_ms));
+    if (!anchored_) anchor_ = now - std::chrono::milliseconds(sim_ms);
+    anchored_ = true;
+    std::this_thread::sleep_until(anchor_ + std::chrono::milliseconds(sim_ms));
   }
 
  private:
-  std::optional<std::chrono::steady_clock::time_point> anchor_;
+  bool anchored_ = false;
+  std::chrono::steady_clock::time_point anchor_{};  // the wall time of simulated time 0
 };
 
 int run(const Options& options) {

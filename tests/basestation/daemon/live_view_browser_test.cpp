@@ -160,6 +160,14 @@ TEST(LiveViewBrowser, ShowsTheRobotsAndTheirLinksAndStopAllNeedsTheToken) {
   EXPECT_TRUE(log.clean()) << log.summary();
   const std::vector<SentMessage> sent = decode_sent(logged_at_coordinator(log));
   EXPECT_GE(count_of(sent, protocol::MessageType::kStop, true), 1u);
+  // The lab loop's view records: the run from start-up through the stop, for `ebug-basestation view`.
+  const SessionReplay replay = load_session_replay(dir / "run" / "session.slog");
+  ASSERT_FALSE(replay.snapshots.empty());
+  EXPECT_EQ(replay.snapshots.front().phase, "start-up");
+  EXPECT_TRUE(std::any_of(replay.snapshots.begin(), replay.snapshots.end(),
+                          [](const LiveSnapshot& snapshot) { return snapshot.phase == "stopping"; }));
+  EXPECT_EQ(replay.snapshots.back().phase, "ended");
+  EXPECT_EQ(replay.snapshots.back().end, "stopped on request");
   fs::remove_all(dir);
 }
 

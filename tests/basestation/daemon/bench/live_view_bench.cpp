@@ -1,8 +1,9 @@
 // What the live view costs the control loop (docs/performance.md, "Live view"): one control period of
 // a lab run (receive, tick, PINGs, metrics) on the 3-robot funnel, without the web view, with it and
 // no browser, and with 20 browsers reading the event stream; the web side's snapshot (built in the
-// loop) is part of the period when the view is on. The SIL world's own millisecond steps are outside
-// the timing: it is the base station's period that is measured. Run the release build:
+// loop) is part of the period when the view is on; and the view record every period writes to the
+// session log. The SIL world's own millisecond steps are outside the timing: it is the base station's
+// period that is measured. Run the release build:
 // build/release/bin/live_view_bench.
 #include "../stepped_clock.h"
 #include "ebug/daemon/lab_run.h"
@@ -10,13 +11,17 @@
 #include "ebug/daemon/live_server.h"
 #include "ebug/daemon/live_snapshot.h"
 #include "ebug/daemon/sil_lab_edges.h"
+#include "ebug/daemon/view_record.h"
 
 // After the project's headers (a socket header's _res macro breaks Eigen's).
 #include <benchmark/benchmark.h>
 #include <httplib.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
+#include <filesystem>
 #include <memory>
 #include <thread>
 #include <vector>
@@ -90,6 +95,29 @@ void BM_LabPeriod(benchmark::State& state) {
   state.counters["streams"] = server ? server->open_streams() : 0;
 }
 BENCHMARK(BM_LabPeriod)->Arg(0)->Arg(1)->Arg(2)->ArgName("web")->Unit(benchmark::kMicrosecond)->MinTime(2.0);
+
+// What every period adds, with or without the web view: its snapshot built, encoded as a view record
+// and appended to the session log (one write(2), view_record.h), for the running 3-robot funnel.
+void BM_ViewRecord(benchmark::State& state) {
+  DaemonConfig config = default_daemon_config();
+  config.run.duration_s = 3600.0;
+  finalize_daemon_config(&config);
+  Run run(config);
+  for (int period = 0; period < 100; ++period) {  // past start-up, into the course
+    run.advance();
+    run.lab.poll();
+  }
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("ebug-view-record-bench-" + std::to_string(::getpid()) + ".slog");
+  std::filesystem::remove(path);
+  {
+    ebug::hil::SessionLogWriter log(path);
+    for (auto _ : state) log.append(view_state_record(live_snapshot(run.lab, false)));
+  }
+  std::filesystem::remove(path);
+  state.counters["streams"] = 0;
+}
+BENCHMARK(BM_ViewRecord)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 
 }  // namespace
 
