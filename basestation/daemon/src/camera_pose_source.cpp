@@ -1,9 +1,15 @@
 #include "ebug/daemon/camera_pose_source.h"
 
+#include <sys/eventfd.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <exception>
 #include <optional>
+#include <stdexcept>
 #include <utility>
 
 namespace ebug::basestation::daemon {
@@ -31,7 +37,16 @@ CameraPoseSource::CameraPoseSource(std::unique_ptr<vision::FrameSource> frames,
       pacing_(pacing),
       silence_us_(std::max(kSilenceUs, static_cast<int64_t>(3e6 / fps))),
       description_(frames_->describe()),
-      thread_([this] { run(); }) {}
+      ready_fd_(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
+      thread_([this] { run(); }) {
+  if (ready_fd_ < 0) {
+    const int error = errno;
+    stopping_ = true;
+    room_.notify_all();
+    thread_.join();
+    throw std::runtime_error(description_ + ": cannot make an eventfd: " + std::strerror(error));
+  }
+}
 
 CameraPoseSource::~CameraPoseSource() {
   {
@@ -41,6 +56,7 @@ CameraPoseSource::~CameraPoseSource() {
   }
   room_.notify_all();
   thread_.join();
+  if (ready_fd_ >= 0) ::close(ready_fd_);
 }
 
 void CameraPoseSource::note_unreadable(const std::string& why) {
@@ -58,6 +74,15 @@ void CameraPoseSource::push(Captured captured) {
     ++stats_.dropped;
   }
   queue_.push_back(std::move(captured));
+  const uint64_t one = 1;
+  if (ready_fd_ >= 0) {
+    [[maybe_unused]] const ssize_t written = ::write(ready_fd_, &one, sizeof one);  // cannot fail: one count
+  }
+}
+
+bool CameraPoseSource::frame_waiting() {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return !queue_.empty();
 }
 
 void CameraPoseSource::wait_until(std::chrono::steady_clock::time_point deadline) {
@@ -119,6 +144,8 @@ std::vector<tracking::DetectionFrame> CameraPoseSource::take_frames(int64_t now_
   {
     const std::lock_guard<std::mutex> lock(mutex_);
     captured.swap(queue_);
+    uint64_t signalled = 0;  // cleared with the queue, so that it is readable exactly while a frame waits
+    [[maybe_unused]] const ssize_t got = ::read(ready_fd_, &signalled, sizeof signalled);  // 0 set: EAGAIN
     warnings.swap(warnings_);
     stats_.frames += captured.size();
   }

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cstdio>
+#include <functional>
+#include <utility>
 #include <vector>
 
 #include "ebug/protocol/xbee_parser.h"
@@ -50,11 +53,20 @@ struct Answer {
   std::vector<uint8_t> value;
 };
 
+bool is_answer(const protocol::XbeeFrame& frame, const std::array<uint8_t, kQueries.size()>& ids,
+               size_t query) {
+  return frame.type == protocol::FrameType::kAtResponse && frame.frame_id == ids[query] &&
+         frame.command[0] == kQueries[query][0] && frame.command[1] == kQueries[query][1];
+}
+
 // Collects the AT responses to our frame ids. Both parsers see every byte: until AP is known, the
-// coordinator's escaping is not, and its AP answer must be read either way.
+// coordinator's escaping is not, and its AP answer must be read either way. `on_answer` sees each
+// answer once, as it comes.
 class Answers {
  public:
-  explicit Answers(const std::array<uint8_t, kQueries.size()>& ids) : ids_(ids) {
+  Answers(const std::array<uint8_t, kQueries.size()>& ids,
+          std::function<void(const protocol::XbeeFrame&)> on_answer)
+      : ids_(ids), on_answer_(std::move(on_answer)) {
     protocol::xbee_parser_init(&unescaped_, protocol::ApiMode::kUnescaped, on_frame, nullptr, this);
     protocol::xbee_parser_init(&escaped_, protocol::ApiMode::kEscaped, on_frame, nullptr, this);
   }
@@ -71,25 +83,71 @@ class Answers {
   static void on_frame(void* context, const uint8_t* data, uint16_t length) {
     auto* self = static_cast<Answers*>(context);
     protocol::XbeeFrame frame;
-    if (protocol::frame_decode(data, length, &frame) != protocol::Error::kOk ||
-        frame.type != protocol::FrameType::kAtResponse)
-      return;
+    if (protocol::frame_decode(data, length, &frame) != protocol::Error::kOk) return;
     for (size_t i = 0; i < kQueries.size(); ++i) {
       Answer& answer = self->answers_[i];
-      if (frame.frame_id != self->ids_[i] || frame.command[0] != kQueries[i][0] ||
-          frame.command[1] != kQueries[i][1] || answer.received)
-        continue;
+      if (!is_answer(frame, self->ids_, i) || answer.received) continue;
       answer.received = true;
       answer.status = frame.status;
       answer.value.assign(frame.data, frame.data + frame.data_length);
+      if (self->on_answer_) self->on_answer_(frame);
     }
   }
 
   std::array<uint8_t, kQueries.size()> ids_;
+  std::function<void(const protocol::XbeeFrame&)> on_answer_;
   std::array<Answer, kQueries.size()> answers_{};
   protocol::XbeeParser unescaped_{};
   protocol::XbeeParser escaped_{};
 };
+
+void log_frame(hil::SessionLogWriter* log, hil::Direction direction, const uint8_t* bytes, size_t size,
+               uint64_t time_us) {
+  if (log == nullptr) return;
+  hil::SessionRecord record;
+  record.time_us = time_us;
+  record.direction = direction;
+  record.robot_id = hil::kAnyRobot;
+  record.frame.assign(bytes, bytes + size);
+  log->append(record);
+}
+
+// The bytes of `read` in `mode` without the frames that answer our queries: each frame is cut out
+// with whatever stood before it since the previous frame; what follows the last frame (the start of
+// the next) is kept as it is.
+std::vector<uint8_t> without_answers(const std::vector<uint8_t>& read, protocol::ApiMode mode,
+                                     const std::array<uint8_t, kQueries.size()>& ids) {
+  struct Cut {
+    const std::array<uint8_t, kQueries.size()>* ids;
+    bool answer = false;
+    bool ended = false;
+  } cut{&ids};
+  protocol::XbeeParser parser{};
+  protocol::xbee_parser_init(
+      &parser, mode,
+      [](void* context, const uint8_t* data, uint16_t length) {
+        auto* c = static_cast<Cut*>(context);
+        c->ended = true;
+        protocol::XbeeFrame frame;
+        if (protocol::frame_decode(data, length, &frame) != protocol::Error::kOk) return;
+        for (size_t i = 0; i < kQueries.size(); ++i) c->answer = c->answer || is_answer(frame, *c->ids, i);
+      },
+      nullptr, &cut);
+  std::vector<uint8_t> kept;
+  size_t segment = 0;  // where the bytes not yet decided on start
+  for (size_t i = 0; i < read.size(); ++i) {
+    protocol::xbee_parser_feed_bytes(&parser, &read[i], 1);
+    if (!cut.ended) continue;
+    if (!cut.answer)
+      kept.insert(kept.end(), read.begin() + static_cast<std::ptrdiff_t>(segment),
+                  read.begin() + static_cast<std::ptrdiff_t>(i + 1));
+    segment = i + 1;
+    cut.ended = false;
+    cut.answer = false;
+  }
+  kept.insert(kept.end(), read.begin() + static_cast<std::ptrdiff_t>(segment), read.end());
+  return kept;
+}
 
 std::optional<uint64_t> big_endian(const Answer& answer) {
   if (answer.status != 0 || answer.value.empty() || answer.value.size() > 8) return std::nullopt;
@@ -129,20 +187,37 @@ CoordinatorInfo check_coordinator(hil::RadioLink& link, const CoordinatorCheck& 
     ids[i] = query[4];  // delimiter, length (2), type, frame id
     queries.insert(queries.end(), query.begin(), query.end());
   }
-  Answers answers(ids);
+  Answers answers(ids, [&](const protocol::XbeeFrame& answer) {
+    // Logged as the links log what they read: escaped (AP=2), whatever the coordinator speaks.
+    uint8_t out[protocol::kMaxEncodedFrameBytes];
+    size_t size = 0;
+    if (protocol::frame_encode(answer, protocol::ApiMode::kEscaped, protocol::RadioSettings{false}, out,
+                               sizeof out, &size) == protocol::Error::kOk)
+      log_frame(check.log, hil::Direction::kFromRobot, out, size, uint64_t{clock.now_ms()} * 1000u);
+  });
+  // The queries read the same escaped or not (at_query), so they are logged as they are written.
+  for (size_t at = 0; at < queries.size();) {
+    const size_t size = 4u + (size_t{queries[at + 1]} << 8 | queries[at + 2]);  // delimiter, length, checksum
+    log_frame(check.log, hil::Direction::kToRobot, &queries[at], size, uint64_t{clock.now_ms()} * 1000u);
+    at += size;
+  }
   link.write(queries);
+  std::vector<uint8_t> read;
   const uint64_t deadline_ms = clock.now_ms() + check.timeout_ms;
   while (true) {
-    answers.feed(link.read());
+    const std::vector<uint8_t> bytes = link.read();
+    answers.feed(bytes);
+    if (check.other_bytes != nullptr) read.insert(read.end(), bytes.begin(), bytes.end());
     if (answers.all() || clock.now_ms() >= deadline_ms) break;
     clock.sleep_until_ms(clock.now_ms() + kPollMs);
   }
+  if (check.other_bytes != nullptr) *check.other_bytes = without_answers(read, check.api_mode, ids);
 
   const Answer& ap = answers[0];
   if (!ap.received) {
-    throw CoordinatorRefused(who + " did not answer AT AP within " + std::to_string(check.timeout_ms) +
-                             " ms: is an XBee in API mode (AP=1 or 2; AP=0 is transparent mode and answers "
-                             "no API frame) on that port, at the baud rate of [radio] baud?");
+    throw CoordinatorSilent(who + " did not answer AT AP within " + std::to_string(check.timeout_ms) +
+                            " ms: is an XBee in API mode (AP=1 or 2; AP=0 is transparent mode and answers "
+                            "no API frame) on that port, at the baud rate of [radio] baud?");
   }
   const std::optional<uint64_t> mode = big_endian(ap);
   if (!mode) throw CoordinatorRefused(who + " answered AT AP with " + status_text(ap.status));

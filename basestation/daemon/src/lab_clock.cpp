@@ -17,8 +17,17 @@ uint32_t WallClock::now_ms() {
 }
 
 bool WallClock::sleep_until_ms(uint32_t t_ms) {
+  return sleep_until(t_ms, -1);
+}
+
+bool WallClock::sleep_until_ms_or_ready(uint32_t t_ms, int fd) {
+  return sleep_until(t_ms, fd);
+}
+
+bool WallClock::sleep_until(uint32_t t_ms, int extra_fd) {
   std::vector<pollfd> fds;
   for (int fd : wake_fds_) fds.push_back(pollfd{fd, POLLIN, 0});
+  if (extra_fd >= 0) fds.push_back(pollfd{extra_fd, POLLIN, 0});
   for (;;) {
     const uint32_t now = now_ms();
     if (now >= t_ms) return false;

@@ -64,6 +64,8 @@ const char* lab_end_name(LabEnd end) {
       return "not started: robots missing at start-up";
     case LabEnd::kForced:
       return "ended at once on a second stop request";
+    case LabEnd::kRadioRefused:
+      return "ended: the coordinator could no longer be used after a reconnect";
     case LabEnd::kNone:
       break;
   }
@@ -75,12 +77,14 @@ LabRun::LabRun(const DaemonConfig& config, PoseSource& poses, hil::RadioLink& ra
     : config_(config),
       shapes_(daemon_shape_table(static_cast<uint8_t>(config.arena.robots.size()))),
       clock_(clock),
+      poses_(poses),
       base_station_(config, shapes_, poses, radio, log),
       metrics_(config, shapes_, static_cast<uint8_t>(config.run.shape)),
       taking_part_(config.arena.robots.size(), true),
       last_pose_(config.arena.robots.size()) {
   now_ms_ = clock_.now_ms();
   next_due_ms_ = now_ms_;
+  last_period_ms_ = now_ms_;
   phase_start_ms_ = now_ms_;
   next_hello_ms_ = now_ms_;
   next_startup_report_ms_ = now_ms_ + config_.run.lab.startup_timeout_ms;
@@ -114,13 +118,29 @@ void LabRun::request_stop() {
   end_ = LabEnd::kForced;
 }
 
+void LabRun::end_now(LabEnd reason, std::string why) {
+  if (phase_ == LabPhase::kEnded) return;
+  now_ms_ = clock_.now_ms();
+  broadcast_stop();
+  event(true, std::move(why));
+  phase_ = LabPhase::kEnded;
+  end_ = reason;
+}
+
 bool LabRun::poll() {
   if (phase_ == LabPhase::kEnded) return false;
   now_ms_ = clock_.now_ms();
   const bool stop_pending =
       stop_requests_ > 0 && (phase_ == LabPhase::kStartup || phase_ == LabPhase::kRunning);
-  if (now_ms_ < next_due_ms_ && !stop_pending) return true;
+  const bool pose_started = !stop_pending && now_ms_ < next_due_ms_ && pose_paced() &&
+                            now_ms_ - last_period_ms_ >= min_spacing_ms() && poses_.frame_waiting();
+  if (now_ms_ < next_due_ms_ && !stop_pending && !pose_started) return true;
+  last_period_ms_ = now_ms_;
   next_due_ms_ = now_ms_ + config_.run.control_period_ms;
+  if (pose_started) {
+    ++pose_started_periods_;
+    next_due_ms_ += config_.run.control_period_ms / 4;
+  }
   base_station_.receive(now_ms_);
   if (stop_pending) begin_stop(LabEnd::kStopRequest);
   switch (phase_) {
@@ -137,6 +157,19 @@ bool LabRun::poll() {
       break;
   }
   return phase_ != LabPhase::kEnded;
+}
+
+bool LabRun::pose_paced() const {
+  return phase_ == LabPhase::kRunning && config_.run.mode != ControlMode::kStock && poses_.ready_fd() >= 0;
+}
+
+bool LabRun::wait() {
+  if (!pose_paced()) return clock_.sleep_until_ms(next_due_ms_);
+  // Not woken by a frame before the spacing has passed: a waiting frame would wake it at once.
+  const uint32_t spaced_ms = last_period_ms_ + min_spacing_ms();
+  if (clock_.now_ms() < spaced_ms && spaced_ms < next_due_ms_ && clock_.sleep_until_ms(spaced_ms))
+    return true;
+  return clock_.sleep_until_ms_or_ready(next_due_ms_, poses_.ready_fd());
 }
 
 std::string LabRun::startup_problem(size_t robot_index) const {

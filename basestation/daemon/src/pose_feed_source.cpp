@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -69,6 +70,11 @@ PoseFeedSource::~PoseFeedSource() {
 
 std::string PoseFeedSource::describe() const {
   return "pose feed udp " + address_text(host_, port_);
+}
+
+bool PoseFeedSource::frame_waiting() {
+  pollfd waiting{socket_, POLLIN, 0};
+  return ::poll(&waiting, 1, 0) > 0 && (waiting.revents & POLLIN) != 0;
 }
 
 std::vector<tracking::DetectionFrame> PoseFeedSource::take_frames(int64_t now_us) {

@@ -111,9 +111,13 @@ void RobotLinks::send_payload(const uint8_t* message, size_t size, const RobotLi
 }
 
 void RobotLinks::receive(uint32_t now_ms, uint64_t now_us) {
+  const std::vector<uint8_t> bytes = radio_.read();
+  take_in(bytes, now_ms, now_us);
+}
+
+void RobotLinks::take_in(std::span<const uint8_t> bytes, uint32_t now_ms, uint64_t now_us) {
   now_ms_ = now_ms;
   now_us_ = now_us;
-  const std::vector<uint8_t> bytes = radio_.read();
   protocol::xbee_parser_feed_bytes(&parser_, bytes.data(), bytes.size());
 }
 

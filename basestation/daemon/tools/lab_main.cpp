@@ -36,22 +36,15 @@ void log_events(LabRun& lab) {
   }
 }
 
-void log_link_events(const LabRun& lab, SerialRadioLink& link) {
-  bool reconnected = false;
-  for (const LinkEventLine& line : take_link_events(link, &reconnected)) {
-    if (line.warning) {
+void log_lines(const LabRun& lab, const std::vector<LinkEventLine>& lines) {
+  for (const LinkEventLine& line : lines) {
+    if (line.error) {
+      spdlog::error("t={:6.1f} s  {}", lab.now_ms() / 1000.0, line.text);
+    } else if (line.warning) {
       spdlog::warn("t={:6.1f} s  {}", lab.now_ms() / 1000.0, line.text);
     } else {
       spdlog::info("t={:6.1f} s  {}", lab.now_ms() / 1000.0, line.text);
     }
-  }
-  // Not checked again (the check would take the robots' frames meanwhile): a coordinator that came
-  // back with other settings shows in the links' statistics and the modem status it sends.
-  if (reconnected) {
-    const SerialLinkCounters& counters = link.counters();
-    spdlog::info("t={:6.1f} s  radio: {} disconnects, {} reconnects, {} writes dropped ({} bytes) so far",
-                 lab.now_ms() / 1000.0, counters.disconnects, counters.reconnects, counters.writes_dropped,
-                 counters.bytes_dropped);
   }
 }
 
@@ -121,11 +114,15 @@ int run_lab(const LabOptions& options, const DaemonConfig& config) {
   } else {
     require_lab_edges(config);
     poses = make_lab_pose_source(config);
-    radio = open_lab_radio(config, wall);
+    radio = open_lab_radio(config, wall, log.get());
     spdlog::info("{}", describe(radio.coordinator, config.radio->port));
   }
   LabRun lab(config, sil ? sil->poses() : *poses, sil ? sil->radio() : *radio.link, log.get(), *clock);
-  if (radio.link) apply_coordinator(config, radio.coordinator, lab.base_station().links());
+  std::optional<RadioWatch> watch;
+  if (radio.link) {
+    apply_coordinator(config, radio.coordinator, lab.base_station().links());
+    watch.emplace(config, *radio.link, wall, log.get());
+  }
   spdlog::info("lab run{}: {}, {} mode, {} robots, leader {} {}, missing_robot \"{}\"",
                options.rehearsal ? " (rehearsal on the SIL world)" : "", config.source,
                control_mode_option_name(config.run.mode), config.arena.robots.size(), config.run.leader_id,
@@ -149,7 +146,7 @@ int run_lab(const LabOptions& options, const DaemonConfig& config) {
   uint32_t published_due_ms = UINT32_MAX;  // a snapshot after each control period
   while (lab.poll()) {
     log_events(lab);
-    if (radio.link) log_link_events(lab, *radio.link);
+    if (watch) log_lines(lab, watch->after_poll(lab));
     if (web && lab.next_due_ms() != published_due_ms) {
       feed.publish(live_snapshot(lab, live_control.paused()));
       published_due_ms = lab.next_due_ms();
@@ -158,7 +155,7 @@ int run_lab(const LabOptions& options, const DaemonConfig& config) {
       std::fprintf(stderr, "%s\n", lab.status_line().c_str());
       next_status_ms = lab.now_ms() + kStatusPeriodMs;
     }
-    clock->sleep_until_ms(lab.next_due_ms());
+    lab.wait();  // the next period, or a pose frame, a signal, a key
     for (int n = signals.take(); n > 0; --n) {
       spdlog::warn("stop requested (signal){}", lab.phase() == LabPhase::kStopping
                                                     ? ": ending at once"
@@ -185,7 +182,7 @@ int run_lab(const LabOptions& options, const DaemonConfig& config) {
   if (!options.quiet) std::fprintf(stderr, "%s\n", lab.status_line().c_str());
   log.reset();  // every record is already written (one write(2) each); this closes the file
   print_summary(lab, log_path);
-  return lab.end() == LabEnd::kStartupRefused ? 1 : 0;
+  return lab.end() == LabEnd::kStartupRefused || lab.end() == LabEnd::kRadioRefused ? 1 : 0;
 }
 
 }  // namespace ebug::basestation::daemon

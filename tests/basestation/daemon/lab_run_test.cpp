@@ -2,6 +2,8 @@
 // radio medium as the RadioLink, its camera on the world's true poses as the PoseSource), exactly as a
 // serial coordinator and a pose feed would sit there. What goes to the radio is decoded from the bytes
 // the run wrote.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -94,13 +96,37 @@ DaemonConfig lab_config(MissingRobotPolicy policy) {
   return config;
 }
 
+// The SIL camera as a lab source that says when a frame has come: frame_waiting answers `waiting` (the
+// test plays the arrival of datagrams), ready_fd is a pipe's (the stepped clock never sleeps on it).
+class SignalledPoses : public PoseSource {
+ public:
+  explicit SignalledPoses(PoseSource& inner) : inner_(inner) { EXPECT_EQ(::pipe(fds_), 0); }
+  ~SignalledPoses() override {
+    ::close(fds_[0]);
+    ::close(fds_[1]);
+  }
+  SignalledPoses(const SignalledPoses&) = delete;
+  SignalledPoses& operator=(const SignalledPoses&) = delete;
+  std::vector<tracking::DetectionFrame> take_frames(int64_t now_us) override {
+    return inner_.take_frames(now_us);
+  }
+  int ready_fd() const override { return fds_[0]; }
+  bool frame_waiting() override { return waiting; }
+  bool waiting = false;
+
+ private:
+  PoseSource& inner_;
+  int fds_[2] = {-1, -1};
+};
+
 constexpr uint32_t kNever = 100000000;  // a power-on time the tests never reach
 
 class LabRunTest : public ::testing::Test {
  protected:
   // Robot index `late` (if any) is switched on at `late_on_ms` instead of at the start.
+  // `signalled`: the poses come through a SignalledPoses (signalled_).
   void start(const DaemonConfig& config, std::optional<size_t> late = std::nullopt, uint32_t late_on_ms = 0,
-             const fs::path& log_path = {}) {
+             const fs::path& log_path = {}, bool signalled = false) {
     config_ = config;
     hil::SilWorldSettings settings = sil_world_settings(config_);
     if (late) settings.robots[*late].power_on_ms = late_on_ms;
@@ -111,7 +137,9 @@ class LabRunTest : public ::testing::Test {
       fs::remove(log_path);
       log_ = std::make_unique<hil::SessionLogWriter>(log_path);
     }
-    lab_ = std::make_unique<LabRun>(config_, edges_->poses(), *radio_, log_.get(), *clock_);
+    if (signalled) signalled_ = std::make_unique<SignalledPoses>(edges_->poses());
+    lab_ = std::make_unique<LabRun>(config_, signalled_ ? *signalled_ : edges_->poses(), *radio_, log_.get(),
+                                    *clock_);
   }
 
   // Polls and sleeps as the daemon's loop does, until `done` or the run ends or `limit_ms`.
@@ -143,6 +171,7 @@ class LabRunTest : public ::testing::Test {
   std::unique_ptr<SilWorldClock> clock_;
   std::unique_ptr<RecordingRadio> radio_;
   std::unique_ptr<hil::SessionLogWriter> log_;
+  std::unique_ptr<SignalledPoses> signalled_;
   std::unique_ptr<LabRun> lab_;
   std::vector<std::string> events_;
 };
@@ -335,6 +364,80 @@ TEST_F(LabRunTest, SecondStopRequestEndsAtOnceAfterOneMoreStop) {
   EXPECT_EQ(radio_->count(protocol::MessageType::kStop, true), 2u);
   EXPECT_FALSE(lab_->poll());
   EXPECT_EQ(radio_->count(protocol::MessageType::kStop, true), 2u);
+}
+
+TEST_F(LabRunTest, AWaitingPoseFrameStartsAPeriodAtOnceButNotSoonerThanThreeQuartersOfAPeriod) {
+  start(lab_config(MissingRobotPolicy::kStop), std::nullopt, 0, {}, true);
+  run_until([&] { return lab_->phase() == LabPhase::kRunning; }, 5000);
+  ASSERT_EQ(lab_->phase(), LabPhase::kRunning) << all_events();
+  const uint32_t period = config_.run.control_period_ms;
+  const uint32_t spacing = period * 3 / 4;
+  auto drives = [&] { return radio_->count(protocol::MessageType::kDriveBatch, true); };
+  auto poll_at = [&](uint32_t t_ms) {
+    clock_->sleep_until_ms(t_ms);
+    lab_->poll();
+  };
+  // A plain period, from which the spacing counts.
+  poll_at(lab_->next_due_ms());
+  const uint32_t last_ms = manual_.now_ms();
+  const size_t before = drives();
+  signalled_->waiting = true;
+  poll_at(last_ms + spacing - 1);
+  EXPECT_EQ(drives(), before) << "a frame waits, but the spacing has not passed";
+  EXPECT_EQ(lab_->pose_started_periods(), 0u);
+  poll_at(last_ms + spacing);
+  EXPECT_EQ(drives(), before + 1) << "the frame starts the period at once";
+  EXPECT_EQ(lab_->pose_started_periods(), 1u);
+  // After a period a frame started, the next without one comes a period and a quarter later.
+  EXPECT_EQ(lab_->next_due_ms(), last_ms + spacing + period + period / 4);
+  signalled_->waiting = false;
+  const uint32_t due_ms = lab_->next_due_ms();
+  for (uint32_t t = last_ms + spacing + 1; t < due_ms; ++t) poll_at(t);
+  EXPECT_EQ(drives(), before + 1) << "no frame: nothing before the period";
+  poll_at(due_ms);
+  EXPECT_EQ(drives(), before + 2);
+  EXPECT_EQ(lab_->pose_started_periods(), 1u);
+  EXPECT_EQ(lab_->next_due_ms(), due_ms + period) << "a plain period is followed by one a period later";
+  // A flood (a frame always waiting, looked at every millisecond for a second): one period every
+  // spacing, not more, so the radio carries at most 4/3 of the control rate.
+  signalled_->waiting = true;
+  const size_t flood_before = drives();
+  const uint32_t flood_from = manual_.now_ms();
+  for (uint32_t t = flood_from + 1; t <= flood_from + 1000; ++t) poll_at(t);
+  EXPECT_EQ(drives() - flood_before, size_t{1000 / spacing});
+  // wait() on the stepped clock sleeps to the spacing's end first, then to the period (it cannot be
+  // woken by a descriptor): it never returns with nothing to do before the spacing has passed.
+  const uint32_t woke_from = manual_.now_ms();
+  lab_->wait();
+  EXPECT_GE(manual_.now_ms() - (lab_->next_due_ms() - period - period / 4), spacing);
+  EXPECT_GT(manual_.now_ms(), woke_from);
+}
+
+TEST_F(LabRunTest, InStockModeAFrameStartsNoPeriodItsRampIsPerPeriod) {
+  DaemonConfig config = default_daemon_config();
+  config.run.mode = ControlMode::kStock;
+  config.run.lab.missing_robot = MissingRobotPolicy::kStop;
+  finalize_daemon_config(&config);
+  start(config, std::nullopt, 0, {}, true);
+  run_for(2000);
+  ASSERT_EQ(lab_->phase(), LabPhase::kRunning) << all_events();
+  signalled_->waiting = true;
+  run_for(2000);
+  EXPECT_EQ(lab_->pose_started_periods(), 0u);
+}
+
+TEST(WallClock, AReadableDescriptorWakesItsSleepAndAnIdleOneDoesNot) {
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  WallClock clock;
+  EXPECT_FALSE(clock.sleep_until_ms_or_ready(clock.now_ms() + 20, fds[0]))
+      << "nothing to read: the whole sleep";
+  ASSERT_EQ(::write(fds[1], "x", 1), 1);
+  const uint32_t asked_ms = clock.now_ms() + 600000;  // ten minutes: only a wake-up ends it in time
+  EXPECT_TRUE(clock.sleep_until_ms_or_ready(asked_ms, fds[0]));
+  EXPECT_LT(clock.now_ms(), asked_ms);
+  ::close(fds[0]);
+  ::close(fds[1]);
 }
 
 TEST_F(LabRunTest, StatusLineShowsTimeRobotsLinksModesAndCourse) {

@@ -3,6 +3,7 @@
 // missing from the feed coasts in the tracker and is then lost.
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -302,6 +303,22 @@ TEST(PoseFeedSource, AFeedThatStopsHandsOverEmptyFramesSoEveryTrackIsLost) {
   EXPECT_GE(back[0].capture_time_us, 10'950'000);
   tracker.update(back[0]);
   EXPECT_EQ(tracker.track(1)->state, tracking::TrackState::kTracking);
+}
+
+// The lab run sleeps on ready_fd and asks frame_waiting before it runs a period early (lab_run.h).
+TEST(PoseFeedSource, ItsSocketIsReadableAndAFrameWaitsExactlyWhileADatagramHasNotBeenTaken) {
+  const DaemonConfig config = feed_config();
+  PoseFeedSource source(loopback_any_port(), config.arena.robots);
+  ASSERT_GE(source.ready_fd(), 0);
+  EXPECT_FALSE(source.frame_waiting()) << "nothing sent yet";
+  Sender(source.port()).send(three_robots(100));
+  pollfd readable{source.ready_fd(), POLLIN, 0};
+  ASSERT_EQ(::poll(&readable, 1, 10000), 1) << "the datagram did not make the socket readable";
+  EXPECT_TRUE(source.frame_waiting());
+  EXPECT_EQ(take_after(source, 1, 1'000'000).size(), 1u);
+  EXPECT_FALSE(source.frame_waiting()) << "taken";
+  readable.revents = 0;
+  EXPECT_EQ(::poll(&readable, 1, 0), 0);
 }
 
 TEST(PoseFeedSource, APortInUseIsAnErrorNamingTheAddress) {

@@ -1,35 +1,48 @@
 // Lab-mode latency through the serial path (docs/performance.md, "Lab latency"): the lab run
-// (LabRun on the wall clock) with its real edges, a PoseFeedSource on loopback UDP and a
-// SerialRadioLink on a pty, against the fake lab (hil::FakeLab: the SIL world behind the pty, sending
-// its true poses as datagrams) in a thread of the same process, so both ends read one steady clock.
+// (LabRun on the wall clock, paced by its pose source: lab_run.h) with its real edges, a SerialRadioLink
+// on a pty and a lab pose source, against the fake lab (hil::FakeLab: the SIL world behind the pty) in a
+// thread of the same process, so both ends read one steady clock. Two pose sources:
+//   feed     a PoseFeedSource on loopback UDP, the fake lab sending its true poses as datagrams;
+//   camera   a CameraPoseSource (the lab camera's code: capture thread, marker detector, camera pose
+//            fitted to four reference markers) reading images that vision's simulated camera renders
+//            of the fake lab's world each time the world moves by a camera period (SIL render mode).
 // For each DRIVE_BATCH the base station writes to the serial port it takes
-//   pose_age_ms   from the sending of the newest datagram that was sent before the control period
-//                 began to the DRIVE_BATCH's write(2) returning: what a pose waits, period included;
+//   pose_age_ms   from the newest pose that reached the base station before the control period began
+//                 (feed: the datagram's sending; camera: the rendered image handed to the pose source,
+//                 so marker detection is inside it) to the DRIVE_BATCH's write(2) returning;
 //   period_ms     from the control period's start (LabRun::poll) to that write: the pipeline alone.
-// Prints one JSON object (median, 95th percentile, max per robot count) on stdout. Run the release
-// build: build/release/bin/lab_latency_bench [SECONDS_PER_RUN].
+// Prints one JSON object (median, 95th percentile, max per source and robot count) on stdout. Run the
+// release build: build/release/bin/lab_latency_bench [SECONDS_PER_RUN].
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "ebug/daemon/camera_pose_source.h"
 #include "ebug/daemon/coordinator_check.h"
 #include "ebug/daemon/daemon_config.h"
+#include "ebug/daemon/image_pose_reader.h"
 #include "ebug/daemon/lab_clock.h"
 #include "ebug/daemon/lab_edges.h"
 #include "ebug/daemon/lab_run.h"
 #include "ebug/daemon/pose_feed_source.h"
+#include "ebug/daemon/rendered_camera.h"
 #include "ebug/daemon/scenario_world.h"
 #include "ebug/hil/fake_lab.h"
 #include "ebug/protocol/xbee_frame.h"
 #include "ebug/protocol/xbee_parser.h"
+#include "ebug/vision/frame_source.h"
+#include "ebug/vision/sim_render.h"
 
 namespace {
 
@@ -105,16 +118,124 @@ std::string json_of(const Figures& f) {
   return text;
 }
 
-std::string run(int robots, double seconds) {
-  DaemonConfig config = open_course(robots);
+// The funnel arena's size (2 m x 1 m, a 1320 x 720 image) for 3 robots; 16 robots need more floor, and
+// the camera run gives them 3 m x 2 m (1920 x 1320 px).
+DaemonConfig camera_course(int robots) {
+  DaemonConfig config = default_daemon_config();
+  config.course.funnel_gap_mm.reset();
+  const bool large = robots > 3;
+  config.course.arena_length_mm = large ? 3000.0 : 2000.0;
+  config.course.arena_width_mm = large ? 2000.0 : 1000.0;
+  config.course.exit_x_mm = config.course.arena_length_mm - 200.0;
+  config.course.leader_start =
+      ebug::core::PlanarPose{large ? 1500.0 : 900.0, 0.5 * config.course.arena_width_mm, 0.0};
+  config.course.destination_mm = ebug::basestation::tracking::Vec2{config.course.arena_length_mm - 100.0,
+                                                                   0.5 * config.course.arena_width_mm};
+  config.run.robots = robots;
+  config.run.lab.missing_robot = MissingRobotPolicy::kStop;
+  return config;
+}
+
+// Four reference markers near the arena's corners, for the camera's pose (as a lab has them).
+void add_references(DaemonConfig* config) {
+  const double l = config->course.arena_length_mm, w = config->course.arena_width_mm;
+  const ebug::core::PlanarPose corners[] = {
+      {60, 60, 0}, {l - 60, 60, 0}, {60, w - 60, 0}, {l - 60, w - 60, 0}};
+  for (int i = 0; i < 4; ++i) {
+    ebug::basestation::tracking::ReferenceMarker reference;
+    reference.marker_id = static_cast<uint16_t>(4000 + i);
+    reference.pose = corners[i];
+    reference.size_mm = 80.0;
+    config->arena.references.push_back(reference);
+  }
+}
+
+// The overhead camera of the rendered SIL camera, as a frame source: each time the fake lab's world has
+// moved by a camera period (the fake lab's sampler hands the bodies over) it renders the robots and the
+// references, and read() returns the image, noting when it did.
+class RenderedLabCamera : public ebug::basestation::vision::FrameSource {
+ public:
+  explicit RenderedLabCamera(const DaemonConfig& config)
+      : config_(config),
+        camera_(overhead_camera(config.course)),
+        kind_(marker_kind(config.arena.camera)),
+        radius_mm_(0.5 * config.arena.scan.body_diameter_mm) {}
+
+  const ebug::basestation::vision::CameraModel& camera() const { return camera_; }
+  // From the fake lab's thread.
+  void world_moved(const std::vector<ebug::hil::PoseFeedEntry>& bodies) {
+    std::vector<ebug::core::PlanarPose> poses;
+    for (const ebug::basestation::tracking::RobotSpec& robot : config_.arena.robots) {
+      for (const ebug::hil::PoseFeedEntry& body : bodies) {
+        if (body.id == robot.robot_id)
+          poses.push_back(ebug::core::PlanarPose{body.x_mm, body.y_mm, body.theta_rad});
+      }
+    }
+    {
+      const std::lock_guard<std::mutex> lock(mutex_);
+      bodies_ = std::move(poses);
+      fresh_ = true;
+    }
+    moved_.notify_all();
+  }
+  bool read(ebug::basestation::vision::Frame& frame) override {
+    std::vector<ebug::core::PlanarPose> bodies;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      // The world stands still only once the fake lab has stopped: then the camera ends.
+      if (!moved_.wait_for(lock, std::chrono::seconds(1), [this] { return fresh_; })) return false;
+      fresh_ = false;
+      bodies = bodies_;
+    }
+    ebug::basestation::vision::SimScene scene = robots_scene(config_.arena.robots, bodies, kind_, radius_mm_);
+    for (const ebug::basestation::tracking::ReferenceMarker& reference : config_.arena.references) {
+      ebug::basestation::vision::SimMarker marker;
+      marker.kind = kind_;
+      marker.id = reference.marker_id;
+      marker.pose = reference.pose;
+      marker.side_mm = reference.size_mm;
+      scene.markers.push_back(marker);
+    }
+    frame.image = ebug::basestation::vision::render(scene, camera_, rendered_camera_options());
+    const Steady::time_point now = Steady::now();
+    frame.timestamp_us =
+        std::chrono::duration_cast<std::chrono::microseconds>(now.time_since_epoch()).count();
+    frame.sequence = sequence_++;
+    delivered_ns = now.time_since_epoch().count();
+    return true;
+  }
+  ebug::basestation::vision::FrameSourceStats stats() const override { return {sequence_, 0}; }
+  std::string describe() const override { return "rendered overhead camera of the fake lab"; }
+
+  std::atomic<int64_t> delivered_ns{0};
+
+ private:
+  const DaemonConfig& config_;
+  ebug::basestation::vision::CameraModel camera_;
+  ebug::basestation::vision::MarkerKind kind_;
+  double radius_mm_;
+  std::mutex mutex_;
+  std::condition_variable moved_;
+  std::vector<ebug::core::PlanarPose> bodies_;
+  bool fresh_ = false;
+  uint64_t sequence_ = 0;
+};
+
+enum class Source { kFeed, kCamera };
+
+std::string run(Source source, int robots, double seconds) {
+  const bool camera_run = source == Source::kCamera;
+  DaemonConfig config = camera_run ? camera_course(robots) : open_course(robots);
+  if (camera_run) add_references(&config);
   finalize_daemon_config(&config);
   ArenaContacts contacts = arena_contacts(config);
   const std::unique_ptr<ebug::hil::SilWorld> world = make_sil_world(config, &contacts);
 
   const std::filesystem::path link =
       std::filesystem::temp_directory_path() / ("ebug-lab-latency-" + std::to_string(::getpid()));
-  PoseFeedSettings feed_settings;  // 127.0.0.1, a port of the system's choice
-  PoseFeedSource feed(feed_settings, config.arena.robots);
+  PoseFeedSettings feed_settings;                           // 127.0.0.1, a port of the system's choice
+  PoseFeedSource feed(feed_settings, config.arena.robots);  // the camera run sends it datagrams it ignores
+  RenderedLabCamera renderer(config);
 
   std::atomic<int64_t> newest_sent_ns{0};
   ebug::hil::FakeLabSettings lab_settings;
@@ -122,6 +243,7 @@ std::string run(int robots, double seconds) {
   lab_settings.pose_feed = ebug::hil::parse_host_port("127.0.0.1:" + std::to_string(feed.port()));
   lab_settings.pose_period_ms = config.sil.camera.frame_period_ms;
   ebug::hil::FakeLab fake_lab(*world, lab_settings, [&](const ebug::hil::SilWorld& sil) {
+    if (camera_run) renderer.world_moved(ebug::hil::body_poses(sil));
     std::vector<ebug::hil::PoseFeedEntry> poses = true_marker_poses(config, sil);
     newest_sent_ns = Steady::now().time_since_epoch().count();  // sent right after this returns
     return poses;
@@ -137,32 +259,52 @@ std::string run(int robots, double seconds) {
     }
   } joined{requests, lab_thread};
 
+  // The camera's frames go through the lab camera's code; the renderer is owned by the fake lab's
+  // side, so the source gets a forwarding frame source.
+  struct Forward : ebug::basestation::vision::FrameSource {
+    RenderedLabCamera& camera;
+    explicit Forward(RenderedLabCamera& c) : camera(c) {}
+    bool read(ebug::basestation::vision::Frame& frame) override { return camera.read(frame); }
+    ebug::basestation::vision::FrameSourceStats stats() const override { return camera.stats(); }
+    std::string describe() const override { return camera.describe(); }
+  };
+  std::unique_ptr<CameraPoseSource> camera;
+  if (camera_run) {
+    camera = std::make_unique<CameraPoseSource>(
+        std::make_unique<Forward>(renderer), renderer.camera().intrinsics, config.arena,
+        CameraPoseSource::Pacing::kLive, 1000.0 / config.sil.camera.frame_period_ms);
+  }
+  PoseSource& poses = camera_run ? static_cast<PoseSource&>(*camera) : feed;
+  std::atomic<int64_t>& newest_ns = camera_run ? renderer.delivered_ns : newest_sent_ns;
+
   RadioPortSettings port;
   port.port = link.string();
   config.radio = port;
-  config.poses.kind = PoseSourceKind::kPoseFeed;  // the feed made above
+  config.poses.kind = camera_run ? PoseSourceKind::kCamera : PoseSourceKind::kPoseFeed;  // made above
   WallClock clock;
   LabRadio radio = open_lab_radio(config, clock);
   TimedLink timed(*radio.link);
-  LabRun lab(config, feed, timed, nullptr, clock);
+  LabRun lab(config, poses, timed, nullptr, clock);
   apply_coordinator(config, radio.coordinator, lab.base_station().links());
 
   std::vector<double> pose_age_ms, period_ms;
   const Steady::time_point begun = Steady::now();
   const auto end = begun + std::chrono::duration<double>(seconds);
   while (Steady::now() < end && lab.phase() != LabPhase::kEnded) {
-    clock.sleep_until_ms(lab.next_due_ms());
+    lab.wait();
     const Steady::time_point started = Steady::now();
-    const Steady::time_point newest_sent{Steady::duration(newest_sent_ns.load())};
+    const Steady::time_point newest{Steady::duration(newest_ns.load())};
     timed.written_at.clear();
     lab.poll();
     if (lab.phase() != LabPhase::kRunning || timed.written_at.empty()) continue;
     period_ms.push_back(ms_since(started, timed.written_at.front()));
-    if (newest_sent.time_since_epoch().count() != 0)
-      pose_age_ms.push_back(ms_since(newest_sent, timed.written_at.front()));
+    if (newest.time_since_epoch().count() != 0)
+      pose_age_ms.push_back(ms_since(newest, timed.written_at.front()));
   }
+  const char* name = camera_run ? "camera" : "feed";
   if (lab.phase() == LabPhase::kStartup || period_ms.empty())
-    throw std::runtime_error(std::to_string(robots) + " robots: the lab run never ran a period");
+    throw std::runtime_error(std::string(name) + ", " + std::to_string(robots) +
+                             " robots: the lab run never ran a period");
 
   // The serial line's load: bytes each way per second of the run, against what 115200 baud 8N1 carries
   // (10 bits a byte). A pty has no line rate, so this is the load the run puts on a real line.
@@ -170,12 +312,14 @@ std::string run(int robots, double seconds) {
   const SerialLinkCounters& counters = radio.link->counters();
   const double line_bytes_s = 115200.0 / 10.0;
   const double busier_bytes = static_cast<double>(std::max(counters.bytes_written, counters.bytes_read));
-  char head[400];
+  char head[512];
   std::snprintf(head, sizeof head,
-                "{\"robots\": %d, \"control_period_ms\": %u, \"pose_period_ms\": %u, \"drive_batches\": %zu, "
+                "{\"source\": \"%s\", \"robots\": %d, \"control_period_ms\": %u, \"pose_period_ms\": %u, "
+                "\"drive_batches\": %zu, \"pose_started_periods\": %llu, "
                 "\"to_coordinator_bytes_s\": %.0f, \"from_coordinator_bytes_s\": %.0f, "
                 "\"line_share_115200\": %.4f, ",
-                robots, config.run.control_period_ms, lab_settings.pose_period_ms, period_ms.size(),
+                name, robots, config.run.control_period_ms, lab_settings.pose_period_ms, period_ms.size(),
+                static_cast<unsigned long long>(lab.pose_started_periods()),
                 static_cast<double>(counters.bytes_written) / run_s,
                 static_cast<double>(counters.bytes_read) / run_s, busier_bytes / run_s / line_bytes_s);
   return std::string(head) + "\"pose_age\": " + json_of(figures_of(pose_age_ms)) +
@@ -191,8 +335,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    std::printf("{\"serial\": \"pty\", \"runs\": [%s, %s]}\n", run(3, seconds).c_str(),
-                run(16, seconds).c_str());
+    std::string runs;
+    for (const Source source : {Source::kFeed, Source::kCamera}) {
+      for (const int robots : {3, 16}) runs += (runs.empty() ? "" : ", ") + run(source, robots, seconds);
+    }
+    std::printf("{\"serial\": \"pty\", \"runs\": [%s]}\n", runs.c_str());
   } catch (const std::exception& error) {
     std::fprintf(stderr, "lab_latency_bench: %s\n", error.what());
     return 1;

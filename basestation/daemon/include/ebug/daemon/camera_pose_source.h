@@ -16,8 +16,10 @@
 // known and its images give no frame (counted as before_arena_frame).
 //
 // Capture times: the source's timestamps (the V4L2 buffer time, or frame number / fps for files), put on
-// the daemon's clock by SourceClock. While no frame comes (a stalled camera, the end of a file), an
-// empty frame is handed over every 250 ms or three frame periods, so the tracks coast and are then lost.
+// the daemon's clock by SourceClock. The thread signals each frame it queues on an eventfd (ready_fd),
+// so that a lab run can run its control period as soon as a frame is there. While no frame comes (a stalled
+// camera, the end of a file), an empty frame is handed over every 250 ms or three frame periods, so the
+// tracks coast and are then lost.
 #ifndef EBUG_DAEMON_CAMERA_POSE_SOURCE_H
 #define EBUG_DAEMON_CAMERA_POSE_SOURCE_H
 
@@ -70,6 +72,9 @@ class CameraPoseSource : public PoseSource {
   CameraPoseSource& operator=(const CameraPoseSource&) = delete;
 
   std::vector<tracking::DetectionFrame> take_frames(int64_t now_us) override;
+  // An eventfd the capture thread signals with each frame it queues; take_frames clears it.
+  int ready_fd() const override { return ready_fd_; }
+  bool frame_waiting() override;
 
   CameraPoseStats stats() const;
   // The source has no more images and every frame of it was taken.
@@ -100,6 +105,8 @@ class CameraPoseSource : public PoseSource {
   CameraPoseStats stats_;
   bool source_ended_ = false;
   std::atomic<bool> stopping_{false};
+
+  int ready_fd_ = -1;  // readable while queue_ holds a frame (written and cleared under mutex_)
 
   SourceClock clock_;
   ThrottledWarning warning_;

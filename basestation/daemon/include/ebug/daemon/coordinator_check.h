@@ -10,9 +10,11 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "ebug/daemon/lab_clock.h"
 #include "ebug/hil/radio_link.h"
+#include "ebug/hil/session_log.h"
 #include "ebug/protocol/xbee_frame.h"
 
 namespace ebug::basestation::daemon {
@@ -21,6 +23,11 @@ namespace ebug::basestation::daemon {
 class CoordinatorRefused : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+// It did not answer AT AP at all (still booting after a reset, transparent mode, another baud rate).
+class CoordinatorSilent : public CoordinatorRefused {
+ public:
+  using CoordinatorRefused::CoordinatorRefused;
 };
 
 // What the coordinator answered. Queries other than AP that it answered with an error status are
@@ -38,12 +45,20 @@ struct CoordinatorCheck {
   protocol::ApiMode api_mode = protocol::ApiMode::kEscaped;  // [radio] api_mode
   std::string port;                                          // names the coordinator in messages
   uint32_t timeout_ms = 2000;                                // for all the answers together
+  // When set, the queries and the answers to them go to the session log as the links' frames do
+  // (direction to / from robot, robot id 0xFF, escaped, stamped with the clock's time:
+  // docs/session-log.md).
+  hil::SessionLogWriter* log = nullptr;
+  // When set, gets the bytes read during the check that are not answers to it (a robot's frame that
+  // came meanwhile, in the check's API mode), in order, for the links to take in.
+  std::vector<uint8_t>* other_bytes = nullptr;
 };
 
 // Sends the queries and waits (clock.sleep_until_ms between reads) for every answer. Throws
-// CoordinatorRefused, e.g. "radio: the coordinator at /dev/ttyUSB0 is in API mode 1 (AP=1) but
-// [radio] api_mode = 2", or when the answers do not come within the timeout (naming those missing).
-// Bytes that are not answers to these queries are read and discarded.
+// CoordinatorSilent when AP is not answered in time, CoordinatorRefused otherwise, e.g. "radio: the
+// coordinator at /dev/ttyUSB0 is in API mode 1 (AP=1) but [radio] api_mode = 2", or when the answers do not
+// come within the timeout (naming those missing). Bytes that are not answers to these queries go to
+// check.other_bytes, or are discarded.
 CoordinatorInfo check_coordinator(hil::RadioLink& link, const CoordinatorCheck& check, Clock& clock);
 
 // One line for the log: firmware, address, PAN, encryption, payload limit.

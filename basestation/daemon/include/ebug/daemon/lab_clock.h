@@ -18,6 +18,13 @@ class Clock {
   // Waits until `t_ms`, or less when something the caller waits for is ready (WallClock: readable
   // file descriptors); returns whether it woke early.
   virtual bool sleep_until_ms(uint32_t t_ms) = 0;
+  // The same, and wakes early too when `fd` is readable (a pose source's frames are waiting:
+  // PoseSource::ready_fd). A clock that has no file descriptors (a test's stepped clock) just sleeps:
+  // whoever waits looks at the source after every wake anyway.
+  virtual bool sleep_until_ms_or_ready(uint32_t t_ms, int fd) {
+    static_cast<void>(fd);
+    return sleep_until_ms(t_ms);
+  }
 };
 
 // std::chrono::steady_clock from construction. Sleeping wakes early when one of `wake_fds` (e.g. the
@@ -27,8 +34,11 @@ class WallClock : public Clock {
   explicit WallClock(std::vector<int> wake_fds = {});
   uint32_t now_ms() override;
   bool sleep_until_ms(uint32_t t_ms) override;
+  bool sleep_until_ms_or_ready(uint32_t t_ms, int fd) override;
 
  private:
+  bool sleep_until(uint32_t t_ms, int extra_fd);
+
   std::chrono::steady_clock::time_point start_;
   std::vector<int> wake_fds_;
 };

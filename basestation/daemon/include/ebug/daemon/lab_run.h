@@ -7,12 +7,20 @@
 //   running:   one control period after the other (receive, tick, a PING to each robot every
 //              ping_period_ms for its round trip), the course measured from the tracked poses (there
 //              are no true poses in a lab), until the formation has rebuilt past the exit (as the
-//              SIL arena decides), run.duration_s has passed, or a stop is requested
+//              SIL arena decides), run.duration_s has passed, or a stop is requested. A pose source
+//              that says when a frame has arrived (the pose feed, the lab camera: PoseSource::ready_fd)
+//              paces the periods, offboard and onboard: a period runs as soon as a frame is waiting,
+//              but never sooner than 3/4 of a control period after the one before (a flood of datagrams
+//              gets at most 4/3 of the control rate onto the radio); without a frame a period runs one
+//              control period after the one before, or a period and a quarter after one that a frame
+//              started (so that a feed at the control rate that comes a little late is waited for
+//              instead of met by a period without it). Stock mode keeps the plain periods: its speed
+//              ramp is per period (stock_commands.h).
 //   stopping:  STOP broadcast stop_repeats times, one per period, until every robot still heard
 //              reports in TELEMETRY that it stands (not offboard or onboard, both wheels at zero) or
 //              stop_timeout_ms has passed
 // A second stop request while stopping ends the run at once, after one more STOP.
-// It never sleeps: the caller sleeps until next_due_ms() (lab_loop.h) and may call poll() earlier.
+// poll() never sleeps: the caller sleeps with wait() (or until next_due_ms()) and may call poll() earlier.
 #ifndef EBUG_DAEMON_LAB_RUN_H
 #define EBUG_DAEMON_LAB_RUN_H
 
@@ -42,6 +50,7 @@ enum class LabEnd : uint8_t {
   kStopRequest,     // stopped on request (a signal), robots waited for
   kStartupRefused,  // a robot missing at start-up with missing_robot = "stop"
   kForced,          // a second stop request: ended at once
+  kRadioRefused,    // the coordinator, checked again after a reconnect, can no longer be used
 };
 
 const char* lab_phase_name(LabPhase phase);
@@ -65,9 +74,18 @@ class LabRun {
   // soon as it was requested. Returns false once the run has ended.
   bool poll();
   uint32_t next_due_ms() const { return next_due_ms_; }
+  // Sleeps on the clock until poll() has something to do: next_due_ms(), or earlier a frame the pose
+  // source signals (running, not stock, not before the spacing above), or whatever else wakes the clock
+  // (WallClock: its wake file descriptors). Returns whether it woke before next_due_ms().
+  bool wait();
+  // Periods run because a frame was waiting (a count since the start).
+  uint64_t pose_started_periods() const { return pose_started_periods_; }
   // The first request starts stopping (at the next poll); a second one, while stopping, sends one
   // more STOP now and ends the run.
   void request_stop();
+  // Ends the run at once, after one more STOP (which may not get through: the robots' own link
+  // timeout stops them), e.g. kRadioRefused; `why` becomes a warning event.
+  void end_now(LabEnd reason, std::string why);
 
   LabPhase phase() const { return phase_; }
   LabEnd end() const { return end_; }
@@ -90,6 +108,8 @@ class LabRun {
   std::vector<LabEvent> take_events();
 
  private:
+  bool pose_paced() const;
+  uint32_t min_spacing_ms() const { return config_.run.control_period_ms * 3 / 4; }
   void startup_period();
   void start_running();
   void running_period();
@@ -104,12 +124,15 @@ class LabRun {
   const DaemonConfig& config_;
   core::ShapeTable shapes_;
   Clock& clock_;
+  PoseSource& poses_;
   BaseStation base_station_;
   FormationMetrics metrics_;
   LabPhase phase_ = LabPhase::kStartup;
   LabEnd end_ = LabEnd::kNone;
   uint32_t now_ms_ = 0;
   uint32_t next_due_ms_ = 0;
+  uint32_t last_period_ms_ = 0;  // when the last control period ran
+  uint64_t pose_started_periods_ = 0;
   uint32_t phase_start_ms_ = 0;
   uint32_t next_hello_ms_ = 0;
   uint32_t next_startup_report_ms_ = 0;

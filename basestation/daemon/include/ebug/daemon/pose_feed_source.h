@@ -66,6 +66,8 @@ class PoseFeedSource : public PoseSource {
 
   // Reads every datagram waiting on the socket (at most 4096 a call, so a flood cannot hold the loop).
   std::vector<tracking::DetectionFrame> take_frames(int64_t now_us) override;
+  int ready_fd() const override { return socket_; }  // readable while a datagram waits
+  bool frame_waiting() override;
 
   const PoseFeedStats& stats() const { return stats_; }
   uint16_t port() const { return port_; }  // the bound one: the system's pick when settings.port is 0

@@ -83,6 +83,9 @@ class RobotLinks {
 
   // Reads what the coordinator has sent and takes in every frame.
   void receive(uint32_t now_ms, uint64_t now_us);
+  // Takes in bytes from the coordinator that someone else read (the coordinator check after a
+  // reconnect: CoordinatorCheck::other_bytes), as receive() would have.
+  void take_in(std::span<const uint8_t> bytes, uint32_t now_ms, uint64_t now_us);
 
   const std::vector<RobotLink>& robots() const { return robots_; }
   const LinkTotals& totals() const { return totals_; }

@@ -44,6 +44,9 @@ class SilWorldClock : public Clock {
     return now;
   }
   bool sleep_until_ms(uint32_t t_ms) override { return inner_.sleep_until_ms(t_ms); }
+  bool sleep_until_ms_or_ready(uint32_t t_ms, int fd) override {
+    return inner_.sleep_until_ms_or_ready(t_ms, fd);
+  }
 
  private:
   Clock& inner_;
