@@ -63,8 +63,13 @@ bool BaseStation::request_shape(core::ShapeKind shape) {
   return true;
 }
 
+tracking::Vec2 BaseStation::leader_target_mm() const {
+  const std::vector<tracking::Vec2>& waypoints = config_.course.waypoints_mm;
+  return waypoints_passed_ < waypoints.size() ? waypoints[waypoints_passed_] : config_.course.destination_mm;
+}
+
 core::LeaderCommand BaseStation::leader_command(const core::PlanarPose& pose) const {
-  const tracking::Vec2 to_goal = config_.course.destination_mm - tracking::position_mm(pose);
+  const tracking::Vec2 to_goal = leader_target_mm() - tracking::position_mm(pose);
   core::LeaderCommand command{};
   // Arrived (within R_dzone, where kDestination stops driving): the operator stops the leader, so it
   // stands still instead of turning on the spot while the followers close up.
@@ -161,9 +166,16 @@ int BaseStation::tick(uint32_t now_ms) {
 void BaseStation::update_leader_arrival() {
   const int seen = tracked_.robot_index(config_.run.leader_id);
   if (seen < 0) return;
-  const tracking::Vec2 to_goal =
-      config_.course.destination_mm - tracking::position_mm(tracked_.robots[static_cast<size_t>(seen)].pose);
-  leader_arrived_ = leader_arrived_ || to_goal.norm() <= static_cast<double>(config_.params.r_dzone_mm);
+  const tracking::Vec2 at_mm = tracking::position_mm(tracked_.robots[static_cast<size_t>(seen)].pose);
+  const double reach_mm = static_cast<double>(config_.params.r_dzone_mm);
+  const std::vector<tracking::Vec2>& waypoints = config_.course.waypoints_mm;
+  while (waypoints_passed_ < waypoints.size() && (waypoints[waypoints_passed_] - at_mm).norm() <= reach_mm) {
+    events_.push_back("leader passed waypoint " + std::to_string(waypoints_passed_ + 1) + " of " +
+                      std::to_string(waypoints.size()));
+    ++waypoints_passed_;
+  }
+  if (waypoints_passed_ < waypoints.size()) return;
+  leader_arrived_ = leader_arrived_ || (config_.course.destination_mm - at_mm).norm() <= reach_mm;
 }
 
 int BaseStation::command_offboard(uint32_t now_ms, ControlInputs& inputs) {
@@ -248,7 +260,8 @@ void BaseStation::command_onboard(uint32_t now_ms, const ControlInputs& inputs) 
       links_.unicast(drive, i, now_us);
     } else {
       const int seen = tracked_.robot_index(links[i].robot_id);
-      links_.unicast(leader_goal(config_, tracked_.robots[static_cast<size_t>(seen)].pose, leader_arrived_),
+      links_.unicast(leader_goal(config_, tracked_.robots[static_cast<size_t>(seen)].pose, leader_target_mm(),
+                                 leader_arrived_),
                      i, now_us);
     }
   }

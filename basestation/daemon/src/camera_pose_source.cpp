@@ -74,6 +74,7 @@ void CameraPoseSource::push(Captured captured) {
     ++stats_.dropped;
   }
   queue_.push_back(std::move(captured));
+  newest_queued_ = std::chrono::steady_clock::now();
   const uint64_t one = 1;
   if (ready_fd_ >= 0) {
     [[maybe_unused]] const ssize_t written = ::write(ready_fd_, &one, sizeof one);  // cannot fail: one count
@@ -167,6 +168,11 @@ std::vector<tracking::DetectionFrame> CameraPoseSource::take_frames(int64_t now_
     }
   }
   return frames;
+}
+
+std::chrono::steady_clock::time_point CameraPoseSource::newest_queued() const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return newest_queued_;
 }
 
 CameraPoseStats CameraPoseSource::stats() const {

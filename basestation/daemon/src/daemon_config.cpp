@@ -53,6 +53,20 @@ void read_course(const toml::table& table, const std::string& file, Course* cour
   if (const auto destination = fields.optional_pose("destination", false)) {
     course->destination_mm = tracking::position_mm(*destination);
   }
+  if (const toml::array* points = fields.optional_array("waypoints")) {
+    course->waypoints_mm.clear();
+    for (size_t i = 0; i < points->size(); ++i) {
+      const std::string key = "waypoints[" + std::to_string(i) + "]";
+      const tracking::Vec2 point = fields.point(*points->get(i), key);
+      if (!std::isfinite(point.x()) || !std::isfinite(point.y()) || std::abs(point.x()) > kMaxLengthMm ||
+          std::abs(point.y()) > kMaxLengthMm) {
+        fields.fail(points->get(i), key,
+                    "each coordinate must be a finite number within -" + std::to_string(kMaxLengthMm) +
+                        " .. " + std::to_string(kMaxLengthMm) + " mm");
+      }
+      course->waypoints_mm.push_back(point);
+    }
+  }
   course->leader_speed_mm_s =
       fields.optional_number("leader_speed_mm_s", 1.0, 5000.0).value_or(course->leader_speed_mm_s);
   if (const auto start = fields.optional_pose("leader_start", true)) {

@@ -108,13 +108,13 @@ std::vector<LinkEventLine> RadioWatch::after_poll(LabRun& lab) {
     ++rechecks_;
   } catch (const CoordinatorSilent& silent) {
     lines.push_back({true, false,
-                     std::string(silent.what()) + " (after the reconnect); asking again in " +
+                     "after the reconnect: " + std::string(silent.what()) + " Asking again in " +
                          std::to_string(retry_ms_) + " ms"});
     recheck_due_ms_ = clock_.now_ms() + retry_ms_;
   } catch (const CoordinatorRefused& refused) {
     lines.push_back(
         {true, true,
-         std::string(refused.what()) + " (after the reconnect: reset or swapped?); the run ends"});
+         "after the reconnect (reset or swapped?): " + std::string(refused.what()) + ". The run ends"});
     lab.end_now(
         LabEnd::kRadioRefused,
         "radio: the coordinator changed after a reconnect; one more STOP sent, the robots stop by their own "

@@ -136,6 +136,7 @@ bool LabRun::poll() {
                             now_ms_ - last_period_ms_ >= min_spacing_ms() && poses_.frame_waiting();
   if (now_ms_ < next_due_ms_ && !stop_pending && !pose_started) return true;
   last_period_ms_ = now_ms_;
+  last_pose_started_ = pose_started;
   next_due_ms_ = now_ms_ + config_.run.control_period_ms;
   if (pose_started) {
     ++pose_started_periods_;

@@ -31,8 +31,9 @@ protocol::Config robot_config(const DaemonConfig& config, protocol::RobotMode mo
   return message;
 }
 
-protocol::Goal leader_goal(const DaemonConfig& config, const core::PlanarPose& leader, bool arrived) {
-  const tracking::Vec2 to_goal = config.course.destination_mm - tracking::position_mm(leader);
+protocol::Goal leader_goal(const DaemonConfig& config, const core::PlanarPose& leader,
+                           const tracking::Vec2& target_mm, bool arrived) {
+  const tracking::Vec2 to_goal = target_mm - tracking::position_mm(leader);
   const double c = std::cos(leader.theta_rad);
   const double s = std::sin(leader.theta_rad);
   protocol::Goal goal{};

@@ -143,6 +143,7 @@ int run_lab(const LabOptions& options, const DaemonConfig& config) {
     spdlog::info("live view: {} (view only); with the controls: {}#token={}", base, base, settings.token);
   }
   uint32_t next_status_ms = 0;
+  int stop_signals = 0;
   uint32_t published_due_ms = UINT32_MAX;  // a snapshot after each control period
   while (lab.poll()) {
     log_events(lab);
@@ -157,7 +158,7 @@ int run_lab(const LabOptions& options, const DaemonConfig& config) {
     }
     lab.wait();  // the next period, or a pose frame, a signal, a key
     for (int n = signals.take(); n > 0; --n) {
-      spdlog::warn("stop requested (signal){}", lab.phase() == LabPhase::kStopping
+      spdlog::warn("stop requested (signal){}", ++stop_signals > 1
                                                     ? ": ending at once"
                                                     : ": stopping the robots; a second signal ends at once");
       lab.request_stop();

@@ -32,3 +32,15 @@ ebug_host_warnings(live_view_bench)
 add_executable(lab_latency_bench bench/lab_latency_bench.cpp)
 target_link_libraries(lab_latency_bench PRIVATE ebug_daemon)
 ebug_host_warnings(lab_latency_bench)
+
+# The serial line to the coordinator: what the link moves through a pty, what 115200 baud carries, against
+# the radio budget (a plain program printing JSON, not a test): docs/performance.md.
+add_executable(serial_throughput_bench bench/serial_throughput_bench.cpp)
+target_link_libraries(serial_throughput_bench PRIVATE ebug_daemon)
+ebug_host_warnings(serial_throughput_bench)
+
+# The systemd unit and the daemon, installed by `cmake --install` (needs every installed tool built).
+add_test(NAME daemon_install_systemd_unit
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/install-check
+  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
+set_tests_properties(daemon_install_systemd_unit PROPERTIES LABELS daemon_tests)

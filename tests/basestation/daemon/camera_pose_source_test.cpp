@@ -2,6 +2,7 @@
 // is not where the daemon could guess (tilted, off-centre), its calibration file, and the reference
 // markers on the floor. The poses that come out match the rendered world; an unreadable file is counted
 // and skipped, a wrong image size too, and the source ends with the folder.
+#include <poll.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -192,6 +193,20 @@ TEST_F(CameraPoseSourceOnFiles, PosesComeOutWhereTheRenderedWorldHasTheRobots) {
       EXPECT_EQ(found, 1) << "image " << k << " marker " << spec.marker_id;
     }
   }
+}
+
+// The lab run sleeps on ready_fd and runs a period as soon as it is readable (lab_run.h).
+TEST_F(CameraPoseSourceOnFiles, ItsEventFdBecomesReadableWhenAFrameIsQueued) {
+  const DaemonConfig config = load();
+  render_frames(config);
+  const std::unique_ptr<PoseSource> made = make_lab_pose_source(config);
+  ASSERT_GE(made->ready_fd(), 0);
+  pollfd readable{made->ready_fd(), POLLIN, 0};
+  ASSERT_EQ(::poll(&readable, 1, 60000), 1) << "no frame was signalled within a minute";
+  EXPECT_TRUE(made->frame_waiting());
+  const std::vector<tracking::DetectionFrame> frames = made->take_frames(1'000'000);
+  ASSERT_FALSE(frames.empty());
+  EXPECT_FALSE(frames.front().markers.empty()) << "the frame the eventfd announced";
 }
 
 TEST_F(CameraPoseSourceOnFiles, WithoutReferencesInSightTheCameraIsNotPlacedAndGivesNoFrame) {

@@ -1,12 +1,26 @@
 // The coordinator's start-up check: against the SIL radio, and through a real pty against a fake
-// coordinator in either API mode (the refusal on a wrong AP names the setting and both values).
+// coordinator in either API mode (the refusal on a wrong AP names the setting and both values); its AT
+// frames in the session log, and the check again after a reconnect (RadioWatch).
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "ebug/daemon/coordinator_check.h"
+#include "ebug/daemon/lab_edges.h"
+#include "ebug/daemon/lab_run.h"
 #include "ebug/daemon/serial_radio_link.h"
+#include "ebug/daemon/sil_lab_edges.h"
+#include "ebug/hil/session_log.h"
 #include "ebug/hil/simulated_radio.h"
+#include "ebug/protocol/messages.h"
+#include "sent_messages.h"
 #include "serial_test_support.h"
 
 namespace ebug::basestation::daemon {
@@ -152,6 +166,142 @@ TEST(CoordinatorCheck, ANpAboveDigisFigureIsCappedAtIt) {
   info.max_unicast_payload.reset();
   info.encryption = true;
   EXPECT_EQ(payload_settings(info).unicast_limit, 66);
+}
+
+// A receive frame (0x90) from the robot at `address` carrying a HELLO of robot `robot_id`, escaped.
+std::vector<uint8_t> hello_frame(uint8_t robot_id, const protocol::Address64& address) {
+  protocol::Hello hello{};
+  hello.role = protocol::NodeRole::kRobot;
+  hello.schema_hash = protocol::kSchemaHash;
+  uint8_t message[64];
+  size_t size = 0;
+  EXPECT_EQ(protocol::message_encode(robot_id, 7, hello, message, sizeof message, &size),
+            protocol::Error::kOk);
+  protocol::XbeeFrame rx = protocol::frame_make(protocol::FrameType::kZbRx);
+  rx.address64 = address;
+  rx.address16 = 0x1234;
+  rx.data = message;
+  rx.data_length = static_cast<uint16_t>(size);
+  uint8_t out[protocol::kMaxEncodedFrameBytes];
+  size_t out_size = 0;
+  EXPECT_EQ(protocol::frame_encode(rx, protocol::ApiMode::kEscaped, {false}, out, sizeof out, &out_size),
+            protocol::Error::kOk);
+  return std::vector<uint8_t>(out, out + out_size);
+}
+
+std::filesystem::path temp_log(const std::string& name) {
+  const std::filesystem::path path =
+      std::filesystem::temp_directory_path() / ("ebug-" + name + "-" + std::to_string(::getpid()) + ".slog");
+  std::filesystem::remove(path);
+  return path;
+}
+
+TEST(CoordinatorCheck, ItsQueriesAndAnswersGoToTheSessionLogAndARobotsFrameMeanwhileIsKept) {
+  PtyCoordinator rig("logged", protocol::ApiMode::kEscaped, protocol::ApiMode::kEscaped);
+  const std::vector<uint8_t> robot_frame = hello_frame(2, sil_address64(2));
+  rig.pty.give(robot_frame);  // on the line before the answers
+  const std::filesystem::path path = temp_log("check-log");
+  std::vector<uint8_t> other;
+  {
+    hil::SessionLogWriter log(path);
+    CoordinatorCheck check = rig.check();
+    check.log = &log;
+    check.other_bytes = &other;
+    check_coordinator(rig.link, check, rig.clock);
+  }
+  const hil::SessionLogContents contents = hil::read_session_log(path);
+  ASSERT_TRUE(contents.clean()) << contents.summary();
+  EXPECT_EQ(contents.records.size(), 14u);
+  EXPECT_EQ(at_records(contents), (AtRecords{7, 7, 0}));
+  for (const hil::SessionRecord& record : contents.records) EXPECT_GE(record.time_us, 1'000'000u);
+  EXPECT_EQ(other, robot_frame) << "the robot's frame is handed on, the answers are not";
+  std::filesystem::remove(path);
+}
+
+TEST(RadioWatch,
+     AfterAReconnectTheCoordinatorIsCheckedAgainAskedAgainWhileSilentAndAnotherApiModeEndsTheRun) {
+  LinkedPty pty("watch");
+  TestClock clock;
+  DaemonConfig config = default_daemon_config();
+  config.radio = RadioPortSettings{pty.path(), 115200, protocol::ApiMode::kEscaped};
+  finalize_daemon_config(&config);
+  SerialRadioLink link(*config.radio, clock, ReconnectBackoff{100, 400});
+  FakeCoordinator coordinator(pty, protocol::ApiMode::kEscaped);
+  configure(&coordinator, 2);
+  clock.on_sleep = [&] { coordinator.pump(); };
+  const std::filesystem::path path = temp_log("watch-log");
+  auto log = std::make_unique<hil::SessionLogWriter>(path);
+  SilLabEdges edges(config);  // only its camera: the radio is the pty
+  LabRun lab(config, edges.poses(), link, log.get(), clock);
+  RadioWatch watch(config, link, clock, log.get(), 300, 1000);
+  auto text_of = [](const std::vector<LinkEventLine>& lines) {
+    std::string text;
+    for (const LinkEventLine& line : lines) text += line.text + "\n";
+    return text;
+  };
+  auto replug = [&] {
+    pty.unplug();
+    link.read();
+    pty.plug();
+    clock.advance_ms(100);
+    link.read();
+    ASSERT_TRUE(link.connected());
+  };
+  EXPECT_TRUE(watch.after_poll(lab).empty());
+
+  // Back with the same coordinator: checked again, described as at start, its robot frame handed on.
+  replug();
+  pty.give(hello_frame(1, sil_address64(1)));
+  std::string text = text_of(watch.after_poll(lab));
+  EXPECT_NE(text.find("radio disconnected"), std::string::npos) << text;
+  EXPECT_NE(text.find("radio reconnected"), std::string::npos) << text;
+  EXPECT_NE(text.find("checked again after the reconnect: radio: XBee coordinator at " + pty.path() +
+                      ", API mode 2, firmware VR=407D"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(watch.rechecks(), 1);
+  EXPECT_FALSE(watch.recheck_pending());
+  EXPECT_EQ(lab.base_station().links().robots()[1].hello_count, 1u) << "the HELLO read during the check";
+
+  // Back, but silent (still booting): a warning, asked again a second later, the run goes on.
+  coordinator.ignored = {"AP", "VR", "SH", "SL", "ID", "EE", "NP"};
+  replug();
+  std::vector<LinkEventLine> lines = watch.after_poll(lab);
+  text = text_of(lines);
+  EXPECT_NE(text.find("after the reconnect: radio: the coordinator at " + pty.path() +
+                      " did not answer AT AP within 300 ms"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("Asking again in 1000 ms"), std::string::npos) << text;
+  EXPECT_TRUE(std::none_of(lines.begin(), lines.end(), [](const LinkEventLine& l) { return l.error; }));
+  EXPECT_TRUE(watch.recheck_pending());
+  EXPECT_TRUE(watch.after_poll(lab).empty()) << "not before the second has passed";
+
+  // Then it answers, in the other API mode (swapped for one set to AP=1): the run ends, naming both.
+  coordinator.ignored.clear();
+  coordinator.values["AP"] = {1};
+  clock.advance_ms(1000);
+  lines = watch.after_poll(lab);
+  text = text_of(lines);
+  EXPECT_NE(text.find("after the reconnect (reset or swapped?): radio: the coordinator at " + pty.path() +
+                      " is in API mode 1 (AP=1) but [radio] api_mode = 2"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find(". The run ends"), std::string::npos) << text;
+  EXPECT_TRUE(std::any_of(lines.begin(), lines.end(), [](const LinkEventLine& l) { return l.error; }));
+  EXPECT_EQ(lab.phase(), LabPhase::kEnded);
+  EXPECT_EQ(lab.end(), LabEnd::kRadioRefused);
+  EXPECT_FALSE(lab.poll());
+
+  // Every check's queries are in the log (three checks after reconnects: 21), and the answers of the two
+  // answered ones (14).
+  log.reset();
+  const hil::SessionLogContents contents = hil::read_session_log(path);
+  ASSERT_TRUE(contents.clean()) << contents.summary();
+  const AtRecords at = at_records(contents);
+  EXPECT_EQ(at.queries, 21u);
+  EXPECT_EQ(at.answers, 14u);
+  std::filesystem::remove(path);
 }
 
 }  // namespace

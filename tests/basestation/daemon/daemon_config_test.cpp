@@ -83,6 +83,27 @@ TEST(DaemonConfig, ControllerVariantSetsTheOptionsBeforeParams) {
       << half_on;
 }
 
+TEST(DaemonConfig, WaypointsAreReadInOrderAndABadOneNamesItsLine) {
+  const DaemonConfig config =
+      parse_daemon_config("[course]\nwaypoints = [[1800, 300], [2100.5, 700]]\n", "arena.toml");
+  ASSERT_EQ(config.course.waypoints_mm.size(), 2u);
+  EXPECT_DOUBLE_EQ(config.course.waypoints_mm[0].x(), 1800.0);
+  EXPECT_DOUBLE_EQ(config.course.waypoints_mm[1].x(), 2100.5);
+  EXPECT_DOUBLE_EQ(config.course.waypoints_mm[1].y(), 700.0);
+  EXPECT_TRUE(default_daemon_config().course.waypoints_mm.empty()) << "none unless the file gives them";
+  const std::string not_a_point = error_of("[course]\nwaypoints = [[1800, 300], [5]]\n");
+  EXPECT_NE(not_a_point.find("arena.toml:2:"), std::string::npos) << not_a_point;
+  EXPECT_NE(not_a_point.find("course.waypoints[1]: expected a point [x_mm, y_mm]"), std::string::npos)
+      << not_a_point;
+  const std::string not_finite = error_of("[course]\nwaypoints = [[nan, 300]]\n");
+  EXPECT_NE(not_finite.find("course.waypoints[0]: each coordinate must be a finite number"),
+            std::string::npos)
+      << not_finite;
+  EXPECT_NE(error_of("[course]\nwaypoints = [[1e9, 300]]\n").find("course.waypoints[0]"), std::string::npos);
+  EXPECT_NE(error_of("[course]\nwaypoints = 3\n").find("course.waypoints: expected an array"),
+            std::string::npos);
+}
+
 TEST(DaemonConfig, UnknownFieldNamesFileLineAndField) {
   const std::string error = error_of("[course]\nexit_x_mm = 1300\nexit_y_mm = 4\n");
   EXPECT_NE(error.find("arena.toml:3:"), std::string::npos) << error;

@@ -71,6 +71,40 @@ TEST(EbugBasestationLab, SigtermStopsTheRobotsClosesTheLogAndExitsZero) {
   fs::remove_all(dir);
 }
 
+// The two signals reach the process together (sent while it is stopped; SIGINT and SIGTERM, since two
+// of one kind would merge into one pending signal): the second ends the run at once, with one STOP.
+TEST(EbugBasestationLab, ASecondSignalEndsTheRunAtOnceAfterOneMoreStop) {
+  const fs::path dir = fs::temp_directory_path() / ("ebug-basestation-lab2-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Child child = start({"--rehearsal", "--out", (dir / "run").string()}, dir / "stdout.txt");
+  ASSERT_TRUE(child.read_until("running  heard 3/3", std::chrono::seconds(30))) << child.stderr_text;
+  ASSERT_EQ(::kill(child.pid, SIGSTOP), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child.pid, &status, WUNTRACED), child.pid);
+  ASSERT_TRUE(WIFSTOPPED(status));
+  ASSERT_EQ(::kill(child.pid, SIGINT), 0);
+  ASSERT_EQ(::kill(child.pid, SIGTERM), 0);
+  ASSERT_EQ(::kill(child.pid, SIGCONT), 0);
+  EXPECT_EQ(child.wait_exit(), 0) << child.stderr_text;
+  EXPECT_NE(child.stderr_text.find("stop requested (signal): ending at once"), std::string::npos)
+      << child.stderr_text;
+  EXPECT_NE(child.stderr_text.find("second stop request: one more STOP sent"), std::string::npos)
+      << child.stderr_text;
+  EXPECT_EQ(child.stderr_text.find("every robot heard reports standing"), std::string::npos)
+      << "not waited for: " << child.stderr_text;
+  const std::string summary = read_text(dir / "stdout.txt");
+  EXPECT_NE(summary.find("lab run            ended at once on a second stop request"), std::string::npos)
+      << summary;
+  const hil::SessionLogContents log = hil::read_session_log(dir / "run" / "session.slog");
+  EXPECT_TRUE(log.clean()) << log.summary();
+  const std::vector<SentMessage> sent = decode_sent(logged_at_coordinator(log));
+  EXPECT_EQ(count_of(sent, protocol::MessageType::kStop, true), 1u);
+  ASSERT_FALSE(sent.empty());
+  EXPECT_EQ(sent.back().message.header.type, protocol::MessageType::kStop) << "nothing sent after it";
+  fs::remove_all(dir);
+}
+
 TEST(EbugBasestationLab, KeyboardModeDrivesTheLeaderAndPutsTheTerminalBack) {
   const fs::path dir = fs::temp_directory_path() / ("ebug-basestation-tty-" + std::to_string(getpid()));
   fs::remove_all(dir);

@@ -366,12 +366,40 @@ TEST_F(LabRunTest, SecondStopRequestEndsAtOnceAfterOneMoreStop) {
   EXPECT_EQ(radio_->count(protocol::MessageType::kStop, true), 2u);
 }
 
-TEST_F(LabRunTest, AWaitingPoseFrameStartsAPeriodAtOnceButNotSoonerThanThreeQuartersOfAPeriod) {
+// In the lab run as in the SIL arena (Pipeline.ARobotThatDiesIsLeftOutAndTheOthersRebuildWithoutIt): a
+// robot silent past run.robot_silent_ms is reported, becomes an obstacle to the others, and they rebuild.
+TEST_F(LabRunTest, ARobotSilentPastTheTimeoutIsReportedLostAndHandedToTheRebuild) {
+  DaemonConfig config = default_daemon_config();
+  config.run.lab.missing_robot = MissingRobotPolicy::kStop;
+  config.run.robot_silent_ms = 1000;
+  config.run.duration_s = 60.0;
+  finalize_daemon_config(&config);
+  start(config);
+  run_for(3000);
+  ASSERT_EQ(lab_->phase(), LabPhase::kRunning) << all_events();
+  ASSERT_EQ(lab_->base_station().control().robots()[1].output.fp_index, 1);
+  const size_t obstacles_before = lab_->base_station().tracked().obstacles.size();
+  edges_->world().power_off(1);  // its firmware stops answering; its body stays where it is
+  run_for(1500);
+  EXPECT_TRUE(has_event("robot 1 silent for more than 1000 ms: left out of the formation")) << all_events();
+  EXPECT_TRUE(lab_->base_station().silent(1, manual_.now_ms()));
+  EXPECT_LT(lab_->base_station().tracked().robot_index(1), 0) << "no longer a robot to the others";
+  EXPECT_EQ(lab_->base_station().tracked().obstacles.size(), obstacles_before + 1) << "but an obstacle";
+  EXPECT_NE(lab_->status_line().find("r1 "), std::string::npos);
+  run_until([&] { return lab_->base_station().control().robots()[2].output.fp_index == 1; },
+            manual_.now_ms() + 8000);
+  EXPECT_EQ(lab_->base_station().control().robots()[2].output.fp_index, 1)
+      << "robot 2 moved up into the FP robot 1 left";
+  EXPECT_EQ(lab_->base_station().control().robots()[0].output.fp_index, 0) << "the leader leads on";
+}
+
+TEST_F(LabRunTest, AWaitingPoseFrameStartsAPeriodAtOnceButNotTooSoonAfterTheLast) {
   start(lab_config(MissingRobotPolicy::kStop), std::nullopt, 0, {}, true);
   run_until([&] { return lab_->phase() == LabPhase::kRunning; }, 5000);
   ASSERT_EQ(lab_->phase(), LabPhase::kRunning) << all_events();
   const uint32_t period = config_.run.control_period_ms;
-  const uint32_t spacing = period * 3 / 4;
+  const uint32_t spacing = period * 3 / 4;      // after a period a frame started
+  const uint32_t after_plain = period * 1 / 4;  // after a plain one
   auto drives = [&] { return radio_->count(protocol::MessageType::kDriveBatch, true); };
   auto poll_at = [&](uint32_t t_ms) {
     clock_->sleep_until_ms(t_ms);
@@ -382,29 +410,33 @@ TEST_F(LabRunTest, AWaitingPoseFrameStartsAPeriodAtOnceButNotSoonerThanThreeQuar
   const uint32_t last_ms = manual_.now_ms();
   const size_t before = drives();
   signalled_->waiting = true;
-  poll_at(last_ms + spacing - 1);
+  poll_at(last_ms + after_plain - 1);
   EXPECT_EQ(drives(), before) << "a frame waits, but the spacing has not passed";
   EXPECT_EQ(lab_->pose_started_periods(), 0u);
-  poll_at(last_ms + spacing);
+  poll_at(last_ms + after_plain);
   EXPECT_EQ(drives(), before + 1) << "the frame starts the period at once";
   EXPECT_EQ(lab_->pose_started_periods(), 1u);
   // After a period a frame started, the next without one comes a period and a quarter later.
-  EXPECT_EQ(lab_->next_due_ms(), last_ms + spacing + period + period / 4);
+  const uint32_t started_ms = last_ms + after_plain;
+  EXPECT_EQ(lab_->next_due_ms(), started_ms + period + period / 4);
+  poll_at(started_ms + spacing - 1);
+  EXPECT_EQ(drives(), before + 1) << "a frame waits, but 3/4 of a period has not passed since the last";
   signalled_->waiting = false;
   const uint32_t due_ms = lab_->next_due_ms();
-  for (uint32_t t = last_ms + spacing + 1; t < due_ms; ++t) poll_at(t);
+  for (uint32_t t = started_ms + spacing; t < due_ms; ++t) poll_at(t);
   EXPECT_EQ(drives(), before + 1) << "no frame: nothing before the period";
   poll_at(due_ms);
   EXPECT_EQ(drives(), before + 2);
   EXPECT_EQ(lab_->pose_started_periods(), 1u);
   EXPECT_EQ(lab_->next_due_ms(), due_ms + period) << "a plain period is followed by one a period later";
-  // A flood (a frame always waiting, looked at every millisecond for a second): one period every
-  // spacing, not more, so the radio carries at most 4/3 of the control rate.
+  // A flood (a frame always waiting, looked at every millisecond for a second): the first period 1/4
+  // after the plain one, then one every 3/4 period, not more: the radio carries at most 4/3 of the
+  // control rate.
   signalled_->waiting = true;
   const size_t flood_before = drives();
   const uint32_t flood_from = manual_.now_ms();
   for (uint32_t t = flood_from + 1; t <= flood_from + 1000; ++t) poll_at(t);
-  EXPECT_EQ(drives() - flood_before, size_t{1000 / spacing});
+  EXPECT_EQ(drives() - flood_before, size_t{1 + (1000 - after_plain) / spacing});
   // wait() on the stepped clock sleeps to the spacing's end first, then to the period (it cannot be
   // woken by a descriptor): it never returns with nothing to do before the spacing has passed.
   const uint32_t woke_from = manual_.now_ms();
@@ -438,6 +470,33 @@ TEST(WallClock, AReadableDescriptorWakesItsSleepAndAnIdleOneDoesNot) {
   EXPECT_LT(clock.now_ms(), asked_ms);
   ::close(fds[0]);
   ::close(fds[1]);
+}
+
+// Loss per robot comes from the sequence numbers of what it sent: every other frame of robot 1 dropped
+// on the way in shows as half of its messages lost, robot 0's as none.
+TEST_F(LabRunTest, ARobotsLossIsCountedFromItsSequenceNumbersAndShownInTheStatusLine) {
+  start(lab_config(MissingRobotPolicy::kStop));
+  run_until([&] { return lab_->phase() == LabPhase::kRunning; }, 3000);
+  ASSERT_EQ(lab_->phase(), LabPhase::kRunning) << all_events();
+  int frames = 0;
+  radio_->tamper = [&](const protocol::XbeeFrame& frame, std::vector<uint8_t>*) {
+    return !from(frame, 1) || ++frames % 2 == 0;
+  };
+  run_for(6000);
+  const protocol::SequenceTracker& lossy = lab_->base_station().links().robots()[1].sequence;
+  const protocol::SequenceTracker& clean = lab_->base_station().links().robots()[0].sequence;
+  ASSERT_GT(lossy.received, 5u);
+  const double loss = static_cast<double>(lossy.lost) / static_cast<double>(lossy.received + lossy.lost);
+  EXPECT_NEAR(loss, 0.5, 0.1);
+  EXPECT_EQ(clean.lost, 0u);
+  char expected[32];
+  std::snprintf(expected, sizeof expected, "r1 offboard/");
+  const std::string status = lab_->status_line();
+  const size_t r1 = status.find(expected);
+  ASSERT_NE(r1, std::string::npos) << status;
+  std::snprintf(expected, sizeof expected, " loss %.0f%%", 100.0 * loss);
+  EXPECT_EQ(status.find(expected, r1), status.find(" loss ", r1)) << expected << " in " << status;
+  EXPECT_NE(status.find("loss 0%"), std::string::npos) << "robot 0 and 2: " << status;
 }
 
 TEST_F(LabRunTest, StatusLineShowsTimeRobotsLinksModesAndCourse) {

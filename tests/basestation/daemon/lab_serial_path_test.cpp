@@ -237,6 +237,9 @@ TEST_F(LabSerialPath, OffboardSurvivesAnUnplugOnALossyRadioAndStopsOnSigterm) {
   world_.signal(SIGUSR1);
   EXPECT_TRUE(daemon_.wait_for_err("radio disconnected")) << daemon_.err();
   EXPECT_TRUE(daemon_.wait_for_err("radio reconnected")) << daemon_.err();
+  EXPECT_TRUE(daemon_.wait_for_err("checked again after the reconnect: radio: XBee coordinator at " +
+                                   link().string() + ", API mode 2"))
+      << daemon_.err();
   std::this_thread::sleep_for(std::chrono::milliseconds(1000));
   daemon_.signal(SIGTERM);
   EXPECT_EQ(daemon_.wait(), 0) << daemon_.err();
@@ -255,6 +258,9 @@ TEST_F(LabSerialPath, OffboardSurvivesAnUnplugOnALossyRadioAndStopsOnSigterm) {
   EXPECT_GT(count_of(sent, protocol::MessageType::kDriveBatch, true), 20u);
   EXPECT_GT(count_of(sent, protocol::MessageType::kStop, true), 0u) << "STOP went out on the serial port";
   EXPECT_GT(tx_status_with_retries(log), 0u) << "the lossy radio's retries show in its TX status";
+  const AtRecords at = at_records(log);
+  EXPECT_EQ(at.queries, 14u) << "the coordinator check at start and after the reconnect";
+  EXPECT_EQ(at.answers, 14u);
 
   world_.signal(SIGTERM);
   EXPECT_EQ(world_.wait(), 0) << world_.err();
@@ -295,9 +301,10 @@ TEST_F(LabSerialPath, ACoordinatorInAnotherApiModeIsRefusedNamingBoth) {
   EXPECT_EQ(daemon_.wait(), 1) << daemon_.err();
   EXPECT_NE(daemon_.err().find("is in API mode 2 (AP=2) but [radio] api_mode = 1"), std::string::npos)
       << daemon_.err();
-  if (fs::exists(dir() / "out" / "session.slog")) {
-    EXPECT_TRUE(session().records.empty()) << "no robot was sent anything";
-  }
+  const AtRecords at = at_records(session());
+  EXPECT_EQ(at.queries, 7u) << "the check's queries are on record";
+  EXPECT_EQ(at.answers, 7u) << "and the answers that refused the coordinator";
+  EXPECT_EQ(at.others, 0u) << "no robot was sent anything";
 }
 
 }  // namespace

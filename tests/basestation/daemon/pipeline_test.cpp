@@ -123,6 +123,46 @@ TEST(Pipeline, ARobotThatDiesIsLeftOutAndTheOthersRebuildWithoutIt) {
   EXPECT_EQ(sim->collisions().robot_robot(), 0);
 }
 
+// [course] waypoints: the leader heads for each in turn (the next once within R_dzone), then for the
+// destination, offboard (its controller's destination command) and onboard (its GOAL) alike.
+TEST(Pipeline, TheLeaderDrivesThroughTheWaypointsInOrderThenToTheDestination) {
+  for (const ControlMode mode : {ControlMode::kOffboard, ControlMode::kOnboard}) {
+    DaemonConfig config = open_course(3, core::ShapeKind::kWedge, 70.0);
+    config.run.mode = mode;
+    config.course.waypoints_mm = {tracking::Vec2{3600.0, 4500.0}, tracking::Vec2{4200.0, 3600.0}};
+    config.course.destination_mm = tracking::Vec2{4800.0, 4000.0};
+    auto sim = start_run(config);
+    std::vector<std::string> passed;
+    double closest_mm[2] = {1e9, 1e9};
+    while (!sim->done() && !sim->base_station().leader_arrived()) {
+      EXPECT_EQ(sim->step(), 0);
+      for (const std::string& event : sim->take_events()) {
+        if (event.find("leader passed waypoint") != std::string::npos) passed.push_back(event);
+      }
+      const core::PlanarPose& leader = sim->robots()[0].pose;
+      for (size_t w = 0; w < 2; ++w) {
+        closest_mm[w] = std::min(closest_mm[w], std::hypot(leader.x_mm - config.course.waypoints_mm[w].x(),
+                                                           leader.y_mm - config.course.waypoints_mm[w].y()));
+      }
+      if (sim->base_station().waypoints_passed() == 0) {
+        EXPECT_EQ(sim->base_station().leader_target_mm(), config.course.waypoints_mm[0]);
+      }
+    }
+    const std::string name = control_mode_option_name(mode);
+    EXPECT_EQ(passed,
+              (std::vector<std::string>{"leader passed waypoint 1 of 2", "leader passed waypoint 2 of 2"}))
+        << name;
+    EXPECT_EQ(sim->base_station().waypoints_passed(), 2u) << name;
+    EXPECT_TRUE(sim->base_station().leader_arrived()) << name << " within " << config.run.duration_s << " s";
+    const double reach_mm = config.params.r_dzone_mm + 60.0;  // tracked, not true, poses decide
+    EXPECT_LT(closest_mm[0], reach_mm) << name;
+    EXPECT_LT(closest_mm[1], reach_mm) << name;
+    const core::PlanarPose& leader = sim->robots()[0].pose;
+    EXPECT_LT(std::hypot(leader.x_mm - 4800.0, leader.y_mm - 4000.0), reach_mm) << name;
+    EXPECT_EQ(sim->collisions().robot_robot(), 0) << name;
+  }
+}
+
 TEST(Pipeline, ARobotSwitchedOnLaterJoinsAtAFollowersPosition) {
   auto sim = start_run(open_course(3, core::ShapeKind::kWedge, 16.0));
   sim->sil().power_off(2);  // before the first period: the base station never hears it

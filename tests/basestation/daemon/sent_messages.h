@@ -69,6 +69,29 @@ inline std::vector<uint8_t> logged_at_coordinator(const hil::SessionLogContents&
   return bytes;
 }
 
+// The coordinator check's records in a base station's log: AT queries (0x08) written and AT responses
+// (0x88) read, each with robot id FF.
+struct AtRecords {
+  size_t queries = 0;
+  size_t answers = 0;
+  size_t others = 0;  // every other record
+  bool operator==(const AtRecords&) const = default;
+};
+inline AtRecords at_records(const hil::SessionLogContents& log) {
+  AtRecords counts;
+  for (const hil::SessionRecord& record : log.records) {
+    const bool any = record.robot_id == hil::kAnyRobot && record.frame.size() >= 4;
+    if (any && record.direction == hil::Direction::kToRobot && record.frame[3] == 0x08) {
+      ++counts.queries;
+    } else if (any && record.direction == hil::Direction::kFromRobot && record.frame[3] == 0x88) {
+      ++counts.answers;
+    } else {
+      ++counts.others;
+    }
+  }
+  return counts;
+}
+
 }  // namespace ebug::basestation::daemon
 
 #endif

@@ -10,6 +10,8 @@
 //   pose_age_ms   from the newest pose that reached the base station before the control period began
 //                 (feed: the datagram's sending; camera: the rendered image handed to the pose source,
 //                 so marker detection is inside it) to the DRIVE_BATCH's write(2) returning;
+//   ready_age_ms  camera: from the newest detection frame the capture thread queued (markers found) to
+//                 that write, the loop's part; feed: the same as pose_age_ms;
 //   period_ms     from the control period's start (LabRun::poll) to that write: the pipeline alone.
 // Prints one JSON object (median, 95th percentile, max per source and robot count) on stdout. Run the
 // release build: build/release/bin/lab_latency_bench [SECONDS_PER_RUN].
@@ -118,17 +120,17 @@ std::string json_of(const Figures& f) {
   return text;
 }
 
-// The funnel arena's size (2 m x 1 m, a 1320 x 720 image) for 3 robots; 16 robots need more floor, and
-// the camera run gives them 3 m x 2 m (1920 x 1320 px).
+// The funnel arena's size (2 m x 1 m, a 1320 x 720 image) for 3 robots; 16 robots in a triangle need
+// more floor, and the camera run gives them 3.6 m x 3.2 m (2280 x 2040 px).
 DaemonConfig camera_course(int robots) {
   DaemonConfig config = default_daemon_config();
   config.course.funnel_gap_mm.reset();
   const bool large = robots > 3;
-  config.course.arena_length_mm = large ? 3000.0 : 2000.0;
-  config.course.arena_width_mm = large ? 2000.0 : 1000.0;
+  config.course.arena_length_mm = large ? 3600.0 : 2000.0;
+  config.course.arena_width_mm = large ? 3200.0 : 1000.0;
   config.course.exit_x_mm = config.course.arena_length_mm - 200.0;
   config.course.leader_start =
-      ebug::core::PlanarPose{large ? 1500.0 : 900.0, 0.5 * config.course.arena_width_mm, 0.0};
+      ebug::core::PlanarPose{large ? 2000.0 : 900.0, 0.5 * config.course.arena_width_mm, 0.0};
   config.course.destination_mm = ebug::basestation::tracking::Vec2{config.course.arena_length_mm - 100.0,
                                                                    0.5 * config.course.arena_width_mm};
   config.run.robots = robots;
@@ -287,19 +289,22 @@ std::string run(Source source, int robots, double seconds) {
   LabRun lab(config, poses, timed, nullptr, clock);
   apply_coordinator(config, radio.coordinator, lab.base_station().links());
 
-  std::vector<double> pose_age_ms, period_ms;
+  std::vector<double> pose_age_ms, period_ms, ready_age_ms;
   const Steady::time_point begun = Steady::now();
   const auto end = begun + std::chrono::duration<double>(seconds);
   while (Steady::now() < end && lab.phase() != LabPhase::kEnded) {
     lab.wait();
     const Steady::time_point started = Steady::now();
     const Steady::time_point newest{Steady::duration(newest_ns.load())};
+    const Steady::time_point ready = camera ? camera->newest_queued() : newest;
     timed.written_at.clear();
     lab.poll();
     if (lab.phase() != LabPhase::kRunning || timed.written_at.empty()) continue;
     period_ms.push_back(ms_since(started, timed.written_at.front()));
     if (newest.time_since_epoch().count() != 0)
       pose_age_ms.push_back(ms_since(newest, timed.written_at.front()));
+    if (ready.time_since_epoch().count() != 0)
+      ready_age_ms.push_back(ms_since(ready, timed.written_at.front()));
   }
   const char* name = camera_run ? "camera" : "feed";
   if (lab.phase() == LabPhase::kStartup || period_ms.empty())
@@ -323,6 +328,7 @@ std::string run(Source source, int robots, double seconds) {
                 static_cast<double>(counters.bytes_written) / run_s,
                 static_cast<double>(counters.bytes_read) / run_s, busier_bytes / run_s / line_bytes_s);
   return std::string(head) + "\"pose_age\": " + json_of(figures_of(pose_age_ms)) +
+         ", \"ready_age\": " + json_of(figures_of(ready_age_ms)) +
          ", \"period\": " + json_of(figures_of(period_ms)) + "}";
 }
 

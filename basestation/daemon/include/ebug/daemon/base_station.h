@@ -61,6 +61,10 @@ class BaseStation {
   int64_t observation_overflows() const { return observation_overflows_; }
   int64_t unseen_robot_periods() const { return unseen_robot_periods_; }
   bool leader_arrived() const { return leader_arrived_; }
+  // Where the leader heads now: the first of the course's waypoints it has not passed, then the
+  // destination; how many it has passed.
+  tracking::Vec2 leader_target_mm() const;
+  size_t waypoints_passed() const { return waypoints_passed_; }
   // Whether robot `robot_index` (configuration order) has been silent past run.robot_silent_ms
   // (stock mode: not acknowledged for that long either).
   bool silent(size_t robot_index, uint32_t now_ms) const;
@@ -94,6 +98,7 @@ class BaseStation {
   tracking::World tracked_;
   bool formation_command_pending_ = true;  // until the leader's controller has taken it
   bool leader_arrived_ = false;
+  size_t waypoints_passed_ = 0;
   int64_t observation_overflows_ = 0;
   int64_t unseen_robot_periods_ = 0;
   core::ShapeTable shapes_;

@@ -77,6 +77,9 @@ class CameraPoseSource : public PoseSource {
   bool frame_waiting() override;
 
   CameraPoseStats stats() const;
+  // When the capture thread queued its newest frame (its image read and its markers detected): for
+  // latency measurements (lab_latency_bench). The epoch until the first frame.
+  std::chrono::steady_clock::time_point newest_queued() const;
   // The source has no more images and every frame of it was taken.
   bool ended() const;
   const std::string& describe() const { return description_; }
@@ -103,6 +106,7 @@ class CameraPoseSource : public PoseSource {
   std::deque<Captured> queue_;
   std::vector<std::string> warnings_;  // from the thread, logged by take_frames on the daemon's thread
   CameraPoseStats stats_;
+  std::chrono::steady_clock::time_point newest_queued_{};
   bool source_ended_ = false;
   std::atomic<bool> stopping_{false};
 

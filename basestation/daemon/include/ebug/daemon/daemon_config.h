@@ -48,6 +48,9 @@ struct Course {
   // Where the leader drives (kDestination) and stops within R_dzone: 1100 mm past the exit, so the line
   // (720 mm deep at l(0)) rebuilds wholly past the exit.
   tracking::Vec2 destination_mm{2400.0, 500.0};
+  // Points the leader drives through, in order, before the destination: it heads for the first, and
+  // for the next once it is within R_dzone of it ([course] waypoints = [[x_mm, y_mm], ...]).
+  std::vector<tracking::Vec2> waypoints_mm;
   double leader_speed_mm_s = 70.0;  // §5 default formation speed
   // Robots without a pose start on their FPs behind it; the line's leader moves to x = 780 mm so that its
   // last robot starts inside the arena.

@@ -10,8 +10,9 @@
 //              SIL arena decides), run.duration_s has passed, or a stop is requested. A pose source
 //              that says when a frame has arrived (the pose feed, the lab camera: PoseSource::ready_fd)
 //              paces the periods, offboard and onboard: a period runs as soon as a frame is waiting,
-//              but never sooner than 3/4 of a control period after the one before (a flood of datagrams
-//              gets at most 4/3 of the control rate onto the radio); without a frame a period runs one
+//              but never sooner than 3/4 of a control period after one a frame started, or 1/4 after a
+//              plain one (a flood of datagrams, or frames that keep coming just after plain periods,
+//              get at most 4/3 of the control rate onto the radio); without a frame a period runs one
 //              control period after the one before, or a period and a quarter after one that a frame
 //              started (so that a feed at the control rate that comes a little late is waited for
 //              instead of met by a period without it). Stock mode keeps the plain periods: its speed
@@ -109,7 +110,9 @@ class LabRun {
 
  private:
   bool pose_paced() const;
-  uint32_t min_spacing_ms() const { return config_.run.control_period_ms * 3 / 4; }
+  // After a period a frame started, 3/4 of a control period; after a plain one (no frame for a while),
+  // 1/4: a frame just after it is not held back long, and still at most 4/3 of the control rate.
+  uint32_t min_spacing_ms() const { return config_.run.control_period_ms * (last_pose_started_ ? 3 : 1) / 4; }
   void startup_period();
   void start_running();
   void running_period();
@@ -133,6 +136,7 @@ class LabRun {
   uint32_t next_due_ms_ = 0;
   uint32_t last_period_ms_ = 0;  // when the last control period ran
   uint64_t pose_started_periods_ = 0;
+  bool last_pose_started_ = false;  // whether the last period was started by a frame
   uint32_t phase_start_ms_ = 0;
   uint32_t next_hello_ms_ = 0;
   uint32_t next_startup_report_ms_ = 0;

@@ -23,9 +23,11 @@ protocol::FormationShape formation_shape_message(const core::ShapeTable& shapes,
 // formation in the run's starting shape.
 protocol::Config robot_config(const DaemonConfig& config, protocol::RobotMode mode, bool leads);
 
-// The leader's destination relative to its tracked pose (x ahead, y to the left), at the course's
-// speed; speed 0 once it has arrived (the operator stops it).
-protocol::Goal leader_goal(const DaemonConfig& config, const core::PlanarPose& leader, bool arrived);
+// The leader's target (the next waypoint, or the destination: BaseStation::leader_target_mm) relative
+// to its tracked pose (x ahead, y to the left), at the course's speed; speed 0 once it has arrived at
+// the destination (the operator stops it).
+protocol::Goal leader_goal(const DaemonConfig& config, const core::PlanarPose& leader,
+                           const tracking::Vec2& target_mm, bool arrived);
 
 }  // namespace ebug::basestation::daemon
 
