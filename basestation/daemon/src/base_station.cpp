@@ -53,6 +53,8 @@ BaseStation::BaseStation(const DaemonConfig& config, const core::ShapeTable& sha
       stock_(config.drive, config.run.control_period_ms, config.run.drive_ttl_ms, config.arena.robots.size()),
       shapes_(shapes),
       silent_(config.arena.robots.size(), false),
+      tracked_robot_(config.arena.robots.size(), false),
+      tracking_lost_(config.arena.robots.size(), false),
       hellos_configured_(config.arena.robots.size(), 0),
       shape_(config.run.shape) {}
 
@@ -122,6 +124,25 @@ void BaseStation::hand_silent_robots_to_rebuild(uint32_t now_ms) {
   }
 }
 
+// A robot the pose source no longer shows coasts in the tracker, then its track is lost: said once, and
+// once more when it is tracked again (a robot never seen yet is not reported).
+void BaseStation::report_tracking_changes() {
+  for (size_t i = 0; i < tracked_robot_.size(); ++i) {
+    const uint8_t id = config_.arena.robots[i].robot_id;
+    const bool tracked = tracked_.robot_index(id) >= 0;
+    if (tracked == tracked_robot_[i]) continue;
+    if (tracked) {
+      if (tracking_lost_[i]) events_.push_back("robot " + std::to_string(id) + " tracked again");
+    } else {
+      events_.push_back("robot " + std::to_string(id) + " lost by the tracker (no pose for more than " +
+                        std::to_string(static_cast<int>(config_.arena.tracker.lost_timeout_ms)) +
+                        " ms): not driven until it is seen again");
+      tracking_lost_[i] = true;
+    }
+    tracked_robot_[i] = tracked;
+  }
+}
+
 std::vector<std::string> BaseStation::take_events() {
   std::vector<std::string> out = links_.take_warnings();
   out.insert(out.end(), events_.begin(), events_.end());
@@ -134,6 +155,7 @@ int BaseStation::tick(uint32_t now_ms) {
     tracker_.update(frame);
   }
   tracked_ = tracking::world_from_tracks(config_.arena, tracker_);
+  report_tracking_changes();
   hand_silent_robots_to_rebuild(now_ms);
   laser_->set_world(tracked_);
 

@@ -370,6 +370,9 @@ std::string LabRun::status_line() const {
     robots += figures;
     robots += link.round_trip_ms ? " rtt " + std::to_string(*link.round_trip_ms) + " ms" : " rtt -";
     if (!taking_part_[i]) robots += " (left out)";
+    if (phase_ == LabPhase::kRunning && !base_station_.silent(i, now_ms_) &&
+        base_station_.tracked().robot_index(link.robot_id) < 0)
+      robots += " (not tracked)";
   }
   line += " heard " + std::to_string(heard) + "/" + std::to_string(links.size()) + robots;
 

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -98,6 +99,7 @@ DaemonConfig lab_config(MissingRobotPolicy policy) {
 
 // The SIL camera as a lab source that says when a frame has come: frame_waiting answers `waiting` (the
 // test plays the arrival of datagrams), ready_fd is a pipe's (the stepped clock never sleeps on it).
+// Markers in `hidden` are taken out of every frame (a robot the pose feed leaves out).
 class SignalledPoses : public PoseSource {
  public:
   explicit SignalledPoses(PoseSource& inner) : inner_(inner) { EXPECT_EQ(::pipe(fds_), 0); }
@@ -108,11 +110,17 @@ class SignalledPoses : public PoseSource {
   SignalledPoses(const SignalledPoses&) = delete;
   SignalledPoses& operator=(const SignalledPoses&) = delete;
   std::vector<tracking::DetectionFrame> take_frames(int64_t now_us) override {
-    return inner_.take_frames(now_us);
+    std::vector<tracking::DetectionFrame> frames = inner_.take_frames(now_us);
+    for (tracking::DetectionFrame& frame : frames) {
+      std::erase_if(frame.markers,
+                    [&](const tracking::MarkerDetection& m) { return hidden.count(m.marker_id) > 0; });
+    }
+    return frames;
   }
   int ready_fd() const override { return fds_[0]; }
   bool frame_waiting() override { return waiting; }
   bool waiting = false;
+  std::set<uint16_t> hidden;
 
  private:
   PoseSource& inner_;
@@ -391,6 +399,31 @@ TEST_F(LabRunTest, ARobotSilentPastTheTimeoutIsReportedLostAndHandedToTheRebuild
   EXPECT_EQ(lab_->base_station().control().robots()[2].output.fp_index, 1)
       << "robot 2 moved up into the FP robot 1 left";
   EXPECT_EQ(lab_->base_station().control().robots()[0].output.fp_index, 0) << "the leader leads on";
+}
+
+// A robot the pose source leaves out coasts in the tracker, is then reported lost (and shown as not
+// tracked), and is reported again when it is back.
+TEST_F(LabRunTest, ARobotMissingFromThePosesCoastsIsReportedLostAndTrackedAgain) {
+  start(lab_config(MissingRobotPolicy::kStop), std::nullopt, 0, {}, true);
+  run_for(3000);
+  ASSERT_EQ(lab_->phase(), LabPhase::kRunning) << all_events();
+  EXPECT_FALSE(has_event("lost by the tracker")) << all_events();
+  const tracking::RobotSpec& robot2 = config_.arena.robots[2];
+  signalled_->hidden = {robot2.marker_id};
+  const uint32_t lost_ms = static_cast<uint32_t>(config_.arena.tracker.lost_timeout_ms);
+  run_for(lost_ms / 2);
+  EXPECT_GE(lab_->base_station().tracked().robot_index(2), 0) << "coasting: still in the tracked world";
+  EXPECT_FALSE(has_event("robot 2 lost by the tracker")) << all_events();
+  run_for(lost_ms);
+  EXPECT_TRUE(has_event("robot 2 lost by the tracker (no pose for more than 500 ms)")) << all_events();
+  EXPECT_LT(lab_->base_station().tracked().robot_index(2), 0);
+  EXPECT_NE(lab_->status_line().find("(not tracked)"), std::string::npos) << lab_->status_line();
+  EXPECT_FALSE(has_event("robot 0 lost")) << all_events();
+  signalled_->hidden.clear();
+  run_for(500);
+  EXPECT_TRUE(has_event("robot 2 tracked again")) << all_events();
+  EXPECT_GE(lab_->base_station().tracked().robot_index(2), 0);
+  EXPECT_EQ(lab_->status_line().find("(not tracked)"), std::string::npos) << lab_->status_line();
 }
 
 TEST_F(LabRunTest, AWaitingPoseFrameStartsAPeriodAtOnceButNotTooSoonAfterTheLast) {

@@ -68,7 +68,8 @@ class BaseStation {
   // Whether robot `robot_index` (configuration order) has been silent past run.robot_silent_ms
   // (stock mode: not acknowledged for that long either).
   bool silent(size_t robot_index, uint32_t now_ms) const;
-  // What happened to the links since the last call, for the log ("robot 2 silent for ...").
+  // What happened to the links and the tracks since the last call, for the log ("robot 2 silent for
+  // ...", "robot 2 lost by the tracker ...", "robot 2 tracked again").
   std::vector<std::string> take_events();
   // From the next tick the leader follows `drive` (offboard and stock: its controller's leader
   // command; onboard: a DRIVE to the leader instead of GOAL); nullopt: the course's destination again.
@@ -82,6 +83,7 @@ class BaseStation {
 
  private:
   void hand_silent_robots_to_rebuild(uint32_t now_ms);
+  void report_tracking_changes();
   void update_leader_arrival();
   int command_offboard(uint32_t now_ms, ControlInputs& inputs);
   void command_onboard(uint32_t now_ms, const ControlInputs& inputs);
@@ -103,6 +105,8 @@ class BaseStation {
   int64_t unseen_robot_periods_ = 0;
   core::ShapeTable shapes_;
   std::vector<bool> silent_;
+  std::vector<bool> tracked_robot_;          // in the tracked world at the last tick
+  std::vector<bool> tracking_lost_;          // its track was lost once (reported)
   std::vector<uint32_t> hellos_configured_;  // onboard: the HELLO count each robot was configured at
   uint32_t next_sense_ms_ = 0;
   std::vector<std::string> events_;
