@@ -6,7 +6,9 @@
 //   camera   a CameraPoseSource (the lab camera's code: capture thread, marker detector, camera pose
 //            fitted to four reference markers) reading images that vision's simulated camera renders
 //            of the fake lab's world each time the world moves by a camera period (SIL render mode).
-// For each DRIVE_BATCH the base station writes to the serial port it takes
+// For each DRIVE_BATCH the base station writes to the serial port it takes the period's figure, and for
+// the first one after a new pose (feed: a datagram sent since the last; camera: a detection frame queued
+// since the last) the ages:
 //   pose_age_ms   from the newest pose that reached the base station before the control period began
 //                 (feed: the datagram's sending; camera: the rendered image handed to the pose source,
 //                 so marker detection is inside it) to the DRIVE_BATCH's write(2) returning;
@@ -290,6 +292,7 @@ std::string run(Source source, int robots, double seconds) {
   apply_coordinator(config, radio.coordinator, lab.base_station().links());
 
   std::vector<double> pose_age_ms, period_ms, ready_age_ms;
+  Steady::time_point last_ready{};  // of the last DRIVE_BATCH measured
   const Steady::time_point begun = Steady::now();
   const auto end = begun + std::chrono::duration<double>(seconds);
   while (Steady::now() < end && lab.phase() != LabPhase::kEnded) {
@@ -301,10 +304,12 @@ std::string run(Source source, int robots, double seconds) {
     lab.poll();
     if (lab.phase() != LabPhase::kRunning || timed.written_at.empty()) continue;
     period_ms.push_back(ms_since(started, timed.written_at.front()));
-    if (newest.time_since_epoch().count() != 0)
-      pose_age_ms.push_back(ms_since(newest, timed.written_at.front()));
-    if (ready.time_since_epoch().count() != 0)
-      ready_age_ms.push_back(ms_since(ready, timed.written_at.front()));
+    // The ages count for the first DRIVE_BATCH after a new pose: one that came with no new pose (a
+    // period the pose source did not start) leads from no pose.
+    if (ready.time_since_epoch().count() == 0 || ready == last_ready) continue;
+    last_ready = ready;
+    pose_age_ms.push_back(ms_since(newest, timed.written_at.front()));
+    ready_age_ms.push_back(ms_since(ready, timed.written_at.front()));
   }
   const char* name = camera_run ? "camera" : "feed";
   if (lab.phase() == LabPhase::kStartup || period_ms.empty())
@@ -320,11 +325,11 @@ std::string run(Source source, int robots, double seconds) {
   char head[512];
   std::snprintf(head, sizeof head,
                 "{\"source\": \"%s\", \"robots\": %d, \"control_period_ms\": %u, \"pose_period_ms\": %u, "
-                "\"drive_batches\": %zu, \"pose_started_periods\": %llu, "
+                "\"drive_batches\": %zu, \"after_new_pose\": %zu, \"pose_started_periods\": %llu, "
                 "\"to_coordinator_bytes_s\": %.0f, \"from_coordinator_bytes_s\": %.0f, "
                 "\"line_share_115200\": %.4f, ",
                 name, robots, config.run.control_period_ms, lab_settings.pose_period_ms, period_ms.size(),
-                static_cast<unsigned long long>(lab.pose_started_periods()),
+                pose_age_ms.size(), static_cast<unsigned long long>(lab.pose_started_periods()),
                 static_cast<double>(counters.bytes_written) / run_s,
                 static_cast<double>(counters.bytes_read) / run_s, busier_bytes / run_s / line_bytes_s);
   return std::string(head) + "\"pose_age\": " + json_of(figures_of(pose_age_ms)) +
