@@ -426,6 +426,25 @@ TEST_F(LabRunTest, ARobotMissingFromThePosesCoastsIsReportedLostAndTrackedAgain)
   EXPECT_EQ(lab_->status_line().find("(not tracked)"), std::string::npos) << lab_->status_line();
 }
 
+// The lab run's leader goes through [course] waypoints as the SIL arena's does (the base station's code).
+TEST_F(LabRunTest, TheLeaderPassesTheCoursesWaypointBeforeHeadingForTheDestination) {
+  DaemonConfig config = default_daemon_config();
+  config.run.lab.missing_robot = MissingRobotPolicy::kStop;
+  config.run.duration_s = 60.0;
+  config.course.waypoints_mm = {tracking::Vec2{1000.0, 560.0}};
+  finalize_daemon_config(&config);
+  start(config);
+  run_until([&] { return lab_->phase() == LabPhase::kRunning; }, 3000);
+  ASSERT_EQ(lab_->phase(), LabPhase::kRunning) << all_events();
+  EXPECT_EQ(lab_->base_station().leader_target_mm(), config_.course.waypoints_mm[0]);
+  run_until([&] { return lab_->base_station().waypoints_passed() == 1; }, manual_.now_ms() + 15000);
+  EXPECT_TRUE(has_event("leader passed waypoint 1 of 1")) << all_events();
+  EXPECT_EQ(lab_->base_station().leader_target_mm(), config_.course.destination_mm);
+  const core::PlanarPose leader = edges_->world().pose(0);
+  EXPECT_LT(std::hypot(leader.x_mm - 1000.0, leader.y_mm - 560.0), config_.params.r_dzone_mm + 60.0);
+  EXPECT_FALSE(lab_->base_station().leader_arrived()) << "the destination is still ahead";
+}
+
 TEST_F(LabRunTest, AWaitingPoseFrameStartsAPeriodAtOnceButNotTooSoonAfterTheLast) {
   start(lab_config(MissingRobotPolicy::kStop), std::nullopt, 0, {}, true);
   run_until([&] { return lab_->phase() == LabPhase::kRunning; }, 5000);
