@@ -53,6 +53,8 @@ BaseStation::BaseStation(const DaemonConfig& config, const core::ShapeTable& sha
       stock_(config.drive, config.run.control_period_ms, config.run.drive_ttl_ms, config.arena.robots.size()),
       shapes_(shapes),
       silent_(config.arena.robots.size(), false),
+      tracked_robot_(config.arena.robots.size(), false),
+      tracking_lost_(config.arena.robots.size(), false),
       hellos_configured_(config.arena.robots.size(), 0),
       shape_(config.run.shape) {}
 
@@ -63,8 +65,13 @@ bool BaseStation::request_shape(core::ShapeKind shape) {
   return true;
 }
 
+tracking::Vec2 BaseStation::leader_target_mm() const {
+  const std::vector<tracking::Vec2>& waypoints = config_.course.waypoints_mm;
+  return waypoints_passed_ < waypoints.size() ? waypoints[waypoints_passed_] : config_.course.destination_mm;
+}
+
 core::LeaderCommand BaseStation::leader_command(const core::PlanarPose& pose) const {
-  const tracking::Vec2 to_goal = config_.course.destination_mm - tracking::position_mm(pose);
+  const tracking::Vec2 to_goal = leader_target_mm() - tracking::position_mm(pose);
   core::LeaderCommand command{};
   // Arrived (within R_dzone, where kDestination stops driving): the operator stops the leader, so it
   // stands still instead of turning on the spot while the followers close up.
@@ -117,6 +124,25 @@ void BaseStation::hand_silent_robots_to_rebuild(uint32_t now_ms) {
   }
 }
 
+// A robot the pose source no longer shows coasts in the tracker, then its track is lost: said once, and
+// once more when it is tracked again (a robot never seen yet is not reported).
+void BaseStation::report_tracking_changes() {
+  for (size_t i = 0; i < tracked_robot_.size(); ++i) {
+    const uint8_t id = config_.arena.robots[i].robot_id;
+    const bool tracked = tracked_.robot_index(id) >= 0;
+    if (tracked == tracked_robot_[i]) continue;
+    if (tracked) {
+      if (tracking_lost_[i]) events_.push_back("robot " + std::to_string(id) + " tracked again");
+    } else {
+      events_.push_back("robot " + std::to_string(id) + " lost by the tracker (no pose for more than " +
+                        std::to_string(static_cast<int>(config_.arena.tracker.lost_timeout_ms)) +
+                        " ms): not driven until it is seen again");
+      tracking_lost_[i] = true;
+    }
+    tracked_robot_[i] = tracked;
+  }
+}
+
 std::vector<std::string> BaseStation::take_events() {
   std::vector<std::string> out = links_.take_warnings();
   out.insert(out.end(), events_.begin(), events_.end());
@@ -129,6 +155,7 @@ int BaseStation::tick(uint32_t now_ms) {
     tracker_.update(frame);
   }
   tracked_ = tracking::world_from_tracks(config_.arena, tracker_);
+  report_tracking_changes();
   hand_silent_robots_to_rebuild(now_ms);
   laser_->set_world(tracked_);
 
@@ -161,9 +188,16 @@ int BaseStation::tick(uint32_t now_ms) {
 void BaseStation::update_leader_arrival() {
   const int seen = tracked_.robot_index(config_.run.leader_id);
   if (seen < 0) return;
-  const tracking::Vec2 to_goal =
-      config_.course.destination_mm - tracking::position_mm(tracked_.robots[static_cast<size_t>(seen)].pose);
-  leader_arrived_ = leader_arrived_ || to_goal.norm() <= static_cast<double>(config_.params.r_dzone_mm);
+  const tracking::Vec2 at_mm = tracking::position_mm(tracked_.robots[static_cast<size_t>(seen)].pose);
+  const double reach_mm = static_cast<double>(config_.params.r_dzone_mm);
+  const std::vector<tracking::Vec2>& waypoints = config_.course.waypoints_mm;
+  while (waypoints_passed_ < waypoints.size() && (waypoints[waypoints_passed_] - at_mm).norm() <= reach_mm) {
+    events_.push_back("leader passed waypoint " + std::to_string(waypoints_passed_ + 1) + " of " +
+                      std::to_string(waypoints.size()));
+    ++waypoints_passed_;
+  }
+  if (waypoints_passed_ < waypoints.size()) return;
+  leader_arrived_ = leader_arrived_ || (config_.course.destination_mm - at_mm).norm() <= reach_mm;
 }
 
 int BaseStation::command_offboard(uint32_t now_ms, ControlInputs& inputs) {
@@ -248,7 +282,8 @@ void BaseStation::command_onboard(uint32_t now_ms, const ControlInputs& inputs) 
       links_.unicast(drive, i, now_us);
     } else {
       const int seen = tracked_.robot_index(links[i].robot_id);
-      links_.unicast(leader_goal(config_, tracked_.robots[static_cast<size_t>(seen)].pose, leader_arrived_),
+      links_.unicast(leader_goal(config_, tracked_.robots[static_cast<size_t>(seen)].pose, leader_target_mm(),
+                                 leader_arrived_),
                      i, now_us);
     }
   }

@@ -2,6 +2,8 @@
 // radio medium as the RadioLink, its camera on the world's true poses as the PoseSource), exactly as a
 // serial coordinator and a pose feed would sit there. What goes to the radio is decoded from the bytes
 // the run wrote.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -9,6 +11,7 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -94,13 +97,44 @@ DaemonConfig lab_config(MissingRobotPolicy policy) {
   return config;
 }
 
+// The SIL camera as a lab source that says when a frame has come: frame_waiting answers `waiting` (the
+// test plays the arrival of datagrams), ready_fd is a pipe's (the stepped clock never sleeps on it).
+// Markers in `hidden` are taken out of every frame (a robot the pose feed leaves out).
+class SignalledPoses : public PoseSource {
+ public:
+  explicit SignalledPoses(PoseSource& inner) : inner_(inner) { EXPECT_EQ(::pipe(fds_), 0); }
+  ~SignalledPoses() override {
+    ::close(fds_[0]);
+    ::close(fds_[1]);
+  }
+  SignalledPoses(const SignalledPoses&) = delete;
+  SignalledPoses& operator=(const SignalledPoses&) = delete;
+  std::vector<tracking::DetectionFrame> take_frames(int64_t now_us) override {
+    std::vector<tracking::DetectionFrame> frames = inner_.take_frames(now_us);
+    for (tracking::DetectionFrame& frame : frames) {
+      std::erase_if(frame.markers,
+                    [&](const tracking::MarkerDetection& m) { return hidden.count(m.marker_id) > 0; });
+    }
+    return frames;
+  }
+  int ready_fd() const override { return fds_[0]; }
+  bool frame_waiting() override { return waiting; }
+  bool waiting = false;
+  std::set<uint16_t> hidden;
+
+ private:
+  PoseSource& inner_;
+  int fds_[2] = {-1, -1};
+};
+
 constexpr uint32_t kNever = 100000000;  // a power-on time the tests never reach
 
 class LabRunTest : public ::testing::Test {
  protected:
   // Robot index `late` (if any) is switched on at `late_on_ms` instead of at the start.
+  // `signalled`: the poses come through a SignalledPoses (signalled_).
   void start(const DaemonConfig& config, std::optional<size_t> late = std::nullopt, uint32_t late_on_ms = 0,
-             const fs::path& log_path = {}) {
+             const fs::path& log_path = {}, bool signalled = false) {
     config_ = config;
     hil::SilWorldSettings settings = sil_world_settings(config_);
     if (late) settings.robots[*late].power_on_ms = late_on_ms;
@@ -111,7 +145,9 @@ class LabRunTest : public ::testing::Test {
       fs::remove(log_path);
       log_ = std::make_unique<hil::SessionLogWriter>(log_path);
     }
-    lab_ = std::make_unique<LabRun>(config_, edges_->poses(), *radio_, log_.get(), *clock_);
+    if (signalled) signalled_ = std::make_unique<SignalledPoses>(edges_->poses());
+    lab_ = std::make_unique<LabRun>(config_, signalled_ ? *signalled_ : edges_->poses(), *radio_, log_.get(),
+                                    *clock_);
   }
 
   // Polls and sleeps as the daemon's loop does, until `done` or the run ends or `limit_ms`.
@@ -143,6 +179,7 @@ class LabRunTest : public ::testing::Test {
   std::unique_ptr<SilWorldClock> clock_;
   std::unique_ptr<RecordingRadio> radio_;
   std::unique_ptr<hil::SessionLogWriter> log_;
+  std::unique_ptr<SignalledPoses> signalled_;
   std::unique_ptr<LabRun> lab_;
   std::vector<std::string> events_;
 };
@@ -335,6 +372,183 @@ TEST_F(LabRunTest, SecondStopRequestEndsAtOnceAfterOneMoreStop) {
   EXPECT_EQ(radio_->count(protocol::MessageType::kStop, true), 2u);
   EXPECT_FALSE(lab_->poll());
   EXPECT_EQ(radio_->count(protocol::MessageType::kStop, true), 2u);
+}
+
+// In the lab run as in the SIL arena (Pipeline.ARobotThatDiesIsLeftOutAndTheOthersRebuildWithoutIt): a
+// robot silent past run.robot_silent_ms is reported, becomes an obstacle to the others, and they rebuild.
+TEST_F(LabRunTest, ARobotSilentPastTheTimeoutIsReportedLostAndHandedToTheRebuild) {
+  DaemonConfig config = default_daemon_config();
+  config.run.lab.missing_robot = MissingRobotPolicy::kStop;
+  config.run.robot_silent_ms = 1000;
+  config.run.duration_s = 60.0;
+  finalize_daemon_config(&config);
+  start(config);
+  run_for(3000);
+  ASSERT_EQ(lab_->phase(), LabPhase::kRunning) << all_events();
+  ASSERT_EQ(lab_->base_station().control().robots()[1].output.fp_index, 1);
+  const size_t obstacles_before = lab_->base_station().tracked().obstacles.size();
+  edges_->world().power_off(1);  // its firmware stops answering; its body stays where it is
+  run_for(1500);
+  EXPECT_TRUE(has_event("robot 1 silent for more than 1000 ms: left out of the formation")) << all_events();
+  EXPECT_TRUE(lab_->base_station().silent(1, manual_.now_ms()));
+  EXPECT_LT(lab_->base_station().tracked().robot_index(1), 0) << "no longer a robot to the others";
+  EXPECT_EQ(lab_->base_station().tracked().obstacles.size(), obstacles_before + 1) << "but an obstacle";
+  EXPECT_NE(lab_->status_line().find("r1 "), std::string::npos);
+  run_until([&] { return lab_->base_station().control().robots()[2].output.fp_index == 1; },
+            manual_.now_ms() + 8000);
+  EXPECT_EQ(lab_->base_station().control().robots()[2].output.fp_index, 1)
+      << "robot 2 moved up into the FP robot 1 left";
+  EXPECT_EQ(lab_->base_station().control().robots()[0].output.fp_index, 0) << "the leader leads on";
+}
+
+// A robot the pose source leaves out coasts in the tracker, is then reported lost (and shown as not
+// tracked), and is reported again when it is back.
+TEST_F(LabRunTest, ARobotMissingFromThePosesCoastsIsReportedLostAndTrackedAgain) {
+  start(lab_config(MissingRobotPolicy::kStop), std::nullopt, 0, {}, true);
+  run_for(3000);
+  ASSERT_EQ(lab_->phase(), LabPhase::kRunning) << all_events();
+  EXPECT_FALSE(has_event("lost by the tracker")) << all_events();
+  const tracking::RobotSpec& robot2 = config_.arena.robots[2];
+  signalled_->hidden = {robot2.marker_id};
+  const uint32_t lost_ms = static_cast<uint32_t>(config_.arena.tracker.lost_timeout_ms);
+  run_for(lost_ms / 2);
+  EXPECT_GE(lab_->base_station().tracked().robot_index(2), 0) << "coasting: still in the tracked world";
+  EXPECT_FALSE(has_event("robot 2 lost by the tracker")) << all_events();
+  run_for(lost_ms);
+  EXPECT_TRUE(has_event("robot 2 lost by the tracker (no pose for more than 500 ms)")) << all_events();
+  EXPECT_LT(lab_->base_station().tracked().robot_index(2), 0);
+  EXPECT_NE(lab_->status_line().find("(not tracked)"), std::string::npos) << lab_->status_line();
+  EXPECT_FALSE(has_event("robot 0 lost")) << all_events();
+  signalled_->hidden.clear();
+  run_for(500);
+  EXPECT_TRUE(has_event("robot 2 tracked again")) << all_events();
+  EXPECT_GE(lab_->base_station().tracked().robot_index(2), 0);
+  EXPECT_EQ(lab_->status_line().find("(not tracked)"), std::string::npos) << lab_->status_line();
+}
+
+// The lab run's leader goes through [course] waypoints as the SIL arena's does (the base station's code).
+TEST_F(LabRunTest, TheLeaderPassesTheCoursesWaypointBeforeHeadingForTheDestination) {
+  DaemonConfig config = default_daemon_config();
+  config.run.lab.missing_robot = MissingRobotPolicy::kStop;
+  config.run.duration_s = 60.0;
+  config.course.waypoints_mm = {tracking::Vec2{1000.0, 560.0}};
+  finalize_daemon_config(&config);
+  start(config);
+  run_until([&] { return lab_->phase() == LabPhase::kRunning; }, 3000);
+  ASSERT_EQ(lab_->phase(), LabPhase::kRunning) << all_events();
+  EXPECT_EQ(lab_->base_station().leader_target_mm(), config_.course.waypoints_mm[0]);
+  run_until([&] { return lab_->base_station().waypoints_passed() == 1; }, manual_.now_ms() + 15000);
+  EXPECT_TRUE(has_event("leader passed waypoint 1 of 1")) << all_events();
+  EXPECT_EQ(lab_->base_station().leader_target_mm(), config_.course.destination_mm);
+  const core::PlanarPose leader = edges_->world().pose(0);
+  EXPECT_LT(std::hypot(leader.x_mm - 1000.0, leader.y_mm - 560.0), config_.params.r_dzone_mm + 60.0);
+  EXPECT_FALSE(lab_->base_station().leader_arrived()) << "the destination is still ahead";
+}
+
+TEST_F(LabRunTest, AWaitingPoseFrameStartsAPeriodAtOnceButNotTooSoonAfterTheLast) {
+  start(lab_config(MissingRobotPolicy::kStop), std::nullopt, 0, {}, true);
+  run_until([&] { return lab_->phase() == LabPhase::kRunning; }, 5000);
+  ASSERT_EQ(lab_->phase(), LabPhase::kRunning) << all_events();
+  const uint32_t period = config_.run.control_period_ms;
+  const uint32_t spacing = period * 3 / 4;      // after a period a frame started
+  const uint32_t after_plain = period * 1 / 4;  // after a plain one
+  auto drives = [&] { return radio_->count(protocol::MessageType::kDriveBatch, true); };
+  auto poll_at = [&](uint32_t t_ms) {
+    clock_->sleep_until_ms(t_ms);
+    lab_->poll();
+  };
+  // A plain period, from which the spacing counts.
+  poll_at(lab_->next_due_ms());
+  const uint32_t last_ms = manual_.now_ms();
+  const size_t before = drives();
+  signalled_->waiting = true;
+  poll_at(last_ms + after_plain - 1);
+  EXPECT_EQ(drives(), before) << "a frame waits, but the spacing has not passed";
+  EXPECT_EQ(lab_->pose_started_periods(), 0u);
+  poll_at(last_ms + after_plain);
+  EXPECT_EQ(drives(), before + 1) << "the frame starts the period at once";
+  EXPECT_EQ(lab_->pose_started_periods(), 1u);
+  // After a period a frame started, the next without one comes a period and a quarter later.
+  const uint32_t started_ms = last_ms + after_plain;
+  EXPECT_EQ(lab_->next_due_ms(), started_ms + period + period / 4);
+  poll_at(started_ms + spacing - 1);
+  EXPECT_EQ(drives(), before + 1) << "a frame waits, but 3/4 of a period has not passed since the last";
+  signalled_->waiting = false;
+  const uint32_t due_ms = lab_->next_due_ms();
+  for (uint32_t t = started_ms + spacing; t < due_ms; ++t) poll_at(t);
+  EXPECT_EQ(drives(), before + 1) << "no frame: nothing before the period";
+  poll_at(due_ms);
+  EXPECT_EQ(drives(), before + 2);
+  EXPECT_EQ(lab_->pose_started_periods(), 1u);
+  EXPECT_EQ(lab_->next_due_ms(), due_ms + period) << "a plain period is followed by one a period later";
+  // A flood (a frame always waiting, looked at every millisecond for a second): the first period 1/4
+  // after the plain one, then one every 3/4 period, not more: the radio carries at most 4/3 of the
+  // control rate.
+  signalled_->waiting = true;
+  const size_t flood_before = drives();
+  const uint32_t flood_from = manual_.now_ms();
+  for (uint32_t t = flood_from + 1; t <= flood_from + 1000; ++t) poll_at(t);
+  EXPECT_EQ(drives() - flood_before, size_t{1 + (1000 - after_plain) / spacing});
+  // wait() on the stepped clock sleeps to the spacing's end first, then to the period (it cannot be
+  // woken by a descriptor): it never returns with nothing to do before the spacing has passed.
+  const uint32_t woke_from = manual_.now_ms();
+  lab_->wait();
+  EXPECT_GE(manual_.now_ms() - (lab_->next_due_ms() - period - period / 4), spacing);
+  EXPECT_GT(manual_.now_ms(), woke_from);
+}
+
+TEST_F(LabRunTest, InStockModeAFrameStartsNoPeriodItsRampIsPerPeriod) {
+  DaemonConfig config = default_daemon_config();
+  config.run.mode = ControlMode::kStock;
+  config.run.lab.missing_robot = MissingRobotPolicy::kStop;
+  finalize_daemon_config(&config);
+  start(config, std::nullopt, 0, {}, true);
+  run_for(2000);
+  ASSERT_EQ(lab_->phase(), LabPhase::kRunning) << all_events();
+  signalled_->waiting = true;
+  run_for(2000);
+  EXPECT_EQ(lab_->pose_started_periods(), 0u);
+}
+
+TEST(WallClock, AReadableDescriptorWakesItsSleepAndAnIdleOneDoesNot) {
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  WallClock clock;
+  EXPECT_FALSE(clock.sleep_until_ms_or_ready(clock.now_ms() + 20, fds[0]))
+      << "nothing to read: the whole sleep";
+  ASSERT_EQ(::write(fds[1], "x", 1), 1);
+  const uint32_t asked_ms = clock.now_ms() + 600000;  // ten minutes: only a wake-up ends it in time
+  EXPECT_TRUE(clock.sleep_until_ms_or_ready(asked_ms, fds[0]));
+  EXPECT_LT(clock.now_ms(), asked_ms);
+  ::close(fds[0]);
+  ::close(fds[1]);
+}
+
+// Loss per robot comes from the sequence numbers of what it sent: every other frame of robot 1 dropped
+// on the way in shows as half of its messages lost, robot 0's as none.
+TEST_F(LabRunTest, ARobotsLossIsCountedFromItsSequenceNumbersAndShownInTheStatusLine) {
+  start(lab_config(MissingRobotPolicy::kStop));
+  run_until([&] { return lab_->phase() == LabPhase::kRunning; }, 3000);
+  ASSERT_EQ(lab_->phase(), LabPhase::kRunning) << all_events();
+  int frames = 0;
+  radio_->tamper = [&](const protocol::XbeeFrame& frame, std::vector<uint8_t>*) {
+    return !from(frame, 1) || ++frames % 2 == 0;
+  };
+  run_for(6000);
+  const protocol::SequenceTracker& lossy = lab_->base_station().links().robots()[1].sequence;
+  const protocol::SequenceTracker& clean = lab_->base_station().links().robots()[0].sequence;
+  ASSERT_GT(lossy.received, 5u);
+  const double loss = static_cast<double>(lossy.lost) / static_cast<double>(lossy.received + lossy.lost);
+  EXPECT_NEAR(loss, 0.5, 0.1);
+  EXPECT_EQ(clean.lost, 0u);
+  char expected[32];
+  std::snprintf(expected, sizeof expected, "r1 offboard/");
+  const std::string status = lab_->status_line();
+  const size_t r1 = status.find(expected);
+  ASSERT_NE(r1, std::string::npos) << status;
+  std::snprintf(expected, sizeof expected, " loss %.0f%%", 100.0 * loss);
+  EXPECT_EQ(status.find(expected, r1), status.find(" loss ", r1)) << expected << " in " << status;
+  EXPECT_NE(status.find("loss 0%"), std::string::npos) << "robot 0 and 2: " << status;
 }
 
 TEST_F(LabRunTest, StatusLineShowsTimeRobotsLinksModesAndCourse) {
