@@ -44,7 +44,7 @@ bool send_frame(App* app, const uint8_t* payload, size_t length, Destination des
   frame.data_length = static_cast<uint16_t>(length);
   uint8_t out[protocol::kMaxEncodedFrameBytes];
   size_t size = 0;
-  if (protocol::frame_encode(frame, protocol::ApiMode::kEscaped, kRadio, out, sizeof(out), &size) !=
+  if (protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof(out), &size) !=
       protocol::Error::kOk) {
     count_tx_failure(app);
     return false;

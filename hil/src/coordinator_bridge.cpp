@@ -14,8 +14,8 @@ std::vector<uint8_t> modem_status(uint8_t status) {
   uint8_t out[protocol::kMaxEncodedFrameBytes];
   size_t size = 0;
   // The same escaping as the coordinator's own frames (SimulatedRadio speaks API mode 2).
-  if (protocol::frame_encode(frame, protocol::ApiMode::kEscaped, protocol::RadioSettings{false}, out,
-                             sizeof out, &size) != protocol::Error::kOk) {
+  if (protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof out, &size) !=
+      protocol::Error::kOk) {
     throw std::logic_error("coordinator bridge: a modem status frame does not encode");
   }
   return std::vector<uint8_t>(out, out + size);

@@ -131,8 +131,7 @@ std::vector<uint8_t> as_received_by_robot(const std::vector<uint8_t>& bytes, boo
         rx.data_length = request.data_length;
         uint8_t out[protocol::kMaxEncodedFrameBytes];
         size_t size = 0;
-        if (protocol::frame_encode(rx, self.mode, {false}, out, sizeof out, &size) != protocol::Error::kOk)
-          return;
+        if (protocol::frame_encode(rx, self.mode, out, sizeof out, &size) != protocol::Error::kOk) return;
         self.ok = true;
         self.out.assign(out, out + size);
       },

@@ -130,8 +130,8 @@ bool SimulatedRadio::lost(double probability) {
 void SimulatedRadio::emit(int node, const protocol::XbeeFrame& frame, uint64_t at_ns) {
   uint8_t out[protocol::kMaxEncodedFrameBytes];
   size_t size = 0;
-  if (protocol::frame_encode(frame, protocol::ApiMode::kEscaped, protocol::RadioSettings{false}, out,
-                             sizeof out, &size) != protocol::Error::kOk) {
+  if (protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof out, &size) !=
+      protocol::Error::kOk) {
     throw std::logic_error("simulated radio: a frame it made does not encode");
   }
   // Whole microseconds, so that a session log (which counts microseconds) holds the time exactly.

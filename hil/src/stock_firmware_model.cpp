@@ -166,8 +166,8 @@ void StockFirmwareModel::answer_temperature(const protocol::XbeeFrame& request) 
   frame.data_length = static_cast<uint16_t>(packet_size);
   uint8_t out[protocol::kMaxEncodedFrameBytes];
   size_t out_size = 0;
-  if (protocol::frame_encode(frame, protocol::ApiMode::kEscaped, protocol::RadioSettings{false}, out,
-                             sizeof out, &out_size) != protocol::Error::kOk ||
+  if (protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof out, &out_size) !=
+          protocol::Error::kOk ||
       hal.uart_write_space(hal.context) < out_size) {
     ++counters_.dropped_answers;
     return;

@@ -45,7 +45,7 @@ std::vector<uint8_t> stream_of_frames(ApiMode mode, int frames) {
   uint8_t wire[256];
   size_t size = 0;
   for (int i = 0; i < frames; ++i) {
-    frame_encode(f, mode, RadioSettings{false}, wire, sizeof(wire), &size);
+    frame_encode(f, mode, wire, sizeof(wire), &size);
     stream.insert(stream.end(), wire, wire + size);
   }
   return stream;
@@ -78,7 +78,7 @@ void BM_EncodeFrame(benchmark::State& state) {
   size_t size = 0;
   size_t bytes = 0;
   for (auto _ : state) {
-    frame_encode(f, mode, RadioSettings{false}, wire, sizeof(wire), &size);
+    frame_encode(f, mode, wire, sizeof(wire), &size);
     benchmark::DoNotOptimize(wire);
     bytes += size;
   }

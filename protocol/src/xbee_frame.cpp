@@ -210,8 +210,7 @@ Error frame_decode(const uint8_t* frame_data, size_t length, XbeeFrame* frame) {
   return reader.in.error;
 }
 
-Error frame_encode(const XbeeFrame& frame, ApiMode mode, RadioSettings /*settings*/, uint8_t* out,
-                   size_t capacity, size_t* size) {
+Error frame_encode(const XbeeFrame& frame, ApiMode mode, uint8_t* out, size_t capacity, size_t* size) {
   if (!frame_type_known(static_cast<uint8_t>(frame.type))) {
     return Error::kUnknownFrameType;
   }

@@ -158,7 +158,7 @@ std::vector<uint8_t> encode_frame_json(const Json& json, ApiMode mode, std::vect
     frame.data_length = static_cast<uint16_t>(data.size());
   }
   std::vector<uint8_t> out(2 * (kMaxFrameData + 4) + 2 * data.size());
-  const Error encoded = frame_encode(frame, mode, RadioSettings{false}, out.data(), out.size(), &size);
+  const Error encoded = frame_encode(frame, mode, out.data(), out.size(), &size);
   if (encoded != Error::kOk) {
     throw std::invalid_argument(std::string("frame: ") + error_name(encoded) + " (" +
                                 std::to_string(frame.data_length) + " data bytes, the API takes " +

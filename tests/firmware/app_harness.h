@@ -95,7 +95,7 @@ class AppHarness {
   void send_frame(const protocol::XbeeFrame& frame) {
     uint8_t out[512];
     size_t size = 0;
-    ASSERT_EQ(protocol::frame_encode(frame, protocol::ApiMode::kEscaped, {false}, out, sizeof(out), &size),
+    ASSERT_EQ(protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof(out), &size),
               protocol::Error::kOk);
     board_.receive({out, size});
   }

@@ -45,7 +45,7 @@ void on_frame(void* context, const uint8_t* data, uint16_t length) {
   size_t size = 0;
   // A frame the radio sent may carry more than Digi's RF limit (the parser only bounds the
   // frame); such a frame legitimately fails to encode.
-  if (frame_encode(frame, check->mode, RadioSettings{false}, wire, sizeof(wire), &size) != Error::kOk) {
+  if (frame_encode(frame, check->mode, wire, sizeof(wire), &size) != Error::kOk) {
     return;
   }
   static uint8_t original[kMaxFrameData];

@@ -11,8 +11,7 @@ namespace {
 std::vector<uint8_t> encoded(protocol::XbeeFrame frame) {
   uint8_t out[300];
   size_t size = 0;
-  EXPECT_EQ(protocol::frame_encode(frame, protocol::ApiMode::kEscaped, protocol::RadioSettings{false}, out,
-                                   sizeof(out), &size),
+  EXPECT_EQ(protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof(out), &size),
             protocol::Error::kOk);
   return std::vector<uint8_t>(out, out + size);
 }

@@ -23,8 +23,8 @@ inline std::vector<uint8_t> encoded(protocol::XbeeFrame frame, const std::vector
   frame.data_length = static_cast<uint16_t>(data.size());
   uint8_t out[600];
   size_t size = 0;
-  if (protocol::frame_encode(frame, protocol::ApiMode::kEscaped, protocol::RadioSettings{false}, out,
-                             sizeof out, &size) != protocol::Error::kOk) {
+  if (protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof out, &size) !=
+      protocol::Error::kOk) {
     return {};
   }
   return std::vector<uint8_t>(out, out + size);

@@ -160,7 +160,7 @@ std::vector<Bytes> over_the_air(const std::vector<Bytes>& messages, ApiMode mode
       f.data_length = static_cast<uint16_t>(p.size());
       Bytes wire(256);
       size_t size = 0;
-      EXPECT_EQ(frame_encode(f, mode, {false}, wire.data(), wire.size(), &size), Error::kOk);
+      EXPECT_EQ(frame_encode(f, mode, wire.data(), wire.size(), &size), Error::kOk);
       stream.insert(stream.end(), wire.begin(), wire.begin() + static_cast<long>(size));
     }
   }

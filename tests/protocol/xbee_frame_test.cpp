@@ -14,10 +14,10 @@ namespace {
 using testing::Bytes;
 using testing::hex;
 
-Bytes encode(const XbeeFrame& frame, ApiMode mode, RadioSettings settings = {false}) {
+Bytes encode(const XbeeFrame& frame, ApiMode mode) {
   Bytes out(512);
   size_t size = 0;
-  EXPECT_EQ(frame_encode(frame, mode, settings, out.data(), out.size(), &size), Error::kOk);
+  EXPECT_EQ(frame_encode(frame, mode, out.data(), out.size(), &size), Error::kOk);
   out.resize(size);
   return out;
 }
@@ -223,7 +223,7 @@ TEST(XbeeFrame, EncoderRefusesOnlyWhatTheApiCannotCarry) {
     EXPECT_EQ(payload_fit(f, {false}), c.fit) << c.length;
     Bytes out(2 * 300 + 40);
     size_t size = 0;
-    const Error encoded = frame_encode(f, ApiMode::kEscaped, {false}, out.data(), out.size(), &size);
+    const Error encoded = frame_encode(f, ApiMode::kEscaped, out.data(), out.size(), &size);
     EXPECT_EQ(encoded, c.fit == PayloadFit::kBeyondApi ? Error::kPayloadTooLarge : Error::kOk) << c.length;
     if (encoded == Error::kOk) {
       // The length field counts the frame data: type, fixed fields and all the RF data.
@@ -246,19 +246,18 @@ TEST(XbeeFrame, EncoderReportsSmallBufferAndBadFields) {
   f.command[1] = 'H';
   uint8_t out[7];
   size_t size = 12345;
-  EXPECT_EQ(frame_encode(f, ApiMode::kUnescaped, {false}, out, sizeof(out), &size), Error::kBufferTooSmall);
+  EXPECT_EQ(frame_encode(f, ApiMode::kUnescaped, out, sizeof(out), &size), Error::kBufferTooSmall);
   EXPECT_EQ(size, 12345u);  // untouched on failure
   uint8_t exact[8];
-  EXPECT_EQ(frame_encode(f, ApiMode::kUnescaped, {false}, exact, sizeof(exact), &size), Error::kOk);
+  EXPECT_EQ(frame_encode(f, ApiMode::kUnescaped, exact, sizeof(exact), &size), Error::kOk);
   EXPECT_EQ(size, 8u);
 
   f.data_length = 3;  // data without bytes
-  EXPECT_EQ(frame_encode(f, ApiMode::kUnescaped, {false}, exact, sizeof(exact), &size),
-            Error::kFieldOutOfRange);
+  EXPECT_EQ(frame_encode(f, ApiMode::kUnescaped, exact, sizeof(exact), &size), Error::kFieldOutOfRange);
 
   XbeeFrame unknown = frame_make(FrameType::kAtCommand);
   unknown.type = static_cast<FrameType>(0x42);
-  EXPECT_EQ(frame_encode(unknown, ApiMode::kUnescaped, {false}, exact, sizeof(exact), &size),
+  EXPECT_EQ(frame_encode(unknown, ApiMode::kUnescaped, exact, sizeof(exact), &size),
             Error::kUnknownFrameType);
 }
 

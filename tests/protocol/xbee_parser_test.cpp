@@ -29,7 +29,7 @@ Bytes good_frame(ApiMode mode, uint8_t seed = 0) {
   f.data_length = sizeof(data);
   Bytes out(128);
   size_t size = 0;
-  EXPECT_EQ(frame_encode(f, mode, {false}, out.data(), out.size(), &size), Error::kOk);
+  EXPECT_EQ(frame_encode(f, mode, out.data(), out.size(), &size), Error::kOk);
   out.resize(size);
   return out;
 }
@@ -215,7 +215,7 @@ TEST(XbeeParser, FrameOfMaximumLength) {
     f.data_length = static_cast<uint16_t>(payload.size());
     Bytes out(512);
     size_t size = 0;
-    ASSERT_EQ(frame_encode(f, mode, {false}, out.data(), out.size(), &size), Error::kOk);
+    ASSERT_EQ(frame_encode(f, mode, out.data(), out.size(), &size), Error::kOk);
     out.resize(size);
     Collector c(mode);
     c.feed(concat({out, good_frame(mode)}));

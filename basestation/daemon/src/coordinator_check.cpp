@@ -35,8 +35,7 @@ std::vector<uint8_t> at_query(const char* command, uint8_t* next_id) {
     frame.command[1] = command[1];
     uint8_t out[16];
     size_t size = 0;
-    protocol::frame_encode(frame, protocol::ApiMode::kUnescaped, protocol::RadioSettings{false}, out,
-                           sizeof out, &size);
+    protocol::frame_encode(frame, protocol::ApiMode::kUnescaped, out, sizeof out, &size);
     if (std::none_of(out + 1, out + size, needs_escape)) {
       ++*next_id;
       return std::vector<uint8_t>(out, out + size);

@@ -60,8 +60,7 @@ void RobotLinks::send_frame(const uint8_t* payload, size_t size, const RobotLink
   frame.data_length = static_cast<uint16_t>(size);
   uint8_t out[protocol::kMaxEncodedFrameBytes];
   size_t out_size = 0;
-  const protocol::Error e =
-      protocol::frame_encode(frame, api_mode_, radio_settings_, out, sizeof out, &out_size);
+  const protocol::Error e = protocol::frame_encode(frame, api_mode_, out, sizeof out, &out_size);
   if (e != protocol::Error::kOk) {
     throw std::runtime_error("an eBug message of " + std::to_string(size) + " bytes does not fit one " +
                              (to ? "unicast" : "broadcast") + " frame (limit " +
@@ -73,8 +72,7 @@ void RobotLinks::send_frame(const uint8_t* payload, size_t size, const RobotLink
   size_t escaped_size = 0;
   const bool logged_as_sent = api_mode_ == protocol::ApiMode::kEscaped;
   if (!logged_as_sent) {
-    protocol::frame_encode(frame, protocol::ApiMode::kEscaped, radio_settings_, escaped, sizeof escaped,
-                           &escaped_size);
+    protocol::frame_encode(frame, protocol::ApiMode::kEscaped, escaped, sizeof escaped, &escaped_size);
   }
   log_frame(hil::Direction::kToRobot, to ? to->robot_id : hil::kAnyRobot, logged_as_sent ? out : escaped,
             logged_as_sent ? out_size : escaped_size);
@@ -127,8 +125,8 @@ void RobotLinks::on_frame(const uint8_t* data, uint16_t length) {
   }
   uint8_t out[protocol::kMaxEncodedFrameBytes];
   size_t out_size = 0;
-  const bool encoded = protocol::frame_encode(frame, protocol::ApiMode::kEscaped, radio_settings_, out,
-                                              sizeof out, &out_size) == protocol::Error::kOk;
+  const bool encoded = protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof out,
+                                              &out_size) == protocol::Error::kOk;
   if (frame.type == protocol::FrameType::kZbTxStatus) {
     if (encoded) log_frame(hil::Direction::kFromRobot, hil::kAnyRobot, out, out_size);
     on_tx_status(frame);

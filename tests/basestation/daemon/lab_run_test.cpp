@@ -69,8 +69,7 @@ class RecordingRadio : public hil::RadioLink {
     frame.data_length = static_cast<uint16_t>(rf.size());
     uint8_t out[protocol::kMaxEncodedFrameBytes];
     size_t size = 0;
-    ASSERT_EQ(protocol::frame_encode(frame, protocol::ApiMode::kEscaped, protocol::RadioSettings{false}, out,
-                                     sizeof out, &size),
+    ASSERT_EQ(protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof out, &size),
               protocol::Error::kOk);
     passed_.insert(passed_.end(), out, out + size);
   }

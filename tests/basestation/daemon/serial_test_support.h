@@ -129,8 +129,7 @@ class FakeCoordinator {
     }
     uint8_t out[protocol::kMaxEncodedFrameBytes];
     size_t size = 0;
-    if (protocol::frame_encode(answer, self->mode_, {false}, out, sizeof out, &size) ==
-        protocol::Error::kOk) {
+    if (protocol::frame_encode(answer, self->mode_, out, sizeof out, &size) == protocol::Error::kOk) {
       self->pty_.give(std::vector<uint8_t>(out, out + size));
     }
   }

@@ -91,9 +91,8 @@ void receive_data(const uint8_t* data, size_t size) {
   frame.options = ebug::protocol::kRxOptionAcknowledged;
   frame.data = data;
   frame.data_length = static_cast<uint16_t>(size);
-  const ebug::protocol::RadioSettings radio = {false};
-  bench_check(ebug::protocol::frame_encode(frame, ebug::protocol::ApiMode::kEscaped, radio, g_rx,
-                                           sizeof(g_rx), &g_rx_length) == ebug::protocol::Error::kOk,
+  bench_check(ebug::protocol::frame_encode(frame, ebug::protocol::ApiMode::kEscaped, g_rx, sizeof(g_rx),
+                                           &g_rx_length) == ebug::protocol::Error::kOk,
               5);
   g_rx_at = 0;
 }

@@ -91,8 +91,8 @@ int main() {
     const ApiMode mode = m == 0 ? ApiMode::kEscaped : ApiMode::kUnescaped;
     for (int i = 0; i < kStreamFrames; ++i) {
       size_t size = 0;
-      frame_encode(frame, mode, RadioSettings{false}, g_stream[m] + g_stream_size[m],
-                   sizeof(g_stream[m]) - g_stream_size[m], &size);
+      frame_encode(frame, mode, g_stream[m] + g_stream_size[m], sizeof(g_stream[m]) - g_stream_size[m],
+                   &size);
       g_stream_size[m] += size;
     }
   }
@@ -117,7 +117,7 @@ int main() {
     tx.data = g_message;
     tx.data_length = static_cast<uint16_t>(g_message_size);
     cycle_mark_begin(3);
-    frame_encode(tx, ApiMode::kEscaped, RadioSettings{false}, wire, sizeof(wire), &size);
+    frame_encode(tx, ApiMode::kEscaped, wire, sizeof(wire), &size);
     cycle_mark_end();
     MessageHeader header;
     g_batch = DriveBatch{};

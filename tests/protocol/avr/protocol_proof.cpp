@@ -125,7 +125,7 @@ void send(const Record& body) {
   frame.data = message;
   frame.data_length = static_cast<uint16_t>(size);
   size_t wire = 0;
-  frame_encode(frame, ApiMode::kEscaped, RadioSettings{false}, g_out, sizeof(g_out), &wire);
+  frame_encode(frame, ApiMode::kEscaped, g_out, sizeof(g_out), &wire);
   g_sink = static_cast<uint8_t>(wire);
 }
 

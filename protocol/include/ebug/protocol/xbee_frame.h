@@ -252,11 +252,10 @@ PayloadFit payload_fit(const XbeeFrame& frame, RadioSettings settings);
 Error frame_decode(const uint8_t* frame_data, size_t length, XbeeFrame* frame);
 
 // A whole frame (delimiter, length, data, checksum), escaped in kEscaped mode, into `out`. Refuses
-// only what the API cannot carry (kBeyondApi); what the radio would fragment or reject with
-// `settings` is the caller's to check (payload_fit). Errors: kPayloadTooLarge, kUnknownFrameType,
-// kBufferTooSmall; `*size` is set only on success.
-Error frame_encode(const XbeeFrame& frame, ApiMode mode, RadioSettings settings, uint8_t* out,
-                   size_t capacity, size_t* size);
+// only what the API cannot carry (kBeyondApi), under any radio settings; what the radio would
+// fragment or reject with its settings is the caller's to check (payload_fit). Errors: kPayloadTooLarge,
+// kUnknownFrameType, kBufferTooSmall; `*size` is set only on success.
+Error frame_encode(const XbeeFrame& frame, ApiMode mode, uint8_t* out, size_t capacity, size_t* size);
 
 // Bytes of the fixed fields of `type` after the type byte (0x10: 13).
 uint8_t frame_fixed_size(FrameType type);
