@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <memory>
+#include <set>
 #include <string>
 
 #include "ebug/daemon/arena_sim.h"
@@ -60,6 +61,16 @@ inline void expect_clean_run(const ArenaSim& sim) {
   EXPECT_EQ(sim.formation().overflow_steps, 0);
   EXPECT_EQ(sim.observation_overflows(), 0);
   EXPECT_EQ(sim.controller_errors(), 0);
+}
+
+// Three robots, one of which joined late: each on its own FP, the newcomer never on the FL's (0),
+// and no two robots touched on the way.
+inline void expect_newcomer_joined(const ArenaSim& sim) {
+  std::set<uint8_t> fps;
+  for (const SimRobot& robot : sim.robots()) fps.insert(robot.output.fp_index);
+  EXPECT_EQ(fps, (std::set<uint8_t>{0, 1, 2})) << "three robots on three FPs";
+  EXPECT_EQ(sim.robots()[0].output.fp_index, 0) << "the newcomer never takes the FL's place";
+  EXPECT_EQ(sim.collisions().robot_robot(), 0);
 }
 
 }  // namespace ebug::basestation::daemon::testing

@@ -16,6 +16,7 @@
 #include "ebug/hil/replay_input.h"
 #include "ebug/hil/session_log.h"
 #include "ebug/protocol/messages.h"
+#include "open_course.h"
 
 namespace ebug::basestation::daemon {
 namespace {
@@ -25,16 +26,9 @@ using testing::funnel;
 using testing::run_to_end;
 using testing::start_run;
 
-// An open arena, big enough that nothing but the robots is ever within R_scan.
+// The open course (open_course.h) with `shape`, for `duration_s`.
 DaemonConfig open_course(int robots, core::ShapeKind shape, double duration_s) {
-  DaemonConfig config = default_daemon_config();
-  config.course.funnel_gap_mm.reset();
-  config.course.arena_length_mm = 9000.0;
-  config.course.arena_width_mm = 8000.0;
-  config.course.exit_x_mm = 8000.0;
-  config.course.leader_start = core::PlanarPose{3000.0, 4000.0, 0.0};
-  config.course.destination_mm = tracking::Vec2{8500.0, 4000.0};
-  config.run.robots = robots;
+  DaemonConfig config = testing::open_course(robots);
   config.run.shape = shape;
   config.run.duration_s = duration_s;
   return config;
@@ -131,11 +125,7 @@ TEST(Pipeline, ARobotSwitchedOnLaterJoinsAtAFollowersPosition) {
   sim->sil().power_on(2);
   run_to_end(sim.get());
   EXPECT_FALSE(sim->base_station().silent(2, sim->now_ms()));
-  std::set<uint8_t> fps;
-  for (const SimRobot& robot : sim->robots()) fps.insert(robot.output.fp_index);
-  EXPECT_EQ(fps, (std::set<uint8_t>{0, 1, 2})) << "three robots on three FPs";
-  EXPECT_EQ(sim->robots()[0].output.fp_index, 0) << "the newcomer never takes the FL's place";
-  EXPECT_EQ(sim->collisions().robot_robot(), 0);
+  testing::expect_newcomer_joined(*sim);
 }
 
 TEST(Pipeline, SixteenRobotsKeepTheirFormationOnAnOpenCourse) {

@@ -232,11 +232,7 @@ TEST(RobotSettingsSil, ARobotScheduledToPowerOnLateJoinsTheFormation) {
   EXPECT_TRUE(sim->sil().powered(2));
   EXPECT_GE(*sim->base_station().links().robots()[2].last_heard_ms, 4000u);
   EXPECT_FALSE(sim->base_station().silent(2, sim->now_ms()));
-  std::set<uint8_t> fps;
-  for (const SimRobot& robot : sim->robots()) fps.insert(robot.output.fp_index);
-  EXPECT_EQ(fps, (std::set<uint8_t>{0, 1, 2})) << "three robots on three FPs";
-  EXPECT_EQ(sim->robots()[0].output.fp_index, 0) << "the newcomer never takes the FL's place";
-  EXPECT_EQ(sim->collisions().robot_robot(), 0);
+  testing::expect_newcomer_joined(*sim);
 }
 
 TEST(RobotSettingsSil, ARobotScheduledToPowerOffIsLeftOut) {

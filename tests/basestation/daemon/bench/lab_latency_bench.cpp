@@ -20,6 +20,7 @@
 #include <thread>
 #include <vector>
 
+#include "../open_course.h"
 #include "ebug/daemon/coordinator_check.h"
 #include "ebug/daemon/daemon_config.h"
 #include "ebug/daemon/lab_clock.h"
@@ -41,14 +42,7 @@ double ms_since(Steady::time_point from, Steady::time_point to) {
 }
 
 DaemonConfig open_course(int robots) {
-  DaemonConfig config = default_daemon_config();
-  config.course.funnel_gap_mm.reset();
-  config.course.arena_length_mm = 9000.0;
-  config.course.arena_width_mm = 8000.0;
-  config.course.exit_x_mm = 8000.0;
-  config.course.leader_start = ebug::core::PlanarPose{3000.0, 4000.0, 0.0};
-  config.course.destination_mm = ebug::basestation::tracking::Vec2{8500.0, 4000.0};
-  config.run.robots = robots;
+  DaemonConfig config = ebug::basestation::daemon::testing::open_course(robots);
   config.run.lab.missing_robot = MissingRobotPolicy::kStop;
   return config;
 }

@@ -9,28 +9,18 @@
 
 #include <stdexcept>
 
+#include "../open_course.h"
 #include "ebug/daemon/arena_sim.h"
 #include "ebug/daemon/daemon_config.h"
 
 namespace {
 
 using namespace ebug::basestation::daemon;
+using ebug::basestation::daemon::testing::open_course;
 
 DaemonConfig funnel(ControlMode mode) {
   DaemonConfig config = default_daemon_config();
   config.run.mode = mode;
-  return config;
-}
-
-DaemonConfig open_course(int robots) {
-  DaemonConfig config = default_daemon_config();
-  config.course.funnel_gap_mm.reset();
-  config.course.arena_length_mm = 9000.0;
-  config.course.arena_width_mm = 8000.0;
-  config.course.exit_x_mm = 8000.0;
-  config.course.leader_start = ebug::core::PlanarPose{3000.0, 4000.0, 0.0};
-  config.course.destination_mm = ebug::basestation::tracking::Vec2{8500.0, 4000.0};
-  config.run.robots = robots;
   return config;
 }
 
