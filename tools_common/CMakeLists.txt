@@ -1,5 +1,6 @@
 # What every command-line tool shares (host only, C++20): the one checked path for numeric options,
-# the one way to write an output file, and the one mapping of a bad command line to an exit status.
+# the one way to read an input file and to write an output file, and the one mapping of a bad
+# command line to an exit status.
 # Below protocol/ so that ebug-frame, ebug-eeprom, ebug-hil, ebug-track, ebug-markers and the daemon
 # can all link it.
 find_package(CLI11 CONFIG REQUIRED)

@@ -15,6 +15,7 @@
 #include "ebug/firmware/settings.h"
 #include "ebug/firmware/settings_store.h"
 #include "ebug/tools/command_line.h"
+#include "ebug/tools/input_file.h"
 #include "ebug/tools/number_option.h"
 #include "ebug/tools/output_file.h"
 #include "ebug/tools/standard_streams.h"
@@ -57,17 +58,8 @@ std::string apply_assignment(Settings* settings, const std::string& assignment) 
   return "";
 }
 
-bool read_file(const std::string& path, std::string* text) {
-  std::error_code error;
-  // A folder opens as a stream and reads as empty: it must be "cannot read", not a blank image.
-  if (!std::filesystem::is_regular_file(path, error)) return false;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  *text = buffer.str();
-  return true;
-}
+// An EEPROM image in Intel HEX: 2 KiB of data is some 6 KiB of text; 1 MiB is plenty.
+constexpr size_t kMaxImageFileBytes = size_t{1} << 20;
 
 void print_settings(const Settings& s) {
   for (uint8_t i = 0; i < static_cast<uint8_t>(FirmwareParamId::kCount); ++i) {
@@ -113,8 +105,10 @@ int run_make(const std::vector<std::string>& assignments, const std::string& out
 
 int run_show(const std::string& input) {
   std::string text;
-  if (!read_file(input, &text)) {
-    std::cerr << "ebug-eeprom: cannot read " << input << "\n";
+  try {
+    text = ebug::tools::read_input_file(input, "EEPROM image", kMaxImageFileBytes);
+  } catch (const ebug::tools::InputError& e) {
+    std::cerr << "ebug-eeprom: " << e.what() << "\n";
     return kExitNotValid;
   }
   const ebug::firmware::IntelHexResult hex = ebug::firmware::intel_hex_decode(text);

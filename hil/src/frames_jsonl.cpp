@@ -1,9 +1,10 @@
 #include "ebug/hil/frames_jsonl.h"
 
-#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "ebug/hil/virtual_clock.h"
+#include "ebug/tools/input_file.h"
 #include "frame_tool.h"
 #include "hex.h"
 
@@ -35,8 +36,7 @@ std::vector<std::string> frame_json_lines(const std::vector<CapturedFrame>& fram
 }
 
 std::vector<std::string> read_json_lines(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open frames file");
+  std::istringstream in(tools::read_input_file(path, "frames file", tools::kMaxDataFileBytes));
   std::vector<std::string> lines;
   for (std::string line; std::getline(in, line);) {
     if (!line.empty() && line.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(line);

@@ -12,6 +12,7 @@
 #include "ebug/hil/virtual_clock.h"
 #include "ebug/protocol/xbee_frame.h"
 #include "ebug/protocol/xbee_parser.h"
+#include "ebug/tools/input_file.h"
 
 namespace ebug::hil {
 namespace {
@@ -172,9 +173,7 @@ std::vector<TimedFrame> frames_from_log(const SessionLogContents& log, const std
 }
 
 ReplayInput load_replay_input(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open replay input");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string bytes = tools::read_input_file(path, "replay input", tools::kMaxDataFileBytes);
   ReplayInput input;
   const std::vector<uint8_t> header = encode_session_log_header();
   if (bytes.size() >= 8 && bytes.compare(0, 8, reinterpret_cast<const char*>(header.data()), 8) == 0) {

@@ -12,6 +12,7 @@
 
 #include "ebug/hil/crc32.h"
 #include "ebug/hil/little_endian.h"
+#include "ebug/tools/input_file.h"
 
 namespace ebug::hil {
 namespace {
@@ -157,11 +158,8 @@ SessionLogContents parse_session_log(std::span<const uint8_t> bytes) {
 }
 
 SessionLogContents read_session_log(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw io_error(path, "cannot open session log");
-  const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw io_error(path, "cannot read session log");
-  return parse_session_log(bytes);
+  const std::string bytes = tools::read_input_file(path, "session log", tools::kMaxDataFileBytes);
+  return parse_session_log(std::span(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
 }
 
 SessionLogWriter::SessionLogWriter(const std::filesystem::path& path, SyncMode mode)

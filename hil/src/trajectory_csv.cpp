@@ -6,6 +6,8 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "ebug/tools/input_file.h"
+
 namespace ebug::hil {
 namespace {
 
@@ -92,10 +94,8 @@ std::vector<TrajectorySample> parse_trajectory_csv(std::string_view text, const 
 }
 
 std::vector<TrajectorySample> read_trajectory_csv(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error(path.string() + ": cannot open trajectory file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parse_trajectory_csv(text, path.string());
+  return parse_trajectory_csv(tools::read_input_file(path, "trajectory file", tools::kMaxDataFileBytes),
+                              path.string());
 }
 
 }  // namespace ebug::hil

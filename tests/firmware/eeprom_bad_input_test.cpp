@@ -76,11 +76,16 @@ TEST_F(EepromBadInput, AnUnwritablePathIsNamedAndLeavesNothing) {
 TEST_F(EepromBadInput, ShowOfAnUnreadableOrInvalidFileExitsTwoAsHelpSays) {
   fs::create_directories(dir() / "folder");
   write("garbage.eep", "not intel hex\n");
-  for (const std::string in : {"missing.eep", "folder", "garbage.eep"}) {
+  for (const std::string in : {"missing.eep", "folder", "garbage.eep", "/dev/zero"}) {
     const ebug::testing::ToolRun r = run("show " + in);
     EXPECT_EQ(r.status, kExitNotValid) << in << ": " << r.err;
     EXPECT_NE(r.err.find(in), std::string::npos) << r.err;
   }
+  EXPECT_NE(run("show folder").err.find("folder: cannot read EEPROM image: it is a folder"),
+            std::string::npos);
+  EXPECT_NE(
+      run("show /dev/zero").err.find("/dev/zero: cannot read EEPROM image: not a file or a pipe (a device)"),
+      std::string::npos);
 }
 
 TEST_F(EepromBadInput, AWrongCommandLineExitsTwo) {

@@ -60,6 +60,43 @@ TEST_F(HilBadInput, NumbersThatAreNotFiniteOrInRangeAreRefusedWithTheRangeOfHelp
   EXPECT_FALSE(fs::exists(dir() / "run"));
 }
 
+TEST_F(HilBadInput, WorldAndLogNumbersAreRefusedWithTheRangeOfHelp) {
+  const fs::path scenario = write("world.toml", "[run]\nrobots = 2\n");
+  expect_numbers_refused("world " + scenario.string() + " --link port --pose-feed 127.0.0.1:9", "world",
+                         {
+                             {"--speed nan", "(0 .. 1000]"},
+                             {"--speed 0", "(0 .. 1000]"},
+                             {"--speed 1e999", "(0 .. 1000]"},
+                             {"--unplug-ms -1", "[0 .. 600000]"},
+                             {"--unplug-ms 1e9", "[0 .. 600000]"},
+                         });
+  EXPECT_FALSE(fs::exists(dir() / "port"));
+  expect_numbers_refused("log " + script().string() + " --load", "log",
+                         {
+                             {"--period-ms 0", "[1 .. 10000]"},
+                             {"--period-ms nan", "[1 .. 10000]"},
+                             {"--period-ms 2.5", "[1 .. 10000]"},
+                         });
+}
+
+TEST_F(HilBadInput, AnInputThatNeverEndsIsRefusedInsteadOfReadUntilTheMemoryIsGone) {
+  fs::create_symlink("/dev/zero", dir() / "zero.jsonl");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"replay /dev/zero --out run", "/dev/zero: cannot read replay input: not a file or a pipe (a device)"},
+      {"log /dev/zero", "/dev/zero: cannot read session log: not a file or a pipe (a device)"},
+      {"world /dev/zero --link port --pose-feed 127.0.0.1:9",
+       "/dev/zero: cannot read the configuration file: not a file or a pipe (a device)"},
+      {"replay " + script().string() + " --expect zero.jsonl --out run",
+       "zero.jsonl: cannot read frames file: not a file or a pipe (a device)"},
+  };
+  for (const auto& [arguments, message] : cases) {
+    const ebug::testing::ToolRun r = run(arguments);
+    EXPECT_EQ(r.status, kExitBadInput) << arguments << ": " << r.err;
+    EXPECT_NE(r.err.find(message), std::string::npos) << arguments << ": " << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir() / "port"));
+}
+
 TEST_F(HilBadInput, AScriptTimeBeyondAnHourIsRefusedInsteadOfRunningForHours) {
   const fs::path input = write("far.txt", "0 7E\n1000000000 7E\n");
   const ebug::testing::ToolRun r = run("replay " + input.string() + " --out run");

@@ -9,7 +9,7 @@
 
 namespace ebug::testing {
 
-void ToolTest::SetUp() {
+void ScratchDirTest::SetUp() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   dir_ = std::filesystem::temp_directory_path() /
          ("ebug_tool_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
@@ -17,16 +17,16 @@ void ToolTest::SetUp() {
   std::filesystem::create_directories(dir_);
 }
 
-void ToolTest::TearDown() {
+void ScratchDirTest::TearDown() {
   std::filesystem::remove_all(dir_);
 }
 
 ToolRun ToolTest::run(const std::string& arguments) const {
-  const std::filesystem::path out = dir_ / ".stdout";
-  const std::filesystem::path err = dir_ / ".stderr";
+  const std::filesystem::path out = dir() / ".stdout";
+  const std::filesystem::path err = dir() / ".stderr";
   // A hang is a defect too: timeout turns it into a failed run instead of a stuck suite.
   // Redirections apply left to right, so one in `arguments` (<folder, >/dev/full) overrides these.
-  const std::string command = "cd '" + dir_.string() + "' && timeout 60 " + tool_ + " </dev/null >'" +
+  const std::string command = "cd '" + dir().string() + "' && timeout 60 " + tool_ + " </dev/null >'" +
                               out.string() + "' 2>'" + err.string() + "' " + arguments;
   const int raw = std::system(command.c_str());
   ToolRun run;
@@ -38,13 +38,13 @@ ToolRun ToolTest::run(const std::string& arguments) const {
   return run;
 }
 
-std::filesystem::path ToolTest::write(const std::string& name, const std::string& text) const {
+std::filesystem::path ScratchDirTest::write(const std::string& name, const std::string& text) const {
   const std::filesystem::path path = dir_ / name;
   std::ofstream(path, std::ios::binary) << text;
   return path;
 }
 
-std::string ToolTest::read(const std::filesystem::path& path) {
+std::string ScratchDirTest::read(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();

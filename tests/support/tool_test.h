@@ -17,21 +17,29 @@ struct ToolRun {
   std::string err;
 };
 
-class ToolTest : public ::testing::Test {
+// A scratch folder per test, removed after it, and files written into and read from it.
+class ScratchDirTest : public ::testing::Test {
  protected:
-  // `tool` is the executable; arguments are appended to it by run().
-  explicit ToolTest(std::string tool) : tool_(std::move(tool)) {}
   void SetUp() override;
   void TearDown() override;
-
-  // Runs "<tool> <arguments>" through the shell in the scratch folder. Standard input is /dev/null
-  // and the output streams are captured unless `arguments` redirects them. Killed after 60 s.
-  ToolRun run(const std::string& arguments) const;
   // Writes `text` to a file in the scratch folder and returns its path.
   std::filesystem::path write(const std::string& name, const std::string& text) const;
   static std::string read(const std::filesystem::path& path);
 
   const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  std::filesystem::path dir_;
+};
+
+class ToolTest : public ScratchDirTest {
+ protected:
+  // `tool` is the executable; arguments are appended to it by run().
+  explicit ToolTest(std::string tool) : tool_(std::move(tool)) {}
+
+  // Runs "<tool> <arguments>" through the shell in the scratch folder. Standard input is /dev/null
+  // and the output streams are captured unless `arguments` redirects them. Killed after 60 s.
+  ToolRun run(const std::string& arguments) const;
 
   // A numeric option given a value the tool must refuse ("--tol-mm nan", after other options if
   // need be) and the range ("[0 .. 1]") that the refusal and --help must both show.
@@ -47,7 +55,6 @@ class ToolTest : public ::testing::Test {
 
  private:
   std::string tool_;
-  std::filesystem::path dir_;
 };
 
 }  // namespace ebug::testing

@@ -1,5 +1,6 @@
 #include "ebug/tracking/toml_fields.h"
 
+#include "ebug/tools/input_file.h"
 #include "ebug/tools/number_option.h"
 
 #include <cmath>
@@ -9,13 +10,11 @@
 namespace ebug::basestation::tracking {
 
 std::string read_config_text(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    throw ConfigError(path + ": cannot open the configuration file");
+  try {
+    return tools::read_input_file(path, "the configuration file", tools::kMaxConfigFileBytes);
+  } catch (const tools::InputError& error) {
+    throw ConfigError(error.what());
   }
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
 }
 
 std::string toml_where(const std::string& file, const toml::source_region& where) {

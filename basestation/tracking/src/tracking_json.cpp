@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "ebug/tools/input_file.h"
+
 namespace ebug::basestation::tracking {
 namespace {
 
@@ -101,13 +103,13 @@ std::vector<DetectionFrame> parse_detection_frames(const std::string& json_text,
 }
 
 std::vector<DetectionFrame> load_detection_frames(const std::string& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) {
-    throw InputError(path + ": cannot open the detections file");
+  std::string text;
+  try {
+    text = tools::read_input_file(path, "the detections file", tools::kMaxConfigFileBytes);
+  } catch (const tools::InputError& error) {
+    throw InputError(error.what());
   }
-  std::ostringstream text;
-  text << file.rdbuf();
-  return parse_detection_frames(text.str(), path);
+  return parse_detection_frames(text, path);
 }
 
 json track_to_json(const Track& track) {

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <utility>
 
 namespace ebug::basestation::tracking {
 namespace {
@@ -85,7 +87,8 @@ TEST(TrackingConfig, AFileThatCannotBeOpenedIsNamed) {
     load_tracking_config(path);
     FAIL() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_EQ(std::string(e.what()), path + ": cannot open the configuration file");
+    EXPECT_EQ(std::string(e.what()),
+              path + ": cannot read the configuration file: No such file or directory");
   }
 }
 
@@ -170,12 +173,15 @@ TEST(TrackingConfig, FootprintsAreChecked) {
               HasSubstr("obstacle[0].marker_size_mm: only meaningful with marker_id"));
 }
 
-TEST(TrackingConfig, UnreadableFileIsNamed) {
-  try {
-    load_tracking_config("/nonexistent/arena.toml");
-    FAIL() << "no error";
-  } catch (const ConfigError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("/nonexistent/arena.toml: cannot open"));
+TEST(TrackingConfig, AFolderOrADeviceIsRefusedNotReadForever) {
+  for (const auto& [path, reason] : {std::pair<std::string, std::string>{"/tmp", "it is a folder"},
+                                     {"/dev/zero", "not a file or a pipe (a device)"}}) {
+    try {
+      load_tracking_config(path);
+      FAIL() << path << ": no error";
+    } catch (const ConfigError& error) {
+      EXPECT_EQ(std::string(error.what()), path + ": cannot read the configuration file: " + reason);
+    }
   }
 }
 

@@ -106,6 +106,23 @@ TEST_F(TrackBadInput, ACaptureTimeBeyondInt64IsRefusedNotWrappedToMinusOne) {
   EXPECT_EQ(r.out.find("-1"), std::string::npos) << r.out;
 }
 
+TEST_F(TrackBadInput, ScanInputsThatAreAFolderOrADeviceAreRefusedNotReadForever) {
+  const std::string arena = config();
+  const ebug::testing::ToolRun folder = run("scan --config . --robot 0");
+  EXPECT_EQ(folder.status, kExitUsage) << folder.err;  // CLI11's ExistingFile
+  const ebug::testing::ToolRun device = run("scan --config /dev/zero --robot 0");
+  EXPECT_EQ(device.status, kExitFailed) << device.err;
+  EXPECT_NE(device.err.find("/dev/zero: cannot read the configuration file: not a file or a pipe (a device)"),
+            std::string::npos)
+      << device.err;
+  const ebug::testing::ToolRun detections = run("scan " + arena + "--robot 0 --detections /dev/zero");
+  EXPECT_EQ(detections.status, kExitFailed) << detections.err;
+  EXPECT_NE(
+      detections.err.find("/dev/zero: cannot read the detections file: not a file or a pipe (a device)"),
+      std::string::npos)
+      << detections.err;
+}
+
 TEST_F(TrackBadInput, FamilyTakesOneValueSoTheImagesStayImages) {
   const std::string image = marker_png().string();
   const ebug::testing::ToolRun r = run("detect --family bch " + image + " " + image);

@@ -20,7 +20,8 @@ namespace ebug::basestation::tracking {
 
 constexpr double kMaxConfigLengthMm = 1.0e6;  // 1 km: far beyond any arena, but catches unit mistakes
 
-// The whole text of a configuration file; ConfigError "PATH: cannot open the configuration file".
+// The whole text of a configuration file (tools::read_input_file); ConfigError "PATH: cannot read the
+// configuration file: <reason>" for a missing file, a folder, a device or more than 16 MiB.
 std::string read_config_text(const std::string& path);
 
 // "FILE:LINE:COLUMN" of a place in a TOML file.
