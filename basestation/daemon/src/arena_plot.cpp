@@ -111,7 +111,10 @@ std::string plot_arena(const std::filesystem::path& dir, const ArenaSim& sim, co
   tools::write_output_file(dir / "arena.gp", gp.str());
   const std::string problem = hil::run_gnuplot(dir, "arena.gp", "arena-gnuplot.log");
   if (problem.empty() && !png_complete(dir / "arena.png")) {
-    // gnuplot does not report a full disk: a PNG without its end chunk is a failed write.
+    // gnuplot does not report a full disk: a PNG without its end chunk is a failed write, and the
+    // cut image is not left behind as if it were the picture.
+    std::error_code ignored;
+    std::filesystem::remove(dir / "arena.png", ignored);
     throw tools::OutputError(dir / "arena.png", "the image gnuplot wrote is cut short");
   }
   return problem;

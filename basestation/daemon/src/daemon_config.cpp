@@ -328,22 +328,25 @@ std::optional<core::ShapeKind> shape_from_option(std::string_view name) {
 }
 
 void validate(const CameraModel& model) {
+  // The [sil] keys and ranges of read_sil(), for a model built in code rather than read from a file.
   auto finite_in = [](double value, double low, double high) {
     return std::isfinite(value) && value >= low && value <= high;
   };
   if (model.frame_period_ms < 1 || model.frame_period_ms > 1000)
-    throw ConfigError("camera frame_period_ms must be within 1 .. 1000");
-  if (model.latency_ms > 1000) throw ConfigError("camera latency_ms must be within 0 .. 1000");
-  if (!finite_in(model.noise_mm, 0.0, 100.0)) throw ConfigError("camera noise_mm must be within 0 .. 100");
-  if (!finite_in(model.noise_deg, 0.0, 45.0)) throw ConfigError("camera noise_deg must be within 0 .. 45");
-  if (!finite_in(model.dropout, 0.0, 1.0)) throw ConfigError("camera dropout must be within 0 .. 1");
+    throw ConfigError("camera_period_ms: must be a whole number in [1 .. 1000]");
+  if (model.latency_ms > 1000) throw ConfigError("camera_latency_ms: must be a whole number in [0 .. 1000]");
+  if (!finite_in(model.noise_mm, 0.0, 100.0))
+    throw ConfigError("camera_noise_mm: must be a finite number in [0 .. 100]");
+  if (!finite_in(model.noise_deg, 0.0, 45.0))
+    throw ConfigError("camera_noise_deg: must be a finite number in [0 .. 45]");
+  if (!finite_in(model.dropout, 0.0, 1.0))
+    throw ConfigError("camera_dropout: must be a finite number in [0 .. 1]");
   // Silently ignoring them would make a noisy run look clean.
   if (model.kind == CameraKind::kRender &&
       (model.noise_mm > 0.0 || model.noise_deg > 0.0 || model.dropout > 0.0))
     throw ConfigError(
-        "camera noise_mm, noise_deg and dropout belong to camera \"model\"; camera \"render\" hands over "
-        "what "
-        "the detector reads in the rendered image");
+        "camera_noise_mm, camera_noise_deg and camera_dropout belong to camera \"model\"; camera \"render\" "
+        "hands over what the detector reads in the rendered image");
 }
 
 const char* camera_option_name(CameraKind kind) {
@@ -423,6 +426,11 @@ void finalize_daemon_config(DaemonConfig* config) {
   }
   if (core::drive_geometry_validate(config->drive) != core::Status::kOk) {
     throw ConfigError(file + ": drive: the wheel geometry is not valid");
+  }
+  try {
+    validate(config->sil.camera);  // here, so that a conflict with --camera names the file
+  } catch (const ConfigError& error) {
+    throw ConfigError(file + ": sil." + error.what());
   }
   config->arena.scan.r_scan_mm = static_cast<double>(config->params.r_scan_mm);
   config->arena.scan.body_diameter_mm = static_cast<double>(config->params.body_diameter_mm);

@@ -21,6 +21,7 @@
 #include "ebug/daemon/run_outputs.h"
 #include "ebug/tools/command_line.h"
 #include "ebug/tools/number_option.h"
+#include "ebug/tools/standard_streams.h"
 #include "ebug/tools/output_file.h"
 #include "ebug/tracking/toml_fields.h"
 #include "lab_main.h"
@@ -273,7 +274,9 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("[%^%l%$] %v");
   spdlog::set_level(spdlog::level::from_str(options.log_level));
   try {
-    return run(options);
+    const int status = run(options);
+    ebug::tools::flush_standard_output();  // a summary that did not reach stdout is a failed run
+    return status;
   } catch (const UnsupportedDevice& error) {
     spdlog::error("{}", error.what());
     return kExitUnsupportedDevice;
