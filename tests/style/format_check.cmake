@@ -1,7 +1,7 @@
 cmake_minimum_required(VERSION 3.25)
 # cmake -DCLANG_FORMAT=clang-format -DROOT=<source dir> -P format_check.cmake
 # Fails, naming the files, when any C or C++ source of the project differs from .clang-format.
-set(folders common protocol firmware hil basestation tests)
+set(folders common protocol firmware hil basestation tools_common tests)
 set(files "")
 foreach(folder IN LISTS folders)
   file(GLOB_RECURSE found ${ROOT}/${folder}/*.h ${ROOT}/${folder}/*.hpp ${ROOT}/${folder}/*.c ${ROOT}/${folder}/*.cpp)
