@@ -21,8 +21,8 @@
 #include "ebug/daemon/run_outputs.h"
 #include "ebug/tools/command_line.h"
 #include "ebug/tools/number_option.h"
-#include "ebug/tools/standard_streams.h"
 #include "ebug/tools/output_file.h"
+#include "ebug/tools/standard_streams.h"
 #include "ebug/tracking/toml_fields.h"
 #include "lab_main.h"
 

@@ -293,6 +293,9 @@ TEST(EbugBasestationCli, AResultThatCannotBeWrittenIsAnErrorNamingTheFile) {
         << result.output;
     EXPECT_EQ(result.output.find("results in"), std::string::npos)
         << "no claim of success: " << result.output;
+    if (std::string(name) == "arena.png") {
+      EXPECT_FALSE(fs::exists(fs::symlink_status(out / name))) << "the cut picture is not left as arena.png";
+    }
     fs::remove_all(out);
   }
 }
