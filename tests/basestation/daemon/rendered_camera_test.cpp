@@ -158,10 +158,22 @@ TEST(RenderedCamera, AMarkerOutsideTheImageIsMissingAndTheOthersAreStillRead) {
 }
 
 TEST(RenderedCamera, TheModelCamerasNoiseSettingsAreRefused) {
-  DaemonConfig config = default_daemon_config();
-  config.sil.camera.noise_mm = 2.0;
-  config = render_config(config);
+  // When the configuration is finished, naming its [sil] keys ...
+  DaemonConfig noisy = default_daemon_config();
+  noisy.sil.camera.noise_mm = 2.0;
+  noisy.sil.camera.kind = CameraKind::kRender;
+  try {
+    finalize_daemon_config(&noisy);
+    FAIL() << "noise_mm must not be ignored silently";
+  } catch (const ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find(": sil.camera_noise_mm, camera_noise_deg and camera_dropout"),
+              std::string::npos)
+        << error.what();
+  }
+  // ... and by the camera itself, for a configuration changed after that check.
+  DaemonConfig config = render_config();
   const hil::SilWorld world(sil_world_settings(config));
+  config.sil.camera.noise_mm = 2.0;
   try {
     RenderedCamera camera(config, world);
     FAIL() << "noise_mm must not be ignored silently";
