@@ -1,19 +1,23 @@
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <stdexcept>
 
 #include "ebug/daemon/run_outputs.h"
+#include "ebug/tools/output_file.h"
 
 namespace ebug::basestation::daemon {
 
 TrajectoryWriter::TrajectoryWriter(const std::filesystem::path& path) : out_(path), path_(path) {
   if (!out_) {
-    throw std::runtime_error(path.string() + ": cannot create the trajectory file");
+    throw tools::OutputError(path, std::strerror(errno));
   }
   out_ << "t_s,robot_id,x_mm,y_mm,heading_rad,v_mm_s,omega_rad_s,mode,fp,shape,l_mm,fp_error_mm,ll_lost\n";
 }
 
 void TrajectoryWriter::write_step(const ArenaSim& sim) {
+  errno = 0;  // so that a failed write below leaves its own reason
   char line[256];
   for (const SimRobot& robot : sim.robots()) {
     const core::ControllerOutput& out = robot.output;
@@ -31,7 +35,7 @@ void TrajectoryWriter::write_step(const ArenaSim& sim) {
   }
   out_.flush();
   if (!out_) {
-    throw std::runtime_error(path_.string() + ": writing the trajectory failed");
+    throw tools::OutputError(path_, errno != 0 ? std::strerror(errno) : "a write failed");
   }
 }
 

@@ -109,7 +109,8 @@ TEST_F(BasestationBadInput, AFullDiskUnderTheTrajectoryIsAnErrorNamingIt) {
   fs::create_symlink("/dev/full", dir() / "run" / "trajectory.csv");  // stands for a disk that fills up
   const ebug::testing::ToolRun r = short_run("run");
   EXPECT_EQ(r.status, kExitRunFailed) << r.err;
-  EXPECT_NE(r.err.find("run/trajectory.csv: writing the trajectory failed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("run/trajectory.csv: cannot write: No space left on device"), std::string::npos)
+      << r.err;
   EXPECT_EQ(r.out.find("results in"), std::string::npos) << r.out;
 }
 
