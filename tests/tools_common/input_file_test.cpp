@@ -41,7 +41,7 @@ TEST_F(InputFileTest, AMissingFileAFolderAndADeviceAreRefusedByName) {
   EXPECT_EQ(error_of("/dev/zero", 10), "/dev/zero: cannot read test input: not a file or a pipe (a device)");
 }
 
-TEST_F(InputFileTest, AFileLargerThanTheBoundIsRefusedUnread) {
+TEST_F(InputFileTest, AFileLargerThanTheBoundIsRefused) {
   const fs::path path = write("big.txt", std::string(11, 'x'));
   EXPECT_EQ(error_of(path, 10),
             path.string() + ": cannot read test input: larger than 10 bytes, not a test input");
