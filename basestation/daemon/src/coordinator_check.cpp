@@ -190,8 +190,8 @@ CoordinatorInfo check_coordinator(hil::RadioLink& link, const CoordinatorCheck& 
     // Logged as the links log what they read: escaped (AP=2), whatever the coordinator speaks.
     uint8_t out[protocol::kMaxEncodedFrameBytes];
     size_t size = 0;
-    if (protocol::frame_encode(answer, protocol::ApiMode::kEscaped, protocol::RadioSettings{false}, out,
-                               sizeof out, &size) == protocol::Error::kOk)
+    if (protocol::frame_encode(answer, protocol::ApiMode::kEscaped, out, sizeof out, &size) ==
+        protocol::Error::kOk)
       log_frame(check.log, hil::Direction::kFromRobot, out, size, uint64_t{clock.now_ms()} * 1000u);
   });
   // The queries read the same escaped or not (at_query), so they are logged as they are written.

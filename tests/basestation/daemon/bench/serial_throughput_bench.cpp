@@ -39,8 +39,8 @@ constexpr double kLineBytesS = 115200.0 / 10.0;  // 8N1: start, 8 data, stop bit
 std::vector<uint8_t> encoded(const protocol::XbeeFrame& frame) {
   uint8_t out[protocol::kMaxEncodedFrameBytes];
   size_t size = 0;
-  if (protocol::frame_encode(frame, protocol::ApiMode::kEscaped, protocol::RadioSettings{false}, out,
-                             sizeof out, &size) != protocol::Error::kOk)
+  if (protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof out, &size) !=
+      protocol::Error::kOk)
     throw std::runtime_error("a frame of the bench does not encode");
   return std::vector<uint8_t>(out, out + size);
 }
