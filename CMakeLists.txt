@@ -24,13 +24,14 @@ else()
 endif()
 enable_testing()
 
-# Dependencies point one way: common <- protocol <- firmware <- hil <- basestation; tests on all.
+# Dependencies point one way: common <- protocol <- auth <- firmware <- hil <- basestation; tests on all.
 # tools_common (host only) is what every command-line tool shares: number options, output files.
 add_subdirectory(common)
 if(NOT EBUG_AVR)
   add_subdirectory(tools_common)
 endif()
 add_subdirectory(protocol)
+add_subdirectory(auth)
 add_subdirectory(firmware)
 if(NOT EBUG_AVR)
   add_subdirectory(hil)

@@ -27,6 +27,6 @@ add_custom_target(tidy COMMAND ${PROJECT_SOURCE_DIR}/toolchains/run-tidy ${CMAKE
 
 add_subdirectory(support)
 add_subdirectory(tools_common)
-foreach(part core protocol firmware hil basestation)
+foreach(part core protocol auth firmware hil basestation)
   add_subdirectory(${part})
 endforeach()

@@ -1,0 +1,36 @@
+// AES-CMAC (RFC 4493; NIST SP 800-38B with a 128-bit block) over any BlockCipher: subkey
+// generation, the last block's padding or K1/K2, and verification of a truncated tag. One-shot
+// over a contiguous message, no heap; the same code runs on the eBug and on the host.
+#ifndef EBUG_AUTH_CMAC_H
+#define EBUG_AUTH_CMAC_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "ebug/auth/block_cipher.h"
+
+namespace ebug {
+namespace auth {
+
+// The cipher (keyed) and the two subkeys RFC 4493 derives from it (section 2.3).
+struct CmacKey {
+  BlockCipher cipher;
+  uint8_t k1[kBlockBytes];
+  uint8_t k2[kBlockBytes];
+};
+
+// Derives K1 and K2 from `cipher` (one block encryption).
+void cmac_init(CmacKey* key, const BlockCipher& cipher);
+
+// The full 16-byte MAC of `length` bytes (length 0 allowed).
+void cmac_compute(const CmacKey& key, const uint8_t* message, size_t length, uint8_t mac[kBlockBytes]);
+
+// True when `tag` (its first `tag_length` bytes, 1..16: the MAC's leading bytes, RFC 4493 section
+// 2.4's truncation) is the MAC of the message. Compares every byte whatever the first mismatch.
+bool cmac_verify(const CmacKey& key, const uint8_t* message, size_t length, const uint8_t* tag,
+                 uint8_t tag_length);
+
+}  // namespace auth
+}  // namespace ebug
+
+#endif
