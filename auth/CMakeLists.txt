@@ -8,7 +8,9 @@ ebug_portable_library(ebug_auth
   SOURCES ${EBUG_AUTH_SOURCES}
   DEPENDS ebug_protocol ebug_core)
 
-if(NOT EBUG_AVR)
+if(EBUG_AVR)
+  add_subdirectory(${CMAKE_SOURCE_DIR}/tests/auth/avr ${CMAKE_BINARY_DIR}/tests/auth/avr)
+else()
   # Host: AES-128 from Debian's nettle (toolchains/packages.txt: nettle-dev; docs/references.md) and
   # the base station's key file.
   find_package(PkgConfig REQUIRED)

@@ -4,7 +4,7 @@ file(GLOB EBUG_FIRMWARE_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 ebug_portable_library(ebug_firmware_app
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   SOURCES ${EBUG_FIRMWARE_APP_SOURCES}
-  DEPENDS ebug_protocol ebug_core)
+  DEPENDS ebug_auth ebug_protocol ebug_core)
 
 if(EBUG_AVR)
   include(${CMAKE_CURRENT_SOURCE_DIR}/xmega/image.cmake)
@@ -13,7 +13,7 @@ elseif(NOT EBUG_AVR)
   file(GLOB EBUG_FIRMWARE_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/src/*.cpp)
   add_library(ebug_firmware_host STATIC ${EBUG_FIRMWARE_HOST_SOURCES})
   target_include_directories(ebug_firmware_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host/include)
-  target_link_libraries(ebug_firmware_host PUBLIC ebug_firmware_app)
+  target_link_libraries(ebug_firmware_host PUBLIC ebug_firmware_app ebug_auth_host)
   ebug_host_warnings(ebug_firmware_host)
 
   find_package(CLI11 CONFIG REQUIRED)

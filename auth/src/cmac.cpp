@@ -32,8 +32,11 @@ void cmac_init(CmacKey* key, const BlockCipher& cipher) {
   uint8_t l[kBlockBytes] = {};
   cipher.encrypt(cipher.context, l);
   double_block(l, key->k1);
-  double_block(key->k1, key->k2);
   memset(l, 0, sizeof l);
+}
+
+void cmac_k2(const CmacKey& key, uint8_t k2[kBlockBytes]) {
+  double_block(key.k1, k2);
 }
 
 void cmac_compute(const CmacKey& key, const uint8_t* message, size_t length, uint8_t mac[kBlockBytes]) {
@@ -52,7 +55,9 @@ void cmac_compute(const CmacKey& key, const uint8_t* message, size_t length, uin
     xor_into(mac, key.k1, kBlockBytes);
   } else {
     mac[rest] = static_cast<uint8_t>(mac[rest] ^ 0x80u);
-    xor_into(mac, key.k2, kBlockBytes);
+    uint8_t k2[kBlockBytes];
+    cmac_k2(key, k2);
+    xor_into(mac, k2, kBlockBytes);
   }
   key.cipher.encrypt(key.cipher.context, mac);
 }

@@ -222,6 +222,7 @@ void app_init(App* app, const Hal* hal) {
   if (app->settings_load == SettingsLoad::kCorrupt || app->settings_load == SettingsLoad::kReadError) {
     app->fault_flags |= kFaultSettingsCorrupt;
   }
+  app_auth_init(app);
   const uint8_t reset = hal->reset_cause(hal->context);
   if (reset & kResetWatchdog) app->fault_flags |= kFaultWatchdogReset;
   if (reset & kResetBrownOut) app->fault_flags |= kFaultBrownOutReset;

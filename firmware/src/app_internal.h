@@ -42,14 +42,25 @@ void app_send_pong(App* app, uint32_t token);
 void app_send_telemetry(App* app);
 void app_send_peer_messages(App* app, const core::PeerMessageList& outbox);
 
-// Encodes any message body with this robot's id and the next sequence number.
+// app_auth.cpp: the radio signing.
+// Loads the key block and counters (after the settings) and sets the windows.
+void app_auth_init(App* app);
+// False (and counted in rx_refused) when `bytes`, which passed message_check, must not be acted on:
+// signing is on and its tag is bad, its counter not newer, or it is unsigned and needs a signature.
+bool app_auth_admit(App* app, const uint8_t* bytes, size_t length, const protocol::MessageHeader& header);
+// Signs an encoded message in place when signing is on (capacity must hold 8 more bytes).
+protocol::Error app_auth_sign(App* app, uint8_t* message, size_t* size, size_t capacity);
+
+// Encodes any message body with this robot's id and the next sequence number (signed when signing
+// is on).
 template <class Record>
 bool app_send(App* app, const Record& body, Destination destination) {
   uint8_t payload[protocol::kMaxFrameData];
   size_t size = 0;
-  const protocol::Error error = protocol::message_encode(app->settings.firmware.robot_id, app->tx_sequence,
-                                                         body, payload, sizeof(payload), &size);
+  protocol::Error error = protocol::message_encode(app->settings.firmware.robot_id, app->tx_sequence, body,
+                                                   payload, sizeof(payload), &size);
   app->tx_sequence = static_cast<uint8_t>(app->tx_sequence + 1u);
+  if (error == protocol::Error::kOk) error = app_auth_sign(app, payload, &size, sizeof(payload));
   if (error != protocol::Error::kOk) {
     ++app->counters.tx_failures;
     app->fault_flags |= kFaultTxDropped;

@@ -117,6 +117,7 @@ void handle_message(App* app, const uint8_t* bytes, size_t length, bool reassemb
   if (header.sender_id == protocol::kBaseStationId && !reassembled) {
     protocol::sequence_tracker_add(&app->base_station_rx, header.sequence);
   }
+  if (!app_auth_admit(app, bytes, length, header)) return;
   // One decode buffer for whichever message this is: a stack frame the size of the largest
   // (SENSE, ~470 bytes on the AVR), not of all of them together.
   union Scratch {

@@ -135,6 +135,7 @@ void app_send_telemetry(App* app) {
   t.temperature_c = static_cast<float>(hal.temperature_centi_degc(hal.context)) * 0.01f;
   t.battery_mv = hal.battery_mv(hal.context);
   t.fault_flags = app->fault_flags;
+  t.rx_refused = app->counters.rx_refused;
   app_send(app, t, Destination::kBaseStation);
 }
 
@@ -151,10 +152,12 @@ void app_send_peer_messages(App* app, const core::PeerMessageList& outbox) {
       for (uint8_t i = 0; i < n; ++i) part.items[i] = outbox.items[sent + i];
       uint8_t payload[protocol::kMaxFrameData];
       size_t size = 0;
-      const protocol::Error e = protocol::message_encode(app->settings.firmware.robot_id, app->tx_sequence,
-                                                         part, payload, sizeof(payload), &size);
-      const bool fits = e == protocol::Error::kOk && size <= limit;
+      protocol::Error e = protocol::message_encode(app->settings.firmware.robot_id, app->tx_sequence, part,
+                                                   payload, sizeof(payload), &size);
+      const size_t trailer = app->auth.enabled ? protocol::kMessageSignatureSize : 0u;
+      const bool fits = e == protocol::Error::kOk && size + trailer <= limit;
       if (fits || n == 1) {
+        if (e == protocol::Error::kOk) e = app_auth_sign(app, payload, &size, sizeof(payload));
         app->tx_sequence = static_cast<uint8_t>(app->tx_sequence + 1u);
         if (e == protocol::Error::kOk) {
           app_send_payload(app, payload, size, Destination::kBroadcast);

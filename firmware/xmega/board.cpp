@@ -37,6 +37,7 @@ const Hal kXmegaHal = {
     },
     [](void*) { xmega::watchdog_kick(); },
     [](void*) { return xmega::reset_cause(); },
+    [](void*, const uint8_t key[16], uint8_t block[16]) { xmega::aes128_encrypt(key, block); },
 };
 
 }  // namespace

@@ -39,6 +39,9 @@ bool eeprom_read(uint16_t address, uint8_t* data, uint16_t length);
 bool eeprom_write(uint16_t address, const uint8_t* data, uint16_t length);
 void watchdog_kick();
 
+// board_aes.cpp: the AES crypto engine, one AES-128 block in place.
+void aes128_encrypt(const uint8_t key[16], uint8_t block[16]);
+
 }  // namespace xmega
 }  // namespace firmware
 }  // namespace ebug

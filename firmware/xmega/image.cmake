@@ -14,6 +14,11 @@ ebug_avr_image_checks(ebug-firmware FLASH_MAX 65536 RAM_MAX 4096 EEPROM_MAX 2048
 ebug_avr_share_check(protocol-in-firmware IMAGE ebug-firmware NAMESPACE ebug::protocol
   FLASH_MAX 8192 RAM_MAX 512)
 
+# The radio signing's own share (ebug::auth: CMAC, signed trailer, replay window; the AES is the
+# XMEGA's engine, so no software AES is linked here): 1.5 KiB of flash, no static RAM of its own
+# (the key, subkey and windows are the App's). tests/auth/avr checks it with the software AES.
+ebug_avr_share_check(auth-in-firmware IMAGE ebug-firmware NAMESPACE ebug::auth FLASH_MAX 1536 RAM_MAX 64)
+
 # --- flash: avrdude over PDI ------------------------------------------------------------------
 find_program(EBUG_AVRDUDE avrdude)
 set(EBUG_AVRDUDE_PART "x128a1" CACHE STRING "avrdude part id of the eBug MCU")

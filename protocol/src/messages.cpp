@@ -28,7 +28,8 @@ const MessageRecord kMessageRecords[] EBUG_FLASH = {
 
 Error decode_body(const uint8_t* bytes, size_t length, uint8_t record, void* body) {
   memset(body, 0, layout_record_size(kMessageSetOps.op, record));
-  ByteReader r(bytes + kMessageHeaderSize, length - kMessageOverhead, Error::kMessageTooShort);
+  const size_t trailer = message_signed(bytes) ? kMessageOverhead + kMessageSignatureSize : kMessageOverhead;
+  ByteReader r(bytes + kMessageHeaderSize, length - trailer, Error::kMessageTooShort);
   layout_read(r, kMessageSetOps.op, record, body);
   if (!r.ok()) {
     return r.error;
@@ -92,11 +93,12 @@ Error message_check(const uint8_t* bytes, size_t length, MessageHeader* header) 
     return Error::kMessageTooShort;
   }
   header->version = bytes[0];
-  header->type = static_cast<MessageType>(bytes[1]);
+  const uint8_t type = static_cast<uint8_t>(bytes[1] & ~kMessageSignedFlag);
+  header->type = static_cast<MessageType>(type);
   header->sender_id = bytes[2];
   header->sequence = bytes[3];
   header->schema_hash = static_cast<uint16_t>(bytes[4] | (bytes[5] << 8));
-  if (length < kMessageOverhead) {
+  if (length < (message_signed(bytes) ? kMessageOverhead + kMessageSignatureSize : kMessageOverhead)) {
     return Error::kMessageTooShort;
   }
   const size_t crc_at = length - kMessageCrcSize;
@@ -110,7 +112,7 @@ Error message_check(const uint8_t* bytes, size_t length, MessageHeader* header) 
   if (header->schema_hash != kSchemaHash) {
     return Error::kSchemaMismatch;
   }
-  return message_type_known(bytes[1]) ? Error::kOk : Error::kUnknownMessageType;
+  return message_type_known(type) ? Error::kOk : Error::kUnknownMessageType;
 }
 
 Error message_decode_any(const uint8_t* bytes, size_t length, AnyMessage* message) {

@@ -91,7 +91,9 @@ class CmacVectors : public ::testing::TestWithParam<bool> {
 TEST_P(CmacVectors, Rfc4493Subkeys) {
   const CmacKey k = key(v::kRfcKey);
   EXPECT_EQ(block_of(k.k1), block_of(v::kRfcK1));
-  EXPECT_EQ(block_of(k.k2), block_of(v::kRfcK2));
+  std::array<uint8_t, 16> k2{};
+  cmac_k2(k, k2.data());
+  EXPECT_EQ(k2, block_of(v::kRfcK2));
 }
 
 TEST_P(CmacVectors, Rfc4493Examples) {

@@ -1,5 +1,7 @@
 #include "ebug/auth/nettle_cipher.h"
 
+#include <nettle/aes.h>
+
 #include <sys/stat.h>
 
 #include <cctype>
@@ -32,12 +34,14 @@ int hex_digit(char c) {
 
 }  // namespace
 
-NettleAes128::NettleAes128(const Key& key) {
-  aes128_set_encrypt_key(&context_, key.data());
+NettleAes128::NettleAes128(const Key& key) : context_(std::make_unique<aes128_ctx>()) {
+  aes128_set_encrypt_key(context_.get(), key.data());
 }
 
+NettleAes128::~NettleAes128() = default;
+
 BlockCipher NettleAes128::cipher() {
-  return BlockCipher{&context_, nettle_encrypt};
+  return BlockCipher{context_.get(), nettle_encrypt};
 }
 
 HostCmac::HostCmac(const Key& key) : aes_(key) {

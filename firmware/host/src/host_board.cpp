@@ -1,5 +1,7 @@
 #include "ebug/firmware/host_board.h"
 
+#include "ebug/auth/nettle_cipher.h"
+
 #include <algorithm>
 
 namespace ebug::firmware {
@@ -68,6 +70,14 @@ HostBoard::HostBoard(const HostBoardConfig& config)
   };
   hal_.watchdog_kick = [](void* c) { ++self(c).watchdog_kicks_; };
   hal_.reset_cause = [](void* c) { return self(c).reset_cause_; };
+  // nettle's AES-128 (auth/host): the host stands in for the XMEGA's AES engine.
+  hal_.aes128_encrypt_block = [](void*, const uint8_t key[16], uint8_t block[16]) {
+    auth::Key k{};
+    std::copy_n(key, k.size(), k.begin());
+    auth::NettleAes128 aes(k);
+    const auth::BlockCipher cipher = aes.cipher();
+    cipher.encrypt(cipher.context, block);
+  };
 }
 
 uint64_t HostBoard::now_tick() const {

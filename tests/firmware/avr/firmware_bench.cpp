@@ -82,6 +82,7 @@ const Hal kBenchHal = {
     bench_eeprom_write,
     [](void*) {},
     [](void*) { return static_cast<uint8_t>(ebug::firmware::kResetPowerOn); },
+    nullptr,  // no AES: the bench runs with signing off (the auth bench measures signing)
 };
 
 // Queues RF data as a Zigbee RX frame (API mode 2) for the next poll.

@@ -129,7 +129,7 @@ int main() {
     cycle_mark_begin(5);
     message_encode(1, static_cast<uint8_t>(repeat), g_telemetry, wire, sizeof(wire), &size);
     cycle_mark_end();
-    bench_check(size == kMessageOverhead + 33, 5);
+    bench_check(size == kMessageOverhead + 35, 5);
   }
   bench_check(g_frames == kRepeats * 2 * kStreamFrames, 6);
   // Stream sizes for the report: GPIOR1/2 are free I/O registers simavr shows in a dump; the bench

@@ -12,15 +12,18 @@
 namespace ebug {
 namespace auth {
 
-// The cipher (keyed) and the two subkeys RFC 4493 derives from it (section 2.3).
+// The cipher (keyed) and the first subkey RFC 4493 derives from it (section 2.3); K2 is K1 doubled
+// once more, computed when a message needs it (16 bytes of RAM fewer on the eBug).
 struct CmacKey {
   BlockCipher cipher;
   uint8_t k1[kBlockBytes];
-  uint8_t k2[kBlockBytes];
 };
 
-// Derives K1 and K2 from `cipher` (one block encryption).
+// Derives K1 from `cipher` (one block encryption).
 void cmac_init(CmacKey* key, const BlockCipher& cipher);
+
+// K2 of RFC 4493 section 2.3 (K1 doubled in GF(2^128)).
+void cmac_k2(const CmacKey& key, uint8_t k2[kBlockBytes]);
 
 // The full 16-byte MAC of `length` bytes (length 0 allowed).
 void cmac_compute(const CmacKey& key, const uint8_t* message, size_t length, uint8_t mac[kBlockBytes]);

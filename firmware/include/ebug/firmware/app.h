@@ -33,10 +33,13 @@
 
 #include <stdint.h>
 
+#include "ebug/auth/cmac.h"
+#include "ebug/auth/signed_message.h"
 #include "ebug/core/controller.h"
 #include "ebug/core/observation.h"
 #include "ebug/core/peer_message.h"
 #include "ebug/core/shape.h"
+#include "ebug/firmware/auth_store.h"
 #include "ebug/firmware/hal.h"
 #include "ebug/firmware/settings.h"
 #include "ebug/firmware/settings_store.h"
@@ -80,6 +83,9 @@ enum FaultFlag : uint16_t {
   kFaultLeaderLost = 1u << 10,      // onboard follower sees none of its local leaders
   kFaultTxDropped = 1u << 11,       // a frame did not fit the UART transmit buffer or the radio
   kFaultShapeRejected = 1u << 12,   // a FORMATION_SHAPE could not be stored
+  // Signing is on but cannot work: the key block or the counters in EEPROM are corrupt, a counter
+  // could not be stored, or the board has no AES. Every command that needs a signature is refused.
+  kFaultAuth = 1u << 13,
 };
 
 // Built-in shapes are generated on demand; custom shapes need storage (about 300 bytes each).
@@ -104,6 +110,21 @@ struct AppCounters {
   uint16_t tx_failures;    // frames that did not fit the UART buffer, failed to encode, or the radio
                            // reported as not delivered (TX status)
   uint16_t control_steps;  // onboard control steps run
+  uint16_t rx_refused;     // messages refused by the signing check: bad tag, replayed, or unsigned
+                           // where a signature is needed (TELEMETRY rx_refused)
+};
+
+// The radio signing (app_auth.cpp; docs/protocol.md, "Signed messages").
+struct AppAuth {
+  bool enabled;  // the EEPROM key block turns signing on
+  bool ready;    // and there is a key, valid counters and an AES engine: commands can be verified
+  uint8_t key[auth::kKeyBytes];
+  auth::CmacKey cmac;
+  auth::ReplayWindow base_station;         // counters of the base station's messages
+  uint32_t peer_newest[core::kMaxRobots];  // newest PEER counter of each robot (0: none since boot)
+  uint32_t tx_counter;                     // the last counter this robot signed with
+  AuthCounters stored;                     // what the EEPROM holds
+  uint8_t next_slot;
 };
 
 struct App {
@@ -114,6 +135,7 @@ struct App {
   AppState requested_mode;  // kOffboard or kOnboard (CONFIG)
   uint16_t fault_flags;
   AppCounters counters;
+  AppAuth auth;
 
   StepperDrive drive;
   protocol::XbeeParser parser;

@@ -78,6 +78,12 @@ struct Hal {
 
   // ResetCause bits of the last reset.
   uint8_t (*reset_cause)(void* context);
+
+  // AES-128 forward cipher of one block in place under `key` (the radio signing's CMAC, auth/):
+  // the XMEGA's AES crypto engine on the eBug, nettle on the host. May be null: a board without
+  // it cannot sign, and a robot whose settings turn signing on then refuses every command that
+  // needs a signature (docs/protocol.md, "Signed messages").
+  void (*aes128_encrypt_block)(void* context, const uint8_t key[16], uint8_t block[16]);
 };
 
 }  // namespace firmware

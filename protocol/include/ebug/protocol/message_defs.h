@@ -131,7 +131,8 @@
   F(U16, tx_failures)               \
   F(CentiDegC, temperature_c)       \
   F(U16, battery_mv)                \
-  F(U16, fault_flags)
+  F(U16, fault_flags)               \
+  F(U16, rx_refused)
 
 #define EBUG_RECORD_ScanBeam(F, A) F(MmU16, range_mm)
 

@@ -27,7 +27,17 @@ constexpr uint8_t kProtocolVersion = 1;
 constexpr uint8_t kMessageHeaderSize = 6;
 constexpr uint8_t kMessageCrcSize = 2;
 constexpr uint8_t kMessageOverhead = kMessageHeaderSize + kMessageCrcSize;
-constexpr uint8_t kBaseStationId = 0xFE;  // sender id of the base station (robots use 0 .. kMaxRobots-1)
+constexpr uint8_t kBaseStationId = 0xFE;
+
+// Signed messages (auth/, docs/protocol.md "Signed messages"): bit 7 of the type byte set, and between
+// body and CRC a u32le counter and the first kMessageTagSize bytes of an AES-128-CMAC over every
+// byte before the tag. This library only decodes them (the body ends before the trailer); auth/
+// signs and verifies.
+constexpr uint8_t kMessageSignedFlag = 0x80;
+constexpr uint8_t kMessageCounterSize = 4;
+constexpr uint8_t kMessageTagSize = 4;
+constexpr uint8_t kMessageSignatureSize =
+    kMessageCounterSize + kMessageTagSize;  // sender id of the base station (robots use 0 .. kMaxRobots-1)
 
 constexpr uint16_t kMaxScanBeams = 360;  // one beam per degree
 // Chunk bytes per FRAGMENT: a Zigbee broadcast (92) minus the message overhead and the fragment's
@@ -84,6 +94,11 @@ enum class MessageType : uint8_t { EBUG_MESSAGES(EBUG_MESSAGE_ENUMERATOR) };
 
 constexpr uint32_t message_set_schema() {
   uint32_t hash = schema_mix_u32(kSchemaSeed, kProtocolVersion);
+  // The signed form's trailer is part of the wire format.
+  hash = schema_mix_str(hash, "signed: type|0x80, body, u32le counter, aes128-cmac tag");
+  hash = schema_mix_u32(hash, kMessageSignedFlag);
+  hash = schema_mix_u32(hash, kMessageCounterSize);
+  hash = schema_mix_u32(hash, kMessageTagSize);
 #define EBUG_SCHEMA_MESSAGE(id, Record, Name, json) \
   hash = schema_mix_u32(hash, id);                  \
   hash = schema_mix_str(hash, #json);               \
@@ -98,7 +113,7 @@ constexpr uint16_t kSchemaHash = schema_fold(message_set_schema());
 
 struct MessageHeader {
   uint8_t version;
-  MessageType type;
+  MessageType type;  // without kMessageSignedFlag (message_signed() tells)
   uint8_t sender_id;
   uint8_t sequence;
   uint16_t schema_hash;
@@ -106,7 +121,13 @@ struct MessageHeader {
 
 bool message_type_known(uint8_t type);
 
-// Checks length, CRC, version, schema hash and type, in that order, and fills `header` from the
+// True when the message carries the signed trailer (kMessageSignedFlag in its type byte).
+inline bool message_signed(const uint8_t* bytes) {
+  return (bytes[1] & kMessageSignedFlag) != 0;
+}
+
+// Checks length, CRC, version, schema hash and type, in that order (a signed message must hold
+// its trailer; its tag is auth/'s to check), and fills `header` from the
 // first six bytes whenever there are that many (so an error can name the peer's version and hash).
 Error message_check(const uint8_t* bytes, size_t length, MessageHeader* header);
 

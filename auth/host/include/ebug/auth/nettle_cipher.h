@@ -3,14 +3,17 @@
 #ifndef EBUG_AUTH_NETTLE_CIPHER_H
 #define EBUG_AUTH_NETTLE_CIPHER_H
 
-#include <nettle/aes.h>
-
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 
 #include "ebug/auth/block_cipher.h"
 #include "ebug/auth/cmac.h"
+
+// nettle's key schedule, kept out of this header: nettle's headers define macros such as
+// aes128_encrypt that would rename members of the same name in every file including this one.
+struct aes128_ctx;
 
 namespace ebug::auth {
 
@@ -20,12 +23,13 @@ using Key = std::array<uint8_t, kKeyBytes>;
 class NettleAes128 {
  public:
   explicit NettleAes128(const Key& key);
+  ~NettleAes128();
   NettleAes128(const NettleAes128&) = delete;
   NettleAes128& operator=(const NettleAes128&) = delete;
   BlockCipher cipher();
 
  private:
-  aes128_ctx context_{};
+  std::unique_ptr<aes128_ctx> context_;
 };
 
 // A CMAC key over nettle's AES: what the base station, ebug-frame and the SIL boards sign with.
