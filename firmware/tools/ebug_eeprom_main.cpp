@@ -1,6 +1,7 @@
 // ebug-eeprom: writes and reads the eBug's settings EEPROM image (robot id, wheel geometry,
 // stepper limits, timeouts and the core's parameters) as Intel HEX for avrdude.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -10,7 +11,9 @@
 #include <string>
 #include <vector>
 
+#include "ebug/auth/nettle_cipher.h"
 #include "ebug/core/params.h"
+#include "ebug/firmware/auth_store.h"
 #include "ebug/firmware/intel_hex.h"
 #include "ebug/firmware/settings.h"
 #include "ebug/firmware/settings_store.h"
@@ -83,7 +86,8 @@ void print_settings(const Settings& s) {
   }
 }
 
-int run_make(const std::vector<std::string>& assignments, const std::string& output) {
+int run_make(const std::vector<std::string>& assignments, const std::string& output,
+             const std::string& key_file) {
   Settings settings = ebug::firmware::default_settings();
   for (const std::string& a : assignments) {
     const std::string error = apply_assignment(&settings, a);
@@ -97,16 +101,34 @@ int run_make(const std::vector<std::string>& assignments, const std::string& out
                  "r_stop_mm < r_wf_mm < r_avoid_mm <= r_scan_mm, omega_min_rad_s <= omega_max_rad_s)\n";
     return kExitMakeFailed;
   }
-  uint8_t image[ebug::firmware::kSettingsImageMax];
-  const uint16_t length = ebug::firmware::settings_image_encode(settings, image);
+  std::vector<uint8_t> image(ebug::firmware::kSettingsImageMax);
+  uint16_t length = ebug::firmware::settings_image_encode(settings, image.data());
+  if (!key_file.empty()) {
+    // The key block after the settings (erased bytes between): signing on with the network key.
+    ebug::firmware::AuthSettings auth{};
+    try {
+      const ebug::auth::Key key = ebug::auth::read_key_file(key_file);
+      std::copy(key.begin(), key.end(), auth.key);
+    } catch (const std::runtime_error& e) {
+      std::cerr << "ebug-eeprom: --key-file: " << e.what() << "\n";
+      return kExitMakeFailed;
+    }
+    auth.flags = ebug::firmware::kAuthSigning;
+    image.resize(ebug::firmware::kAuthKeyAddress + ebug::firmware::kAuthKeyImageSize, 0xFF);
+    std::fill(image.begin() + length, image.begin() + ebug::firmware::kAuthKeyAddress, 0xFF);
+    ebug::firmware::auth_key_image_encode(auth, image.data() + ebug::firmware::kAuthKeyAddress);
+    std::fill(std::begin(auth.key), std::end(auth.key), 0);
+    length = static_cast<uint16_t>(image.size());
+  }
   try {
-    ebug::tools::write_output_file(output, ebug::firmware::intel_hex_encode({image, length}));
+    ebug::tools::write_output_file(output, ebug::firmware::intel_hex_encode({image.data(), length}));
   } catch (const ebug::tools::OutputError& e) {
     std::cerr << "ebug-eeprom: " << e.what() << "\n";
     return kExitMakeFailed;
   }
-  std::printf("wrote %s: %u bytes of settings for robot %u\n", output.c_str(), unsigned{length},
-              unsigned{settings.firmware.robot_id});
+  std::printf("wrote %s: %u bytes of settings for robot %u%s\n", output.c_str(), unsigned{length},
+              unsigned{settings.firmware.robot_id},
+              key_file.empty() ? "" : ", radio signing on (key not shown)");
   std::printf("write it with: avrdude -p x128a1 -c atmelice_pdi -P usb -U eeprom:w:%s:i\n", output.c_str());
   return 0;
 }
@@ -130,6 +152,23 @@ int run_show(const std::string& input) {
     std::printf("the robot would run on default settings:\n");
   }
   print_settings(settings);
+  // The key block, if the image reaches it; the key itself is never printed.
+  ebug::firmware::AuthSettings auth{};
+  const bool has_block =
+      hex.bytes.size() >= ebug::firmware::kAuthKeyAddress + ebug::firmware::kAuthKeyImageSize;
+  const auto auth_load =
+      has_block ? ebug::firmware::auth_key_image_decode(hex.bytes.data() + ebug::firmware::kAuthKeyAddress,
+                                                        ebug::firmware::kAuthKeyImageSize, &auth)
+                : ebug::firmware::AuthLoad::kBlank;
+  std::fill(std::begin(auth.key), std::end(auth.key), 0);
+  if (auth_load == ebug::firmware::AuthLoad::kCorrupt) {
+    std::printf("radio signing: key block corrupt (the robot would refuse every signed command)\n");
+    return kExitNotValid;
+  }
+  std::printf("radio signing: %s\n",
+              auth_load == ebug::firmware::AuthLoad::kLoaded && (auth.flags & ebug::firmware::kAuthSigning)
+                  ? "on (key set, not shown)"
+                  : "off");
   return load == ebug::firmware::SettingsLoad::kLoaded ? 0 : kExitNotValid;
 }
 
@@ -149,6 +188,10 @@ int main(int argc, char** argv) {
   make->add_option("--set", assignments,
                    "NAME=VALUE, e.g. robot_id=3 or wheel_diameter_mm=41.5 (repeatable)");
   make->add_option("-o,--output", output, "Intel HEX file to write")->required();
+  std::string key_file;
+  make->add_option("--key-file", key_file,
+                   "turn radio signing on with the AES-128 network key in FILE (32 hex digits, mode 600; the "
+                   "base station's key file); the key goes into the image's key block and is never printed");
 
   std::string input;
   CLI::App* show = app.add_subcommand(
@@ -157,7 +200,7 @@ int main(int argc, char** argv) {
   show->add_option("file", input, "Intel HEX file to read")->required();
 
   if (const std::optional<int> status = ebug::tools::parse_command_line(app, argc, argv)) return *status;
-  const int status = *make ? run_make(assignments, output) : run_show(input);
+  const int status = *make ? run_make(assignments, output, key_file) : run_show(input);
   try {
     ebug::tools::flush_standard_output();  // show's settings, or make's "wrote", must not vanish
   } catch (const ebug::tools::OutputError& e) {

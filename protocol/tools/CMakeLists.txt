@@ -5,7 +5,8 @@ find_package(CLI11 REQUIRED)
 
 add_library(ebug_frame_tool STATIC hex.cpp frame_json.cpp message_json.cpp frame_tool.cpp schema_doc.cpp)
 target_include_directories(ebug_frame_tool PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(ebug_frame_tool PUBLIC ebug_protocol nlohmann_json::nlohmann_json)
+# ebug_auth_host: signing and verifying with --key-file (auth/ builds on protocol/; host tool only).
+target_link_libraries(ebug_frame_tool PUBLIC ebug_protocol ebug_auth_host nlohmann_json::nlohmann_json)
 ebug_host_warnings(ebug_frame_tool)
 
 add_executable(ebug-frame ebug_frame_main.cpp)

@@ -1,9 +1,12 @@
 // ebug-frame: decode and encode XBee API frames and the eBug messages inside them.
 #include <CLI/CLI.hpp>
 #include <iostream>
+#include <memory>
 #include <optional>
 #include <sstream>
+#include <string>
 
+#include "ebug/auth/nettle_cipher.h"
 #include "ebug/tools/command_line.h"
 #include "ebug/tools/standard_streams.h"
 #include "frame_tool.h"
@@ -56,6 +59,12 @@ int main(int argc, char** argv) {
       "when every frame was good, 1 otherwise.");
   decode->add_flag("--escaped", decode_escaped, "API mode 2 (AP=2, escaped); default API mode 1");
   decode->add_flag("--hex", hex_input, "stdin is hex text (whitespace between bytes allowed), not raw bytes");
+  std::string decode_key_file;
+  decode->add_option(
+      "--key-file", decode_key_file,
+      "verify signed messages with the AES-128 network key in FILE (32 hex digits, mode 600) and "
+      "add \"auth\": \"ok\" | \"bad\" | \"replayed\" (a counter of that sender seen before in the "
+      "stream) | \"unsigned\" to each message; bad and replayed ones are errors");
 
   bool encode_escaped = false;
   CLI::App* encode = app.add_subcommand(
@@ -66,13 +75,31 @@ int main(int argc, char** argv) {
       "\"sequence\":..,\"body\":{..}}) or 'stock'; absent fields are zero. Errors go to stderr as 'line N: "
       "...'; exit status 0 when every line encoded, 1 otherwise.");
   encode->add_flag("--escaped", encode_escaped, "API mode 2 (AP=2, escaped); default API mode 1");
+  std::string encode_key_file;
+  encode->add_option(
+      "--key-file", encode_key_file,
+      "sign every message that has a \"counter\" (1..4294967295) with the AES-128 network key in "
+      "FILE (32 hex digits, mode 600); messages without one stay unsigned");
 
   app.add_subcommand("schema", "Print the byte tables of every frame, message and stock packet (Markdown).");
 
   if (const std::optional<int> status = ebug::tools::parse_command_line(app, argc, argv)) return *status;
 
+  // The key file is read (and its permissions checked) only when given; its errors exit 1.
+  std::unique_ptr<ebug::auth::HostCmac> cmac;
+  const std::string& key_file = decode->parsed() ? decode_key_file : encode_key_file;
+  if (!key_file.empty()) {
+    try {
+      cmac = std::make_unique<ebug::auth::HostCmac>(ebug::auth::read_key_file(key_file));
+    } catch (const std::exception& e) {
+      std::cerr << "ebug-frame: " << e.what() << "\n";
+      return kExitFailed;
+    }
+  }
+  const ebug::auth::CmacKey* key = cmac ? &cmac->key() : nullptr;
   if (decode->parsed()) {
     tools::DecodeOptions options;
+    options.key = key;
     options.mode = decode_escaped ? ApiMode::kEscaped : ApiMode::kUnescaped;
     options.hex_input = hex_input;
     return run_on_standard_streams(
@@ -81,7 +108,7 @@ int main(int argc, char** argv) {
   if (encode->parsed()) {
     const ApiMode mode = encode_escaped ? ApiMode::kEscaped : ApiMode::kUnescaped;
     return run_on_standard_streams(
-        [&](std::istream& in) { return tools::run_encode(in, std::cout, std::cerr, mode); });
+        [&](std::istream& in) { return tools::run_encode(in, std::cout, std::cerr, mode, key); });
   }
   return run_on_standard_streams([](std::istream&) {
     tools::print_schema_markdown(std::cout);

@@ -2,6 +2,7 @@
 
 #include <iostream>
 #include <iterator>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -19,6 +20,7 @@ namespace {
 struct DecodeSession {
   std::ostream& out;
   std::ostream& err;
+  FrameAuth* auth;
   size_t offset = 0;  // of the byte being fed
   bool all_good = true;
 
@@ -31,7 +33,7 @@ struct DecodeSession {
 void on_frame(void* context, const uint8_t* frame_data, uint16_t length) {
   auto* session = static_cast<DecodeSession*>(context);
   std::vector<std::string> errors;
-  const Json json = decode_frame_json(frame_data, length, &errors);
+  const Json json = decode_frame_json(frame_data, length, &errors, session->auth);
   for (const std::string& e : errors) {
     session->error(e);
   }
@@ -61,13 +63,46 @@ std::string message_error(Error error, const MessageHeader& header) {
 // Finds what the RF data holds. A message whose CRC matches is an eBug message (so version, schema
 // and type errors are real errors); one that starts like an eBug message but fails the CRC is a
 // corrupted one; otherwise it may be a stock eBug packet, or opaque data.
-void decode_rf_data(const XbeeFrame& frame, Json* json, std::vector<std::string>* errors) {
+// The signed trailer's counter and, with a key, the verdict on the tag and counter.
+void add_signature(const XbeeFrame& frame, const MessageHeader& header, Json* message, FrameAuth* auth,
+                   std::vector<std::string>* errors) {
+  const bool is_signed = message_signed(frame.data);
+  uint32_t counter = 0;
+  if (is_signed) {
+    const size_t at = frame.data_length - kMessageCrcSize - kMessageSignatureSize;
+    counter = static_cast<uint32_t>(frame.data[at]) | static_cast<uint32_t>(frame.data[at + 1]) << 8 |
+              static_cast<uint32_t>(frame.data[at + 2]) << 16 |
+              static_cast<uint32_t>(frame.data[at + 3]) << 24;
+    (*message)["counter"] = counter;
+  }
+  if (auth == nullptr || auth->key == nullptr) return;
+  auth::Verdict verdict = auth::message_verify(frame.data, frame.data_length, *auth->key, &counter);
+  if (verdict == auth::Verdict::kOk) {
+    auto [window, fresh_sender] = auth->windows.try_emplace(header.sender_id);
+    if (fresh_sender) auth::replay_window_init(&window->second, 0);
+    if (auth::replay_fresh(window->second, counter)) {
+      auth::replay_accept(&window->second, counter);
+    } else {
+      verdict = auth::Verdict::kReplayed;
+    }
+  }
+  (*message)["auth"] = auth::verdict_name(verdict);
+  if (verdict == auth::Verdict::kBad)
+    errors->push_back("eBug message: signature does not match the key (auth bad)");
+  if (verdict == auth::Verdict::kReplayed) {
+    errors->push_back("eBug message: counter " + std::to_string(counter) + " of sender " +
+                      std::to_string(header.sender_id) + " was seen before (auth replayed)");
+  }
+}
+
+void decode_rf_data(const XbeeFrame& frame, Json* json, std::vector<std::string>* errors, FrameAuth* auth) {
   static AnyMessage message;  // large; one decode at a time
   const Error checked = message_check(frame.data, frame.data_length, &message.header);
   if (checked == Error::kOk) {
     const Error decoded = message_decode_any(frame.data, frame.data_length, &message);
     if (decoded == Error::kOk) {
       (*json)["message"] = message_to_json(message);
+      add_signature(frame, message.header, &(*json)["message"], auth, errors);
     } else {
       errors->push_back(message_error(decoded, message.header));
     }
@@ -75,7 +110,8 @@ void decode_rf_data(const XbeeFrame& frame, Json* json, std::vector<std::string>
   }
   const bool crc_matched = checked != Error::kBadCrc && checked != Error::kMessageTooShort;
   const bool looks_like_message = frame.data_length >= kMessageOverhead &&
-                                  frame.data[0] == kProtocolVersion && message_type_known(frame.data[1]);
+                                  frame.data[0] == kProtocolVersion &&
+                                  message_type_known(frame.data[1] & ~kMessageSignedFlag);
   if (crc_matched || (checked == Error::kBadCrc && looks_like_message)) {
     errors->push_back(message_error(checked, message.header));
     return;
@@ -88,7 +124,8 @@ void decode_rf_data(const XbeeFrame& frame, Json* json, std::vector<std::string>
 
 }  // namespace
 
-Json decode_frame_json(const uint8_t* frame_data, uint16_t length, std::vector<std::string>* errors) {
+Json decode_frame_json(const uint8_t* frame_data, uint16_t length, std::vector<std::string>* errors,
+                       FrameAuth* auth) {
   XbeeFrame frame;
   const Error decoded = frame_decode(frame_data, length, &frame);
   if (decoded != Error::kOk) {
@@ -100,7 +137,7 @@ Json decode_frame_json(const uint8_t* frame_data, uint16_t length, std::vector<s
   }
   Json json = frame_to_json(frame);
   if (frame_carries_rf_data(frame.type) && frame.data_length > 0) {
-    decode_rf_data(frame, &json, errors);
+    decode_rf_data(frame, &json, errors, auth);
   }
   return json;
 }
@@ -122,7 +159,8 @@ std::string payload_warning(const XbeeFrame& frame) {
   return "";
 }
 
-std::vector<uint8_t> encode_frame_json(const Json& json, ApiMode mode, std::vector<std::string>* warnings) {
+std::vector<uint8_t> encode_frame_json(const Json& json, ApiMode mode, std::vector<std::string>* warnings,
+                                       const auth::CmacKey* key) {
   std::vector<uint8_t> data;
   XbeeFrame frame = frame_from_json(json, &data);
   const bool has_message = json.contains("message");
@@ -135,8 +173,24 @@ std::vector<uint8_t> encode_frame_json(const Json& json, ApiMode mode, std::vect
   Error error = Error::kOk;
   if (has_message) {
     static AnyMessage message;
-    message_from_json(json["message"], &message);
+    Json body = json["message"];
+    std::optional<uint32_t> counter;
+    if (body.is_object()) {
+      if (const auto it = body.find("counter"); it != body.end()) {
+        if (!it->is_number_integer() || it->get<int64_t>() < 1 || it->get<int64_t>() > 0xFFFFFFFFll) {
+          throw std::invalid_argument("message.counter: expected an integer 1..4294967295");
+        }
+        if (key == nullptr) throw std::invalid_argument("message.counter: signing needs --key-file");
+        counter = static_cast<uint32_t>(it->get<int64_t>());
+        body.erase(it);
+      }
+      body.erase("auth");  // decode's verdict, not data
+    }
+    message_from_json(body, &message);
     error = message_encode_any(message, payload.data(), payload.size(), &size);
+    if (error == Error::kOk && counter) {
+      error = auth::message_sign(payload.data(), size, payload.size(), *counter, *key, &size);
+    }
   } else if (has_stock) {
     StockPacket stock;
     stock_from_json(json["stock"], &stock);
@@ -185,7 +239,9 @@ int run_decode(std::istream& in, std::ostream& out, std::ostream& err, const Dec
   } else {
     bytes.assign(input.begin(), input.end());
   }
-  DecodeSession session{out, err};
+  FrameAuth auth;
+  auth.key = options.key;
+  DecodeSession session{out, err, &auth};
   static XbeeParser parser;
   xbee_parser_init(&parser, options.mode, on_frame, on_error, &session);
   for (; session.offset < bytes.size(); ++session.offset) {
@@ -195,7 +251,8 @@ int run_decode(std::istream& in, std::ostream& out, std::ostream& err, const Dec
   return session.all_good ? 0 : 1;
 }
 
-int run_encode(std::istream& in, std::ostream& out, std::ostream& err, ApiMode mode) {
+int run_encode(std::istream& in, std::ostream& out, std::ostream& err, ApiMode mode,
+               const auth::CmacKey* key) {
   bool all_good = true;
   std::string line;
   for (size_t number = 1; std::getline(in, line); ++number) {
@@ -205,7 +262,7 @@ int run_encode(std::istream& in, std::ostream& out, std::ostream& err, ApiMode m
     try {
       const Json json = Json::parse(line);
       std::vector<std::string> warnings;
-      out << to_hex(encode_frame_json(json, mode, &warnings)) << "\n";
+      out << to_hex(encode_frame_json(json, mode, &warnings, key)) << "\n";
       for (const std::string& warning : warnings) {
         err << "line " << number << ": warning: " << warning << "\n";
       }

@@ -25,3 +25,7 @@ ebug_expect_failure(ebug_eeprom_show_blank EXPECT "erased.eep: .* the robot woul
   COMMAND ${EBUG_EEPROM_TOOL} show ${EBUG_EEPROM_DIR}/erased.eep)
 set_tests_properties(ebug_eeprom_make ebug_eeprom_show ebug_eeprom_rejects_out_of_range
   ebug_eeprom_rejects_unknown_name ebug_eeprom_show_blank PROPERTIES LABELS "firmware_tests;firmware")
+
+# ebug-eeprom make --key-file / show: the signing key block (tests/firmware/ebug_eeprom_key_test.sh).
+add_test(NAME ebug_eeprom_key_file COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ebug_eeprom_key_test.sh ${EBUG_EEPROM_TOOL})
+set_tests_properties(ebug_eeprom_key_file PROPERTIES LABELS "firmware_tests")
