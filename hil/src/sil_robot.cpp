@@ -36,6 +36,16 @@ SilRobot::SilRobot(const SilRobotSettings& settings, FirmwareUnderTest& firmware
     sync_lines(w);
     drive_.wheel(w).pulse(tick, direction > 0);
   });
+  if (!settings.eeprom_image.empty()) {
+    if (settings.eeprom_image.size() != board_.eeprom().size()) {
+      throw std::invalid_argument("the EEPROM image does not have the simulated EEPROM's size");
+    }
+    board_.eeprom() = settings.eeprom_image;
+  }
+  if (settings.auth_settings) {
+    firmware::auth_key_image_encode(*settings.auth_settings,
+                                    board_.eeprom().data() + firmware::kAuthKeyAddress);
+  }
   if (settings.eeprom_settings && !firmware::settings_save(board_.hal(), *settings.eeprom_settings)) {
     throw std::invalid_argument("the firmware settings do not fit the simulated EEPROM");
   }

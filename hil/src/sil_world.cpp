@@ -1,5 +1,7 @@
 #include "ebug/hil/sil_world.h"
 
+#include <algorithm>
+
 #include <stdexcept>
 #include <string>
 
@@ -72,6 +74,13 @@ void SilWorld::power_on(size_t index) {
   robot.start = slot.pose;
   robot.eeprom_settings = settings_.firmware;
   robot.eeprom_settings->firmware.robot_id = spec.robot_id;
+  robot.eeprom_image = slot.eeprom;  // a reboot keeps the EEPROM, as the real one does
+  if (settings_.signing_key) {
+    firmware::AuthSettings auth{};
+    auth.flags = firmware::kAuthSigning;
+    std::copy(settings_.signing_key->begin(), settings_.signing_key->end(), auth.key);
+    robot.auth_settings = auth;
+  }
   if (settings_.robot_firmware == RobotFirmware::kStock) {
     slot.firmware = std::make_unique<StockFirmwareModel>();
   } else {
@@ -86,6 +95,7 @@ void SilWorld::power_off(size_t index) {
   Slot& slot = slots_[index];
   if (!slot.robot) return;
   slot.pose = slot.robot->drive().pose();
+  slot.eeprom = slot.robot->board().eeprom();
   radio_.detach(settings_.robots[index].address);
   slot.robot.reset();
   slot.firmware.reset();

@@ -49,12 +49,17 @@ BaseStation::BaseStation(const DaemonConfig& config, const core::ShapeTable& sha
       tracker_(config.arena),
       laser_(make_laser(config.arena.scan)),
       control_(config.params, shapes, robot_ids(config)),
+      signing_(config.signing ? std::make_unique<LinkSigning>(auth::read_key_file(config.signing->key_file),
+                                                              config.signing->counter_file)
+                              : nullptr),
       links_(radio, log, links_of(config)),
       stock_(config.drive, config.run.control_period_ms, config.run.drive_ttl_ms, config.arena.robots.size()),
       shapes_(shapes),
       silent_(config.arena.robots.size(), false),
       hellos_configured_(config.arena.robots.size(), 0),
-      shape_(config.run.shape) {}
+      shape_(config.run.shape) {
+  links_.set_signing(signing_.get());
+}
 
 bool BaseStation::request_shape(core::ShapeKind shape) {
   if (config_.run.mode == ControlMode::kOnboard) return false;

@@ -1,5 +1,7 @@
 #include "ebug/daemon/daemon_config.h"
 
+#include <filesystem>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -29,8 +31,8 @@ constexpr double kCreatedMarkerHeightMm = 75.0;
 
 // The daemon's own tables. Tracking's reader rejects tables it does not know, so these are read here
 // and blanked out (line numbers kept) before the rest goes to parse_tracking_config().
-const char* const kDaemonTables[] = {"course", "run",   "params",   "drive",
-                                     "sil",    "radio", "tracking", "pose_feed"};
+const char* const kDaemonTables[] = {"course", "run",      "params",    "drive", "sil",
+                                     "radio",  "tracking", "pose_feed", "auth"};
 
 // Remembers where the fields that finalize_daemon_config() checks against each other came from.
 void note_origins(const toml::table& table, const char* table_name, const std::string& file,
@@ -169,6 +171,22 @@ void read_sil(const toml::table& table, const std::string& file, SilSettings* si
     radio.seed = static_cast<uint64_t>(*seed);
   }
   fields.reject_unknown();
+}
+
+SigningSettings read_signing(const toml::table& table, const std::string& file) {
+  TomlFields fields(table, "auth", file);
+  SigningSettings signing;
+  const std::optional<std::string> key_file = fields.optional_string("key_file");
+  if (!key_file || key_file->empty()) {
+    throw ConfigError(file + ": [auth]: key_file: needed (the network key, 32 hex digits, mode 600)");
+  }
+  // Relative to the configuration file, as every other path of a configuration.
+  const std::filesystem::path base = std::filesystem::path(file).parent_path();
+  signing.key_file = (base / *key_file).string();
+  const std::optional<std::string> counter_file = fields.optional_string("counter_file");
+  signing.counter_file = counter_file ? (base / *counter_file).string() : signing.key_file + ".counter";
+  fields.reject_unknown();
+  return signing;
 }
 
 // The controller and the pseudo-laser share one sensing range and one body size: [params] holds them.
@@ -398,6 +416,9 @@ DaemonConfig parse_daemon_config(std::string_view toml_text, const std::string& 
   }
   if (const toml::table* table = own_table(document, "radio", source_name)) {
     config.radio = read_radio_settings(*table, source_name);
+  }
+  if (const toml::table* table = own_table(document, "auth", source_name)) {
+    config.signing = read_signing(*table, source_name);
   }
   read_pose_source_tables(document, source_name, &config);
   config.arena = tracking::parse_tracking_config(without_daemon_tables(toml_text, document), source_name,

@@ -83,6 +83,33 @@ void RobotLinks::send_frame(const uint8_t* payload, size_t size, const RobotLink
   totals_.bytes_out += size;
 }
 
+void RobotLinks::sign(uint8_t* message, size_t* size, size_t capacity) {
+  if (signing_ == nullptr) return;
+  if (auth::message_sign(message, *size, capacity, signing_->next_counter(), signing_->key(), size) !=
+      protocol::Error::kOk) {
+    throw std::runtime_error("an eBug message of " + std::to_string(*size) + " bytes cannot be signed");
+  }
+  ++totals_.signed_out;
+}
+
+bool RobotLinks::admit(RobotLink* robot, const protocol::XbeeFrame& frame,
+                       const protocol::MessageHeader& header) {
+  // A robot's FRAGMENTs are unsigned (its whole message is signed); the daemon does not take them in.
+  if (signing_ == nullptr || header.type == protocol::MessageType::kFragment) return true;
+  uint32_t counter = 0;
+  const auth::Verdict verdict =
+      auth::message_verify(frame.data, frame.data_length, signing_->key(), &counter);
+  if (verdict == auth::Verdict::kOk && auth::replay_fresh(robot->auth_window, counter)) {
+    auth::replay_accept(&robot->auth_window, counter);
+    // A robot that booted refuses our counters up to its stored floor plus a step: jump over it.
+    if (header.type == protocol::MessageType::kHello) signing_->robot_booted();
+    return true;
+  }
+  ++robot->auth_refused;
+  ++totals_.auth_refused;
+  return false;
+}
+
 void RobotLinks::send_payload(const uint8_t* message, size_t size, const RobotLink* to, uint64_t now_us) {
   now_us_ = now_us;
   protocol::XbeeFrame probe = protocol::frame_make(protocol::FrameType::kZbTxRequest);
@@ -164,6 +191,7 @@ void RobotLinks::on_frame(const uint8_t* data, uint16_t length) {
     ++totals_.rx_rejected;  // a robot speaking under another's id: its EEPROM and ours disagree
     return;
   }
+  if (!admit(robot, frame, message.header)) return;
   ++robot->frames_in;
   robot->bytes_in += frame.data_length;
   robot->last_heard_ms = now_ms_;

@@ -49,6 +49,10 @@ nlohmann::json link_json(const ArenaSim& sim) {
                       {"unicasts_acked", link.unicasts_acked},
                       {"unicasts_failed", link.unicasts_failed},
                       {"lost_to_robot", air.lost_to_node},
+                      // Signing: the robot's messages refused here, ours it refused (its TELEMETRY).
+                      {"auth_refused_from_robot", link.auth_refused},
+                      {"auth_refused_by_robot",
+                       link.telemetry ? nlohmann::json(link.telemetry->rx_refused) : nlohmann::json(nullptr)},
                       {"last_heard_s", link.last_heard_ms ? nlohmann::json(*link.last_heard_ms / 1000.0)
                                                           : nlohmann::json(nullptr)}});
   }
@@ -61,6 +65,8 @@ nlohmann::json link_json(const ArenaSim& sim) {
       {"bytes_in", totals.bytes_in},
       {"tx_failures", totals.tx_failures},
       {"rx_rejected", totals.rx_rejected},
+      {"signed_out", totals.signed_out},
+      {"auth_refused", totals.auth_refused},
       {"air_packets", air.packets},
       {"air_payload_bytes", air.payload_bytes},
       {"air_busy_fraction",

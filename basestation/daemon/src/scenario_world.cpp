@@ -18,6 +18,8 @@ hil::SilWorldSettings sil_world_settings(const DaemonConfig& config) {
   settings.firmware.firmware.wheel_diameter_mm = config.drive.wheel_diameter_mm;
   settings.firmware.firmware.track_width_mm = config.drive.track_width_mm;
   settings.radio = config.sil.radio;
+  // The SIL robots get the base station's key, as ebug-eeprom would give real ones.
+  if (config.signing) settings.signing_key = auth::read_key_file(config.signing->key_file);
   for (const tracking::RobotSpec& spec : config.arena.robots) {
     hil::SilRobotSpec robot;
     robot.robot_id = spec.robot_id;

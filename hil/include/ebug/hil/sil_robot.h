@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "ebug/firmware/auth_store.h"
 #include "ebug/firmware/host_board.h"
 #include "ebug/firmware/settings.h"
 #include "ebug/hil/firmware_under_test.h"
@@ -26,6 +27,11 @@ struct SilRobotSettings {
   // Written to the board's EEPROM before boot (robot id, the firmware's belief about the geometry,
   // timeouts...); without it the EEPROM is blank and the firmware runs on its defaults.
   std::optional<firmware::Settings> eeprom_settings;
+  // The whole EEPROM as an earlier power cycle left it (signing counters included), restored before
+  // the settings are written; empty: erased.
+  std::vector<uint8_t> eeprom_image;
+  // The signing key block (auth_store.h), written before boot; none: left as it is.
+  std::optional<firmware::AuthSettings> auth_settings;
 };
 
 // Throws std::invalid_argument naming the first setting out of range.

@@ -14,6 +14,7 @@
 #include <span>
 #include <vector>
 
+#include "ebug/auth/nettle_cipher.h"
 #include "ebug/firmware/settings.h"
 #include "ebug/hil/ebug_firmware.h"
 #include "ebug/hil/pose.h"
@@ -44,6 +45,9 @@ struct SilWorldSettings {
   // Every robot's EEPROM, with its own robot_id written in (the stock model does not read it).
   firmware::Settings firmware = firmware::default_settings();
   RadioModel radio;
+  // The radio signing's network key (docs/protocol.md, "Signed messages"): written into every
+  // robot's EEPROM key block with signing on, as `ebug-eeprom make --key-file` does; none: off.
+  std::optional<auth::Key> signing_key;
 };
 
 // Throws std::invalid_argument naming the first setting out of range.
@@ -94,6 +98,7 @@ class SilWorld {
     std::unique_ptr<SilRobot> robot;
     core::PlanarPose pose;  // kept while switched off
     bool ever_on = false;
+    std::vector<uint8_t> eeprom;  // what the robot's EEPROM held when it was switched off
   };
   void step_ms();
 

@@ -89,6 +89,7 @@ class BaseStation {
   tracking::Tracker tracker_;
   std::unique_ptr<tracking::PseudoLaser> laser_;
   OffboardControl control_;
+  std::unique_ptr<LinkSigning> signing_;  // [auth]; declared before links_, which points at it
   RobotLinks links_;
   StockCommands stock_;
   tracking::World tracked_;

@@ -120,6 +120,14 @@ struct SilSettings {
   hil::RadioModel radio;
 };
 
+// [auth]: the radio signing (docs/protocol.md, "Signed messages"; docs/basestation.md, "Radio
+// signing"). The key file holds the network key (32 hex digits, mode 600); the counter file, the
+// counter reserved so far (written in steps; empty: <key_file>.counter).
+struct SigningSettings {
+  std::string key_file;
+  std::string counter_file;
+};
+
 struct DaemonConfig {
   std::string source = "embedded funnel course";  // the file, or the embedded course
   tracking::TrackingConfig arena;  // robots (start poses), obstacles, scan (eta, seed, resolution)
@@ -132,6 +140,7 @@ struct DaemonConfig {
   // (robot_settings.h); robot_address64(robot_settings, id) is the address every part uses.
   std::map<uint8_t, RobotSettings> robot_settings;
   std::optional<RadioPortSettings> radio;  // [radio]: the lab's XBee coordinator; none: the SIL radio
+  std::optional<SigningSettings> signing;  // [auth]: sign what the base station sends; none: off
   PoseSourceSettings poses;                // [tracking] source, [pose_feed]; the camera is arena.camera
   // Where a field's value came from, for errors that only the whole configuration can find:
   // "arena.toml:4:8" for a file's line, "--robots" for an option. Missing: the source as a whole.

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "ebug/auth/signed_message.h"
+#include "ebug/daemon/link_signing.h"
 #include "ebug/hil/radio_link.h"
 #include "ebug/hil/session_log.h"
 #include "ebug/protocol/fragment.h"
@@ -40,6 +42,10 @@ struct RobotLink {
   std::optional<uint16_t> foreign_schema_hash;  // set when a message of the robot carried another schema
   // PING (its token is the send time in ms) to PONG, the latest; to the resolution of receive() calls.
   std::optional<uint32_t> round_trip_ms;
+  // With signing on: the robot's messages refused here (bad tag, counter seen before, or unsigned),
+  // and the counters accepted from it. What the robot refused of ours is its TELEMETRY rx_refused.
+  uint64_t auth_refused = 0;
+  auth::ReplayWindow auth_window{0, 0xFFFFu};
 };
 
 struct LinkTotals {
@@ -51,6 +57,8 @@ struct LinkTotals {
   uint64_t rx_rejected = 0;        // frames or messages that failed their checks, or from unknown senders
   uint64_t schema_mismatches = 0;  // HELLOs with another schema hash
   uint64_t fragmented = 0;         // messages that went out as FRAGMENTs
+  uint64_t auth_refused = 0;       // robots' messages refused by the signing check
+  uint64_t signed_out = 0;         // messages signed before they went out
 };
 
 class RobotLinks {
@@ -81,6 +89,11 @@ class RobotLinks {
   // them at start). Until called: AP=2 and Digi's figures for EE=0, as the SIL radio has them.
   void set_radio(protocol::ApiMode mode, protocol::RadioSettings settings);
 
+  // Signing on (docs/protocol.md, "Signed messages"): every message but STOP is signed with the
+  // next counter of `signing`, and a robot's message is taken only with a good tag and a new
+  // counter. `signing` (null: off) must outlive this object.
+  void set_signing(LinkSigning* signing) { signing_ = signing; }
+
   // Reads what the coordinator has sent and takes in every frame.
   void receive(uint32_t now_ms, uint64_t now_us);
 
@@ -98,9 +111,15 @@ class RobotLinks {
                                  &size) != protocol::Error::kOk) {
       throw std::runtime_error("an eBug message does not fit one frame");
     }
+    // STOP stays unsigned: a robot takes it without a tag, even one whose counters are out of step.
+    if (protocol::message_type_of(&body) != protocol::MessageType::kStop)
+      sign(message, &size, sizeof message);
     send_payload(message, size, to, now_us);
   }
-  static constexpr size_t kMaxMessageBytes = 512;  // the largest SENSE is 311 bytes
+  static constexpr size_t kMaxMessageBytes = 512;  // the largest SENSE is 311 bytes (319 signed)
+  void sign(uint8_t* message, size_t* size, size_t capacity);
+  // False when signing is on and the robot's message fails the check (counted).
+  bool admit(RobotLink* robot, const protocol::XbeeFrame& frame, const protocol::MessageHeader& header);
   void send_payload(const uint8_t* message, size_t size, const RobotLink* to, uint64_t now_us);
   void send_frame(const uint8_t* payload, size_t size, const RobotLink* to);
   void on_frame(const uint8_t* data, uint16_t length);
@@ -109,6 +128,7 @@ class RobotLinks {
 
   hil::RadioLink& radio_;
   hil::SessionLogWriter* log_;
+  LinkSigning* signing_ = nullptr;
   std::vector<RobotLink> robots_;
   protocol::ApiMode api_mode_ = protocol::ApiMode::kEscaped;
   protocol::RadioSettings radio_settings_{false};

@@ -1,0 +1,304 @@
+// Radio signing in the SIL world (docs/protocol.md, "Signed messages"): robots provisioned with the
+// network key, the base station's RobotLinks signing with it. A forged DRIVE_BATCH (no tag, wrong
+// key, a flipped bit, a truncated tag) and frames replayed from a recorded session log, also after
+// the robots rebooted, move no robot; the genuine base station still drives them afterwards.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include "arena_runs.h"
+#include "ebug/auth/signed_message.h"
+#include "ebug/daemon/link_signing.h"
+#include "ebug/daemon/robot_links.h"
+#include "ebug/hil/session_log.h"
+#include "ebug/hil/sil_world.h"
+#include "ebug/protocol/crc16.h"
+
+namespace ebug::basestation::daemon {
+namespace {
+
+constexpr auth::Key kKey = {0x2b, 0x7e, 0x15, 0x16, 0x28, 0xae, 0xd2, 0xa6,
+                            0xab, 0xf7, 0x15, 0x88, 0x09, 0xcf, 0x4f, 0x3c};
+constexpr uint8_t kIds[] = {3, 5};
+
+hil::SilWorldSettings signed_world() {
+  hil::SilWorldSettings settings;
+  for (uint8_t id : kIds) {
+    hil::SilRobotSpec robot;
+    robot.robot_id = id;
+    robot.address = sil_address64(id);
+    robot.start = core::PlanarPose{100.0 * id, 200.0, 0.0};
+    settings.robots.push_back(robot);
+  }
+  settings.signing_key = kKey;
+  return settings;
+}
+
+std::vector<RobotLink> links_for_world() {
+  std::vector<RobotLink> robots;
+  for (uint8_t id : kIds) {
+    RobotLink link;
+    link.robot_id = id;
+    link.address = sil_address64(id);
+    robots.push_back(link);
+  }
+  return robots;
+}
+
+protocol::DriveBatch batch() {
+  protocol::DriveBatch b{};
+  b.ttl_ms = 300;
+  for (uint8_t id : kIds) {
+    b.entries[b.count].robot_id = id;
+    b.entries[b.count].v_mm_s = 80.0f;
+    b.entries[b.count].omega_rad_s = 0.2f;
+    ++b.count;
+  }
+  return b;
+}
+
+class SignedWorld : public ::testing::Test {
+ protected:
+  SignedWorld() : world_(signed_world()), links_(world_.radio(), nullptr, links_for_world()), signing_(kKey) {
+    links_.set_signing(&signing_);
+    run_ms(300);  // boot, HELLO
+  }
+
+  void run_ms(uint32_t ms) {
+    for (uint32_t i = 0; i < ms; ++i) {
+      ++now_ms_;
+      world_.advance_to_ms(now_ms_);
+      links_.receive(static_cast<uint32_t>(now_ms_), now_ms_ * 1000);
+    }
+  }
+  int64_t steps() const {
+    int64_t total = 0;
+    for (size_t i = 0; i < world_.robot_count(); ++i) {
+      if (const hil::SilRobot* robot = world_.robot(i)) {
+        total += std::abs(robot->board().wheel(firmware::Wheel::kLeft).steps) +
+                 std::abs(robot->board().wheel(firmware::Wheel::kRight).steps);
+      }
+    }
+    return total;
+  }
+  uint32_t refused_by_robots() const {
+    uint32_t total = 0;
+    for (size_t i = 0; i < world_.robot_count(); ++i) total += world_.firmware(i)->app().counters.rx_refused;
+    return total;
+  }
+  // RF data as a broadcast TX request, written to the world's radio as the coordinator would.
+  void broadcast_raw(const std::vector<uint8_t>& payload) {
+    protocol::XbeeFrame frame = protocol::frame_make(protocol::FrameType::kZbTxRequest);
+    frame.address64 = protocol::address64_broadcast();
+    frame.address16 = protocol::kAddress16Unknown;
+    frame.data = payload.data();
+    frame.data_length = static_cast<uint16_t>(payload.size());
+    uint8_t out[protocol::kMaxEncodedFrameBytes];
+    size_t size = 0;
+    ASSERT_EQ(protocol::frame_encode(frame, protocol::ApiMode::kEscaped, {false}, out, sizeof out, &size),
+              protocol::Error::kOk);
+    world_.radio().write(std::span<const uint8_t>(out, size));
+  }
+  std::vector<uint8_t> signed_batch(const auth::CmacKey& key, uint32_t counter) {
+    std::vector<uint8_t> m(128);
+    size_t size = 0;
+    EXPECT_EQ(protocol::message_encode(protocol::kBaseStationId, 9, batch(), m.data(), m.size(), &size),
+              protocol::Error::kOk);
+    EXPECT_EQ(auth::message_sign(m.data(), size, m.size(), counter, key, &size), protocol::Error::kOk);
+    m.resize(size);
+    return m;
+  }
+  static void fix_crc(std::vector<uint8_t>* m) {
+    const uint16_t crc = protocol::crc16(m->data(), m->size() - 2);
+    (*m)[m->size() - 2] = static_cast<uint8_t>(crc);
+    (*m)[m->size() - 1] = static_cast<uint8_t>(crc >> 8);
+  }
+  bool genuine_batch_moves() {
+    const int64_t before = steps();
+    links_.broadcast(batch(), now_ms_ * 1000);
+    run_ms(200);
+    return steps() > before;
+  }
+
+  hil::SilWorld world_;
+  RobotLinks links_;
+  LinkSigning signing_;
+  uint64_t now_ms_ = 0;
+};
+
+TEST_F(SignedWorld, ForgedDriveBatchesMoveNoRobot) {
+  // No tag: an attacker's RobotLinks without the key.
+  RobotLinks attacker(world_.radio(), nullptr, links_for_world());
+  attacker.broadcast(batch(), now_ms_ * 1000);
+  run_ms(400);
+  EXPECT_EQ(steps(), 0) << "unsigned";
+  // The wrong key.
+  auth::Key other = kKey;
+  other[9] ^= 0x10;
+  LinkSigning wrong(other);
+  attacker.set_signing(&wrong);
+  attacker.broadcast(batch(), now_ms_ * 1000);
+  run_ms(400);
+  EXPECT_EQ(steps(), 0) << "wrong key";
+  // A genuine tag on altered bytes (the CRC made right again, as a forger can).
+  auto flipped = signed_batch(signing_.key(), signing_.next_counter());
+  flipped[10] ^= 0x01;  // the first entry's speed
+  fix_crc(&flipped);
+  broadcast_raw(flipped);
+  run_ms(400);
+  EXPECT_EQ(steps(), 0) << "flipped bit";
+  // The tag cut to two bytes.
+  auto truncated = signed_batch(signing_.key(), signing_.next_counter());
+  truncated.erase(truncated.end() - 4, truncated.end() - 2);
+  fix_crc(&truncated);
+  broadcast_raw(truncated);
+  run_ms(400);
+  EXPECT_EQ(steps(), 0) << "truncated tag";
+  EXPECT_EQ(refused_by_robots(), 2u * 4u) << "each robot refused and counted every forgery";
+  // The base station's own signed batch still drives them: the forgeries changed nothing.
+  EXPECT_TRUE(genuine_batch_moves());
+  EXPECT_EQ(links_.totals().auth_refused, 0u) << "every robot message the base station took was signed";
+  EXPECT_GT(links_.robots()[0].frames_in, 0u);
+}
+
+TEST_F(SignedWorld, FramesReplayedFromASessionLogMoveNoRobotAlsoAfterAReboot) {
+  const std::filesystem::path path = std::filesystem::path(::testing::TempDir()) / "signing_replay.slog";
+  std::filesystem::remove(path);  // the writer appends to a log that is there
+  {
+    hil::SessionLogWriter log(path);
+    RobotLinks recorded(world_.radio(), &log, links_for_world());
+    recorded.set_signing(&signing_);
+    for (int tick = 0; tick < 10; ++tick) {
+      recorded.broadcast(batch(), now_ms_ * 1000);
+      run_ms(100);
+    }
+  }
+  run_ms(1500);  // TTL over, ramped down
+  const int64_t after_session = steps();
+  ASSERT_GT(after_session, 0) << "the recorded session drove the robots";
+  const hil::SessionLogContents log = hil::read_session_log(path);
+  ASSERT_TRUE(log.clean()) << log.summary();
+  std::vector<std::vector<uint8_t>> frames;
+  for (const hil::SessionRecord& r : log.records) {
+    if (r.direction == hil::Direction::kToRobot && (r.flags & hil::kSessionLogFlagAtRobot) == 0) {
+      frames.push_back(r.frame);
+    }
+  }
+  ASSERT_EQ(frames.size(), 10u);
+  const auto replay = [&] {
+    for (const auto& frame : frames) {
+      world_.radio().write(frame);
+      run_ms(100);
+    }
+    run_ms(500);
+  };
+  replay();
+  EXPECT_EQ(steps(), after_session) << "replayed as recorded";
+  EXPECT_EQ(refused_by_robots(), 2u * 10u);
+
+  for (size_t i = 0; i < world_.robot_count(); ++i) world_.power_off(i);
+  run_ms(50);
+  for (size_t i = 0; i < world_.robot_count(); ++i) world_.power_on(i);
+  run_ms(300);  // boot: HELLO, which makes the base station jump its counter
+  ASSERT_EQ(steps(), 0) << "fresh boards count from zero";
+  replay();
+  EXPECT_EQ(steps(), 0) << "replayed after the robots rebooted";
+  EXPECT_EQ(refused_by_robots(), 2u * 10u);
+  EXPECT_TRUE(genuine_batch_moves()) << "the base station's next counter is past the rebooted robots' floor";
+}
+
+TEST(LinkSigning, CounterFileJumpsForwardAtEveryStartAndRefusesGarbage) {
+  const std::filesystem::path file = std::filesystem::path(::testing::TempDir()) / "signing.counter";
+  std::filesystem::remove(file);
+  uint32_t last = 0;
+  {
+    LinkSigning first(kKey, file);
+    for (int i = 0; i < 5; ++i) last = first.next_counter();
+  }
+  LinkSigning second(kKey, file);
+  EXPECT_GT(second.next_counter(), last + firmware::kAuthCounterStep)
+      << "past all it may have used, plus a step";
+  std::ofstream(file) << "reserved lots\n";
+  try {
+    LinkSigning bad(kKey, file);
+    ADD_FAILURE() << "a malformed counter file was taken";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("line 1: expected \"reserved N\""), std::string::npos) << e.what();
+  }
+}
+
+// The paper's funnel run with [auth] on: the same run as without, every message signed, none refused.
+class SignedFunnel : public ::testing::TestWithParam<ControlMode> {};
+
+TEST_P(SignedFunnel, CompletesAsWithoutSigning) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "signed_funnel";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path key = dir / "network.key";
+  std::ofstream(key) << "# test key\n2b7e151628aed2a6abf7158809cf4f3c\n";
+  std::filesystem::permissions(key, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  std::filesystem::remove(dir / "network.key.counter");
+
+  DaemonConfig plain = testing::funnel(core::ShapeKind::kWedge, 30.0, GetParam());
+  // Onboard, three robots with SENSE at 10 Hz fill about half of the model's 35 kbit/s; the 8 bytes
+  // signing adds to every message (PEER 20 -> 28 B) push that run into congestion: in this setup the
+  // air was busy 0.73 of the time instead of 0.52 and the formation broke once. With a radio that
+  // has headroom (50 kbit/s) both runs are the same; that is what this test checks
+  // (docs/protocol.md, "Signed messages", radio budget).
+  if (GetParam() == ControlMode::kOnboard) plain.sil.radio.throughput_bit_s = 50000.0;
+  DaemonConfig with_signing = plain;
+  with_signing.signing = SigningSettings{key.string(), (dir / "network.key.counter").string()};
+  const auto unsigned_run = testing::run_until_done(plain);
+  const auto signed_run = testing::run_until_done(with_signing);
+
+  testing::expect_clean_run(*signed_run);
+  ASSERT_TRUE(unsigned_run->formation().leader_exit_s.has_value());
+  ASSERT_TRUE(signed_run->formation().leader_exit_s.has_value());
+  EXPECT_NEAR(*signed_run->formation().leader_exit_s, *unsigned_run->formation().leader_exit_s, 2.0);
+  EXPECT_TRUE(signed_run->formation().formed_s.has_value());
+  for (size_t i = 0; i < signed_run->robots().size(); ++i) {
+    const firmware::App& app = signed_run->sil().firmware(i)->app();
+    EXPECT_TRUE(app.auth.enabled && app.auth.ready) << "robot " << i;
+    EXPECT_EQ(app.counters.rx_refused, 0) << "robot " << i;
+  }
+  const LinkTotals& totals = signed_run->base_station().links().totals();
+  EXPECT_EQ(totals.auth_refused, 0u);
+  EXPECT_EQ(totals.rx_rejected, 0u);
+  EXPECT_GT(totals.signed_out, 100u);
+  EXPECT_TRUE(std::filesystem::exists(dir / "network.key.counter")) << "the counter survives the run";
+}
+
+INSTANTIATE_TEST_SUITE_P(Signing, SignedFunnel,
+                         ::testing::Values(ControlMode::kOffboard, ControlMode::kOnboard),
+                         [](const ::testing::TestParamInfo<ControlMode>& mode) {
+                           return std::string(control_mode_option_name(mode.param));
+                         });
+
+}  // namespace
+}  // namespace ebug::basestation::daemon
+
+namespace ebug::basestation::daemon {
+namespace {
+
+std::string config_error(const std::string& toml) {
+  try {
+    parse_daemon_config(toml, "arena.toml");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SigningConfig, AuthTableNamesTheKeyFileAndTheCounterFile) {
+  const DaemonConfig config = parse_daemon_config("[auth]\nkey_file = \"lab/network.key\"\n", "site/arena.toml");
+  ASSERT_TRUE(config.signing.has_value());
+  EXPECT_EQ(config.signing->key_file, "site/lab/network.key");
+  EXPECT_EQ(config.signing->counter_file, "site/lab/network.key.counter");
+  EXPECT_FALSE(parse_daemon_config("", "arena.toml").signing.has_value());
+  EXPECT_NE(config_error("[auth]\n").find("[auth]: key_file: needed"), std::string::npos);
+  EXPECT_NE(config_error("[auth]\nkey_file = \"k\"\nkey = \"00\"\n").find("key"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace ebug::basestation::daemon
