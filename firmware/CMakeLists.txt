@@ -13,7 +13,7 @@ elseif(NOT EBUG_AVR)
   file(GLOB EBUG_FIRMWARE_HOST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host/src/*.cpp)
   add_library(ebug_firmware_host STATIC ${EBUG_FIRMWARE_HOST_SOURCES})
   target_include_directories(ebug_firmware_host PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/host/include)
-  target_link_libraries(ebug_firmware_host PUBLIC ebug_firmware_app ebug_auth_host)
+  target_link_libraries(ebug_firmware_host PUBLIC ebug_firmware_app ebug_auth_host PRIVATE ebug_tools_common)
   ebug_host_warnings(ebug_firmware_host)
 
   find_package(CLI11 CONFIG REQUIRED)

@@ -2,6 +2,7 @@
 
 #include <string.h>
 
+#include "ebug/firmware/settings_store.h"
 #include "ebug/protocol/byte_io.h"
 #include "ebug/protocol/crc16.h"
 
@@ -14,13 +15,6 @@ constexpr uint8_t kKeyMagic0 = 'a';
 constexpr uint8_t kKeyMagic1 = 'k';
 constexpr uint8_t kKeyLayout = 1;
 constexpr uint8_t kKnownFlags = kAuthSigning;
-
-bool erased(const uint8_t* bytes, uint16_t length) {
-  for (uint16_t i = 0; i < length; ++i) {
-    if (bytes[i] != 0xFF) return false;
-  }
-  return true;
-}
 
 bool crc_ok(const uint8_t* bytes, uint16_t body) {
   return protocol::crc16(bytes, body) == static_cast<uint16_t>(bytes[body] | (bytes[body + 1] << 8));
@@ -52,7 +46,7 @@ void auth_key_image_encode(const AuthSettings& settings, uint8_t* out) {
 AuthLoad auth_key_image_decode(const uint8_t* image, uint16_t length, AuthSettings* settings) {
   memset(settings, 0, sizeof *settings);
   if (length < kAuthKeyImageSize) return AuthLoad::kCorrupt;
-  if (erased(image, kAuthKeyImageSize)) return AuthLoad::kBlank;
+  if (eeprom_erased(image, kAuthKeyImageSize)) return AuthLoad::kBlank;
   if (image[0] != kKeyMagic0 || image[1] != kKeyMagic1 || image[2] != kKeyLayout ||
       (image[3] & ~kKnownFlags) != 0 || !crc_ok(image, kAuthKeyImageSize - 2)) {
     return AuthLoad::kCorrupt;
@@ -79,10 +73,10 @@ AuthLoad auth_counters_load(const Hal& hal, AuthCounters* counters, uint8_t* nex
   *next_slot = 0;
   uint8_t slots[2 * kAuthCounterSlotSize];
   if (!hal.eeprom_read(hal.context, kAuthCounterAddress, slots, sizeof slots)) return AuthLoad::kCorrupt;
-  if (erased(slots, sizeof slots)) return AuthLoad::kBlank;
+  if (eeprom_erased(slots, sizeof slots)) return AuthLoad::kBlank;
   bool any = false;
   for (uint8_t i = 0; i < 2; ++i) {
-    const uint8_t* slot = slots + i * kAuthCounterSlotSize;
+    const uint8_t* slot = slots + static_cast<size_t>(i) * kAuthCounterSlotSize;
     if (!crc_ok(slot, kAuthCounterSlotSize - 2)) continue;
     protocol::ByteReader r(slot, kAuthCounterSlotSize - 2, protocol::Error::kMessageTooShort);
     const uint32_t tx = r.u32_le();

@@ -16,14 +16,14 @@ constexpr uint8_t kHeaderSize = 5;
 constexpr uint8_t kFirmwareCount = static_cast<uint8_t>(FirmwareParamId::kCount);
 constexpr uint8_t kCoreCount = static_cast<uint8_t>(core::ParamId::kCount);
 
-bool all_erased(const uint8_t* bytes, uint16_t length) {
+}  // namespace
+
+bool eeprom_erased(const uint8_t* bytes, uint16_t length) {
   for (uint16_t i = 0; i < length; ++i) {
     if (bytes[i] != 0xFF) return false;
   }
   return true;
 }
-
-}  // namespace
 
 const char* settings_load_name(SettingsLoad result) {
   switch (result) {
@@ -62,7 +62,7 @@ uint16_t settings_image_encode(const Settings& settings, uint8_t* out) {
 
 SettingsLoad settings_image_decode(const uint8_t* image, uint16_t length, Settings* settings) {
   *settings = default_settings();
-  if (length >= kHeaderSize && all_erased(image, kHeaderSize)) return SettingsLoad::kBlank;
+  if (length >= kHeaderSize && eeprom_erased(image, kHeaderSize)) return SettingsLoad::kBlank;
   if (length < kHeaderSize + 2u || image[0] != kMagic0 || image[1] != kMagic1 || image[2] != kLayoutVersion) {
     return SettingsLoad::kCorrupt;
   }

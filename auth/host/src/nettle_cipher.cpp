@@ -2,6 +2,8 @@
 
 #include <nettle/aes.h>
 
+#include "ebug/tools/hex_digit.h"
+
 #include <sys/stat.h>
 
 #include <cctype>
@@ -23,13 +25,6 @@ void nettle_encrypt(void* context, uint8_t block[kBlockBytes]) {
 
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
   throw std::runtime_error("key file " + path.string() + ": " + what);
-}
-
-int hex_digit(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
 }
 
 }  // namespace
@@ -72,14 +67,14 @@ Key read_key_file(const std::filesystem::path& path) {
     if (digits.empty() || digits[0] == '#') continue;
     const std::string at = "line " + std::to_string(line_number) + ": ";
     if (key) fail(path, at + "a second key; the file holds one key");
-    if (digits.size() != 2 * kKeyBytes) {
+    if (digits.size() != size_t{2} * kKeyBytes) {
       fail(path, at + "a key is 32 hexadecimal digits (AES-128), this line has " +
                      std::to_string(digits.size()) + " characters");
     }
     Key parsed{};
     for (size_t i = 0; i < kKeyBytes; ++i) {
-      const int high = hex_digit(digits[2 * i]);
-      const int low = hex_digit(digits[2 * i + 1]);
+      const int high = tools::hex_digit_value(digits[2 * i]);
+      const int low = tools::hex_digit_value(digits[2 * i + 1]);
       if (high < 0 || low < 0)
         fail(path, at + "character " + std::to_string(2 * i + 1) + " is not hexadecimal");
       parsed[i] = static_cast<uint8_t>(high << 4 | low);

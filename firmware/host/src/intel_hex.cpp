@@ -1,5 +1,7 @@
 #include "ebug/firmware/intel_hex.h"
 
+#include "ebug/tools/hex_digit.h"
+
 #include <cstdio>
 #include <sstream>
 
@@ -10,12 +12,7 @@ namespace {
 constexpr std::size_t kRecordBytes = 16;
 constexpr std::size_t kMaxAddress = 0x10000;  // 16-bit addresses only: the EEPROM is 2 KiB
 
-int hex_digit(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  return -1;
-}
+using tools::hex_digit_value;
 
 }  // namespace
 
@@ -59,8 +56,8 @@ IntelHexResult intel_hex_decode(const std::string& text) {
     if (line[0] != ':' || line.size() < 11 || line.size() % 2 == 0) return fail("not an Intel HEX record");
     std::vector<uint8_t> record;
     for (std::size_t i = 1; i + 1 < line.size(); i += 2) {
-      const int hi = hex_digit(line[i]);
-      const int lo = hex_digit(line[i + 1]);
+      const int hi = hex_digit_value(line[i]);
+      const int lo = hex_digit_value(line[i + 1]);
       if (hi < 0 || lo < 0) return fail("bad hex digit");
       record.push_back(static_cast<uint8_t>(hi * 16 + lo));
     }

@@ -291,7 +291,8 @@ std::string config_error(const std::string& toml) {
 }
 
 TEST(SigningConfig, AuthTableNamesTheKeyFileAndTheCounterFile) {
-  const DaemonConfig config = parse_daemon_config("[auth]\nkey_file = \"lab/network.key\"\n", "site/arena.toml");
+  const DaemonConfig config =
+      parse_daemon_config("[auth]\nkey_file = \"lab/network.key\"\n", "site/arena.toml");
   ASSERT_TRUE(config.signing.has_value());
   EXPECT_EQ(config.signing->key_file, "site/lab/network.key");
   EXPECT_EQ(config.signing->counter_file, "site/lab/network.key.counter");

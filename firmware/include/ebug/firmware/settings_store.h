@@ -34,6 +34,9 @@ uint16_t settings_image_encode(const Settings& settings, uint8_t* out);
 SettingsLoad settings_image_decode(const uint8_t* image, uint16_t length, Settings* settings);
 
 SettingsLoad settings_load(const Hal& hal, Settings* settings);
+
+// True when every byte reads 0xFF (erased EEPROM); the settings image and the auth blocks use it.
+bool eeprom_erased(const uint8_t* bytes, uint16_t length);
 // False if the EEPROM refused the write or reads back differently.
 bool settings_save(const Hal& hal, const Settings& settings);
 
