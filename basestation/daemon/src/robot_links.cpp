@@ -105,7 +105,13 @@ bool RobotLinks::admit(RobotLink* robot, const protocol::XbeeFrame& frame,
     if (header.type == protocol::MessageType::kHello) signing_->robot_booted();
     return true;
   }
-  ++robot->auth_refused;
+  if (robot->auth_refused++ == 0) {  // said once per robot, then counted (summary.json)
+    warnings_.push_back(
+        "robot " + std::to_string(robot->robot_id) + ": its messages are refused ([auth] is on): " +
+        (verdict == auth::Verdict::kUnsigned ? "they are unsigned (provision it: ebug-eeprom make --key-file)"
+         : verdict == auth::Verdict::kBad    ? "their tags do not match this key file's key"
+                                             : "their counters were seen before (replayed)"));
+  }
   ++totals_.auth_refused;
   return false;
 }

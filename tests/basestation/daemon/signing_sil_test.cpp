@@ -209,6 +209,26 @@ TEST_F(SignedWorld, FramesReplayedFromASessionLogMoveNoRobotAlsoAfterAReboot) {
   EXPECT_TRUE(genuine_batch_moves()) << "the base station's next counter is past the rebooted robots' floor";
 }
 
+TEST(SignedLinks, UnsignedRobotsAreRefusedAndSaidOncePerRobot) {
+  hil::SilWorldSettings settings = signed_world();
+  settings.signing_key.reset();  // robots not provisioned
+  hil::SilWorld world(settings);
+  RobotLinks links(world.radio(), nullptr, links_for_world());
+  LinkSigning signing(kKey);
+  links.set_signing(&signing);
+  for (uint64_t ms = 1; ms <= 1000; ++ms) {
+    world.advance_to_ms(ms);
+    links.receive(static_cast<uint32_t>(ms), ms * 1000);
+  }
+  EXPECT_GE(links.robots()[0].auth_refused, 5u) << "HELLO and telemetry, all unsigned";
+  EXPECT_EQ(links.robots()[0].frames_in, 0u) << "nothing of theirs taken";
+  const std::vector<std::string> warnings = links.take_warnings();
+  ASSERT_EQ(warnings.size(), 2u);
+  EXPECT_NE(warnings[0].find("robot 3: its messages are refused ([auth] is on): they are unsigned"),
+            std::string::npos)
+      << warnings[0];
+}
+
 TEST(LinkSigning, CounterFileJumpsForwardAtEveryStartAndRefusesGarbage) {
   const std::filesystem::path file = std::filesystem::path(::testing::TempDir()) / "signing.counter";
   std::filesystem::remove(file);
