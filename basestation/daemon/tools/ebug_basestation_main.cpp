@@ -206,10 +206,11 @@ int main(int argc, char** argv) {
       "writable, a coordinator refused at start-up, or a lab run's start-up refused with [run]\n"
       "missing_robot = \"stop\")."};
   Options options;
-  app.add_option("--config", options.config_file,
-                 "TOML configuration: tracking's arena file plus [course], [run], [params], [drive], [sil], "
-                 "[tracking], [pose_feed] (docs/user-guide.md, docs/basestation.md); default: the embedded "
-                 "funnel course")
+  app.add_option(
+         "--config", options.config_file,
+         "TOML configuration: tracking's arena file plus [course], [run], [params], [drive], [sil], "
+         "[tracking], [pose_feed], [auth] (docs/user-guide.md, docs/basestation.md); default: the embedded "
+         "funnel course")
       ->check(CLI::ExistingFile);
   app.add_option("--shape", options.shape, "starting shape (Fig. 8); default triangle")
       ->check(CLI::IsMember({"line", "triangle", "right-triangle"}));
