@@ -61,6 +61,8 @@ BaseStation::BaseStation(const DaemonConfig& config, const core::ShapeTable& sha
       hellos_configured_(config.arena.robots.size(), 0),
       shape_(config.run.shape) {
   links_.set_signing(signing_.get());
+  links_.set_unicast_retries(config.radio ? config.radio->unicast_retries
+                                          : RadioPortSettings{}.unicast_retries);
 }
 
 bool BaseStation::request_shape(core::ShapeKind shape) {

@@ -24,6 +24,9 @@ RadioPortSettings read_radio_settings(const toml::table& table, const std::strin
   if (const auto mode = fields.optional_integer("api_mode", 1, 2)) {
     settings.api_mode = *mode == 1 ? protocol::ApiMode::kUnescaped : protocol::ApiMode::kEscaped;
   }
+  if (const auto retries = fields.optional_integer("unicast_retries", 0, 5)) {
+    settings.unicast_retries = static_cast<uint8_t>(*retries);
+  }
   fields.reject_unknown();
   return settings;
 }

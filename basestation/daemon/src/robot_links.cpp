@@ -22,6 +22,7 @@ protocol::Address64 sil_address64(uint8_t robot_id) {
 RobotLinks::RobotLinks(hil::RadioLink& radio, hil::SessionLogWriter* log, std::vector<RobotLink> robots)
     : radio_(radio), log_(log), robots_(std::move(robots)) {
   for (RobotLink& robot : robots_) protocol::sequence_tracker_init(&robot.sequence);
+  unicasts_sent_.assign(robots_.size(), 0);
   set_radio(api_mode_, radio_settings_);
 }
 
@@ -46,14 +47,19 @@ void RobotLinks::log_frame(hil::Direction direction, uint8_t robot_id, const uin
   log_->append(record);
 }
 
-void RobotLinks::send_frame(const uint8_t* payload, size_t size, const RobotLink* to) {
+void RobotLinks::send_frame(const uint8_t* payload, size_t size, const RobotLink* to, uint8_t retries_left) {
   protocol::XbeeFrame frame = protocol::frame_make(protocol::FrameType::kZbTxRequest);
   frame.address64 = to ? to->address : protocol::address64_broadcast();
   frame.address16 = protocol::kAddress16Unknown;
   // A broadcast has no acknowledgement, so its TX status would say nothing: frame id 0 asks for none.
   if (to != nullptr) {
     frame.frame_id = tx_frame_id_;
-    frame_id_robot_[tx_frame_id_] = static_cast<uint16_t>(to - robots_.data() + 1);
+    const size_t index = static_cast<size_t>(to - robots_.data());
+    PendingUnicast& pending = pending_[tx_frame_id_];
+    pending.robot = static_cast<uint16_t>(index + 1);
+    pending.serial = unicasts_sent_[index];  // the message it belongs to (send_payload)
+    pending.retries_left = retries_left;
+    pending.payload.assign(payload, payload + size);
     tx_frame_id_ = static_cast<uint8_t>(tx_frame_id_ == 0xFF ? 1 : tx_frame_id_ + 1);
   }
   frame.data = payload;
@@ -116,11 +122,12 @@ bool RobotLinks::admit(RobotLink* robot, const protocol::XbeeFrame& frame,
 
 void RobotLinks::send_payload(const uint8_t* message, size_t size, const RobotLink* to, uint64_t now_us) {
   now_us_ = now_us;
+  if (to != nullptr) ++unicasts_sent_[static_cast<size_t>(to - robots_.data())];
   protocol::XbeeFrame probe = protocol::frame_make(protocol::FrameType::kZbTxRequest);
   probe.address64 = to ? to->address : protocol::address64_broadcast();
   const uint16_t limit = protocol::max_payload(probe, radio_settings_);
   if (size <= limit) {
-    send_frame(message, size, to);
+    send_frame(message, size, to, unicast_retries_);
     return;
   }
   protocol::FragmentPlan plan;
@@ -136,7 +143,7 @@ void RobotLinks::send_payload(const uint8_t* message, size_t size, const RobotLi
                                   fragment, sizeof fragment, &fragment_size) != protocol::Error::kOk) {
       throw std::runtime_error("a FRAGMENT does not encode");
     }
-    send_frame(fragment, fragment_size, to);
+    send_frame(fragment, fragment_size, to, unicast_retries_);
   }
   ++totals_.fragmented;
 }
@@ -223,16 +230,21 @@ void RobotLinks::on_frame(const uint8_t* data, uint16_t length) {
 void RobotLinks::on_tx_status(const protocol::XbeeFrame& status) {
   const bool delivered = status.status == 0x00;  // Zigbee delivery status "success"
   if (!delivered) ++totals_.tx_failures;
-  const uint16_t robot = frame_id_robot_[status.frame_id];
-  if (robot == 0) return;
-  frame_id_robot_[status.frame_id] = 0;  // one status per request
-  RobotLink& link = robots_[robot - 1u];
+  PendingUnicast& pending = pending_[status.frame_id];
+  if (pending.robot == 0) return;
+  const size_t index = pending.robot - 1u;
+  pending.robot = 0;  // one status per request
+  RobotLink& link = robots_[index];
   if (delivered) {
     ++link.unicasts_acked;
     link.last_acked_ms = now_ms_;
-  } else {
-    ++link.unicasts_failed;
+    return;
   }
+  ++link.unicasts_failed;
+  if (pending.retries_left == 0 || pending.serial != unicasts_sent_[index]) return;
+  ++link.unicasts_resent;
+  const std::vector<uint8_t> payload = std::move(pending.payload);
+  send_frame(payload.data(), payload.size(), &link, static_cast<uint8_t>(pending.retries_left - 1));
 }
 
 std::vector<std::string> RobotLinks::take_warnings() {

@@ -48,6 +48,7 @@ nlohmann::json link_json(const ArenaSim& sim) {
                       {"frames_to_robot", air.frames_to_node},
                       {"unicasts_acked", link.unicasts_acked},
                       {"unicasts_failed", link.unicasts_failed},
+                      {"unicasts_resent", link.unicasts_resent},
                       {"lost_to_robot", air.lost_to_node},
                       // Signing: the robot's messages refused here, ours it refused (its TELEMETRY).
                       {"auth_refused_from_robot", link.auth_refused},

@@ -188,11 +188,13 @@ TEST(DaemonConfig, ReadsTheRadioPortBaudAndApiMode) {
   EXPECT_EQ(defaults.radio->port, "/dev/ttyUSB0");
   EXPECT_EQ(defaults.radio->baud, 115200u);
   EXPECT_EQ(defaults.radio->api_mode, protocol::ApiMode::kEscaped);
-  const DaemonConfig set =
-      parse_daemon_config("[radio]\nport = \"/tmp/lab/xbee\"\nbaud = 57600\napi_mode = 1\n", "arena.toml");
+  EXPECT_EQ(defaults.radio->unicast_retries, 2u);
+  const DaemonConfig set = parse_daemon_config(
+      "[radio]\nport = \"/tmp/lab/xbee\"\nbaud = 57600\napi_mode = 1\nunicast_retries = 0\n", "arena.toml");
   EXPECT_EQ(set.radio->port, "/tmp/lab/xbee");
   EXPECT_EQ(set.radio->baud, 57600u);
   EXPECT_EQ(set.radio->api_mode, protocol::ApiMode::kUnescaped);
+  EXPECT_EQ(set.radio->unicast_retries, 0u);
 }
 
 TEST(DaemonConfig, BadRadioSettingsNameTheLineAndField) {
@@ -207,6 +209,8 @@ TEST(DaemonConfig, BadRadioSettingsNameTheLineAndField) {
       {"[radio]\nport = \"/dev/ttyUSB0\"\nbaud = 100000\n",
        "arena.toml:3:8: radio.baud: 100000 is not a serial baud rate: one of 1200, 2400"},
       {"[radio]\nport = \"/dev/ttyUSB0\"\napi_mode = 0\n", "arena.toml:3:12: radio.api_mode: must be"},
+      {"[radio]\nport = \"/dev/ttyUSB0\"\nunicast_retries = 6\n",
+       "arena.toml:3:19: radio.unicast_retries: must be"},
       {"[radio]\nport = \"/dev/ttyUSB0\"\nflow = \"rtscts\"\n", "arena.toml:3:8: radio.flow: unknown field"},
       {"radio = 3\n", "arena.toml:1:9: radio: expected a table"},
   };

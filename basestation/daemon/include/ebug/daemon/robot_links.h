@@ -38,6 +38,7 @@ struct RobotLink {
   // when the last acknowledgement came: all a robot on the stock firmware ever answers.
   uint64_t unicasts_acked = 0;
   uint64_t unicasts_failed = 0;
+  uint64_t unicasts_resent = 0;  // failed unicasts sent again (set_unicast_retries)
   std::optional<uint32_t> last_acked_ms;
   std::optional<uint16_t> foreign_schema_hash;  // set when a message of the robot carried another schema
   // PING (its token is the send time in ms) to PONG, the latest; to the resolution of receive() calls.
@@ -94,6 +95,11 @@ class RobotLinks {
   // counter. `signing` (null: off) must outlive this object.
   void set_signing(LinkSigning* signing) { signing_ = signing; }
 
+  // A unicast whose TX status says it failed (after the XBee's own retries) is sent again, as it
+  // was, up to `retries` times, unless a newer unicast to the same robot went out meanwhile: that
+  // one carries fresher commands, and resending the stale one would only cost air time.
+  void set_unicast_retries(uint8_t retries) { unicast_retries_ = retries; }
+
   // Reads what the coordinator has sent and takes in every frame.
   void receive(uint32_t now_ms, uint64_t now_us);
   // Takes in bytes from the coordinator that someone else read (the coordinator check after a
@@ -124,7 +130,7 @@ class RobotLinks {
   // False when signing is on and the robot's message fails the check (counted).
   bool admit(RobotLink* robot, const protocol::XbeeFrame& frame, const protocol::MessageHeader& header);
   void send_payload(const uint8_t* message, size_t size, const RobotLink* to, uint64_t now_us);
-  void send_frame(const uint8_t* payload, size_t size, const RobotLink* to);
+  void send_frame(const uint8_t* payload, size_t size, const RobotLink* to, uint8_t retries_left);
   void on_frame(const uint8_t* data, uint16_t length);
   void on_tx_status(const protocol::XbeeFrame& status);
   void log_frame(hil::Direction direction, uint8_t robot_id, const uint8_t* bytes, size_t size);
@@ -140,8 +146,18 @@ class RobotLinks {
   uint8_t tx_sequence_ = 0;
   uint8_t tx_frame_id_ = 1;
   uint8_t tx_fragment_group_ = 0;
-  // Which robot each frame id of a unicast went to (index + 1; 0: none), for its TX status.
-  std::array<uint16_t, 256> frame_id_robot_{};
+  // What each frame id of a unicast carried, for its TX status: the robot (index + 1; 0: none),
+  // the robot's message count when it went out (its FRAGMENTs share one), how many more tries it may have,
+  // and its payload.
+  struct PendingUnicast {
+    uint16_t robot = 0;
+    uint64_t serial = 0;
+    uint8_t retries_left = 0;
+    std::vector<uint8_t> payload;
+  };
+  std::array<PendingUnicast, 256> pending_{};
+  std::vector<uint64_t> unicasts_sent_;  // messages sent to each robot
+  uint8_t unicast_retries_ = 0;
   uint32_t now_ms_ = 0;
   uint64_t now_us_ = 0;
   std::vector<uint8_t> frame_bytes_;  // the frame being parsed, re-encoded for the log
