@@ -30,7 +30,8 @@ target_link_libraries(ebug_daemon
 ebug_host_warnings(ebug_daemon)
 
 add_executable(ebug-basestation ${CMAKE_CURRENT_SOURCE_DIR}/tools/ebug_basestation_main.cpp
-                                ${CMAKE_CURRENT_SOURCE_DIR}/tools/lab_main.cpp)
+                                ${CMAKE_CURRENT_SOURCE_DIR}/tools/lab_main.cpp
+                                ${CMAKE_CURRENT_SOURCE_DIR}/tools/sweep_main.cpp)
 target_link_libraries(ebug-basestation PRIVATE ebug_daemon CLI11::CLI11 spdlog::spdlog)
 ebug_host_warnings(ebug-basestation)
 # `cmake --install BUILD_DIR [--prefix DIR]` copies the tool to <prefix>/bin (docs/user-guide.md).

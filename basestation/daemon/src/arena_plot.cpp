@@ -14,17 +14,6 @@ namespace {
 
 constexpr int kCircleVertices = 48;
 
-// A PNG ends with its IEND chunk: length 0, "IEND", CRC AE 42 60 82.
-bool png_complete(const std::filesystem::path& path) {
-  static const unsigned char kEnd[] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
-  std::ifstream in(path, std::ios::binary);
-  if (!in.seekg(-static_cast<std::streamoff>(sizeof kEnd), std::ios::end)) return false;
-  char tail[sizeof kEnd];
-  if (!in.read(tail, sizeof tail)) return false;
-  return std::equal(std::begin(tail), std::end(tail), std::begin(kEnd),
-                    [](char a, unsigned char b) { return static_cast<unsigned char>(a) == b; });
-}
-
 void write_obstacles(std::ostream& out, const tracking::World& world) {
   for (const tracking::ObstacleBody& obstacle : world.obstacles) {
     std::vector<tracking::Vec2> outline;
@@ -115,6 +104,17 @@ std::string plot_arena(const std::filesystem::path& dir, const ArenaSim& sim, co
     throw tools::OutputError(dir / "arena.png", "the image gnuplot wrote is cut short");
   }
   return problem;
+}
+
+// A PNG ends with its IEND chunk: length 0, "IEND", CRC AE 42 60 82.
+bool png_complete(const std::filesystem::path& path) {
+  static const unsigned char kEnd[] = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+  std::ifstream in(path, std::ios::binary);
+  if (!in.seekg(-static_cast<std::streamoff>(sizeof kEnd), std::ios::end)) return false;
+  char tail[sizeof kEnd];
+  if (!in.read(tail, sizeof tail)) return false;
+  return std::equal(std::begin(tail), std::end(tail), std::begin(kEnd),
+                    [](char a, unsigned char b) { return static_cast<unsigned char>(a) == b; });
 }
 
 }  // namespace ebug::basestation::daemon

@@ -24,6 +24,7 @@
 #include "ebug/tools/output_file.h"
 #include "ebug/tracking/toml_fields.h"
 #include "lab_main.h"
+#include "sweep_main.h"
 
 namespace {
 
@@ -204,7 +205,8 @@ int main(int argc, char** argv) {
       "Exit status: 0 the run worked (whether or not the course was completed; a lab run stopped by a\n"
       "signal), 2 bad input, 3 a device this build cannot drive, 1 the run itself failed (e.g. output not\n"
       "writable, a coordinator refused at start-up, or a lab run's start-up refused with [run]\n"
-      "missing_robot = \"stop\")."};
+      "missing_robot = \"stop\").\n"
+      "`ebug-basestation sweep --help`: the §5 sweeps (noise, width, speed) over many trials."};
   Options options;
   app.add_option("--config", options.config_file,
                  "TOML configuration: tracking's arena file plus [course], [run], [params], [drive], [sil], "
@@ -265,6 +267,7 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", options.log_level,
                  "messages on stderr from this level up: trace, debug, info, warn, error, off; default info")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  add_sweep_command(&app);
   if (const std::optional<int> status = ebug::tools::parse_command_line(app, argc, argv)) {
     return *status;  // --help is 0; a bad option is bad input (2)
   }
@@ -272,6 +275,7 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_st("ebug-basestation"));
   spdlog::set_pattern("[%^%l%$] %v");
   spdlog::set_level(spdlog::level::from_str(options.log_level));
+  if (sweep_command_wanted()) return run_sweep_command();
   try {
     return run(options);
   } catch (const UnsupportedDevice& error) {

@@ -43,6 +43,9 @@ struct ArenaPaths {
 // failing). Throws ebug::tools::OutputError when a file cannot be written, or the PNG is cut short.
 std::string plot_arena(const std::filesystem::path& dir, const ArenaSim& sim, const ArenaPaths& paths);
 
+// Whether the PNG at `path` ends with its IEND chunk (gnuplot does not report a full disk).
+bool png_complete(const std::filesystem::path& path);
+
 }  // namespace ebug::basestation::daemon
 
 #endif

@@ -1,0 +1,18 @@
+// `ebug-basestation sweep` and `ebug-basestation sweep merge` (sweep.h, sweep_report.h): the command
+// lines, the progress display and the exit statuses.
+#ifndef EBUG_DAEMON_TOOLS_SWEEP_MAIN_H
+#define EBUG_DAEMON_TOOLS_SWEEP_MAIN_H
+
+#include <CLI/CLI.hpp>
+
+namespace ebug::basestation::daemon {
+
+// Adds the sweep subcommand (with its merge subcommand) to `app`. After parsing, sweep_command_wanted()
+// says whether it was given and run_sweep_command() runs it and returns the exit status.
+void add_sweep_command(CLI::App* app);
+bool sweep_command_wanted();
+int run_sweep_command();
+
+}  // namespace ebug::basestation::daemon
+
+#endif
