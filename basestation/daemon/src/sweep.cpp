@@ -79,11 +79,11 @@ DaemonConfig base_config(const SweepSpec& spec, const SeriesKey& series) {
   return config;
 }
 
-// The shortest decimal of a swept value that reads back as the same double (0.05, 160, 0.15).
+// The shortest fixed-point decimal of a swept value that reads back as the same double (0.05, 160, 0.15).
 std::string value_text(double value) {
   char text[64];
-  for (int digits = 1; digits <= 17; ++digits) {
-    std::snprintf(text, sizeof text, "%.*g", digits, value);
+  for (int decimals = 0; decimals <= 12; ++decimals) {
+    std::snprintf(text, sizeof text, "%.*f", decimals, value);
     if (std::strtod(text, nullptr) == value) break;
   }
   return text;
@@ -317,7 +317,7 @@ class Scheduler {
     }
     for (const TrialResult& row : done) {
       for (State& state : states_) {
-        if (state.key == row.key.series) state.rows[{row.key.value_index, row.key.trial}] = trial_failed(row);
+        if (state.key == row.key.series) state.rows[{row.key.value_index, row.key.trial}] = trial_broke(row);
       }
       ++resumed_;
     }
@@ -352,7 +352,7 @@ class Scheduler {
     for (State& state : states_) {
       if (!(state.key == row.key.series)) continue;
       --state.running;
-      state.rows[{row.key.value_index, row.key.trial}] = trial_failed(row);
+      state.rows[{row.key.value_index, row.key.trial}] = trial_broke(row);
       advance(&state);
     }
     ++finished_;
@@ -386,19 +386,19 @@ class Scheduler {
     SeriesKey key;
     int steps = 0;
     int value_index = 0;
-    std::map<std::pair<int, int>, bool> rows;  // (value index, trial) -> failed
+    std::map<std::pair<int, int>, bool> rows;  // (value index, trial) -> broke
     std::vector<int> pending;                  // trials of value_index not started
     int running = 0;
     bool done = false;
   };
 
   // Moves past every value whose trials have all finished: on to the next, or done when every trial of
-  // it failed or the axis ends. Lists the trials still to run at the value it stops at.
+  // it broke or the axis ends. Lists the trials still to run at the value it stops at.
   void advance(State* state) const {
     if (state->done || state->running > 0 || !state->pending.empty()) return;
     while (state->value_index < state->steps) {
       int finished = 0;
-      int failed = 0;
+      int broke = 0;
       std::vector<int> missing;
       for (int t = 0; t < spec_.trials; ++t) {
         const auto row = state->rows.find({state->value_index, t});
@@ -406,14 +406,14 @@ class Scheduler {
           missing.push_back(t);
         } else {
           ++finished;
-          failed += row->second ? 1 : 0;
+          broke += row->second ? 1 : 0;
         }
       }
       if (!missing.empty()) {
         state->pending = missing;
         return;
       }
-      if (failed == finished) break;  // every trial of this value failed: the series stops here
+      if (broke == finished) break;  // every trial of this value broke: the series stops here
       ++state->value_index;
     }
     state->done = true;
@@ -498,6 +498,10 @@ std::vector<SeriesKey> sweep_series(const SweepSpec& spec) {
 
 bool trial_failed(const TrialResult& result) {
   return result.breaks > 0 || !result.completed;
+}
+
+bool trial_broke(const TrialResult& result) {
+  return result.breaks > 0;
 }
 
 DaemonConfig trial_config(const SweepSpec& spec, const TrialKey& key) {

@@ -140,7 +140,7 @@ std::vector<Series> aggregate(const SweepSpec& spec, const std::vector<TrialResu
       p.through_s = stat_of(through);
       if (!series.first_break && p.broken > 0) series.first_break = p.value;
       if (!series.break_point && 2 * p.broken > p.trials) series.break_point = p.value;
-      if (!series.stopped_at && p.trials == spec.trials && p.failed == p.trials) series.stopped_at = p.value;
+      if (!series.stopped_at && p.trials == spec.trials && p.broken == p.trials) series.stopped_at = p.value;
       completes = completes && p.completed == p.trials && p.trials == spec.trials;
       if (completes) series.completes_to = p.value;
       series.points.push_back(p);
@@ -271,6 +271,27 @@ std::string plot_sweep(const std::filesystem::path& dir, const SweepSpec& spec,
       }
     }
     tools::write_output_file(dir / (name + ".dat"), data.str());
+    // The x range: the values that ran (gnuplot cannot autoscale a panel without a valid point).
+    const SweepAxis& axis = spec_axis(spec, experiment);
+    double lo = axis.start, hi = axis.start;
+    for (const Series& series : all) {
+      if (series.key.experiment != experiment) continue;
+      for (const Point& p : series.points) {
+        lo = std::min(lo, p.value);
+        hi = std::max(hi, p.value);
+      }
+    }
+    const double pad = std::max(0.5 * std::fabs(axis.step), 0.04 * (hi - lo));
+    // Whether a panel has a point to draw: deviation (row 0) or completion time (row 1).
+    auto has_data = [&](core::ControllerVariant c, int row) {
+      for (const Series& series : all) {
+        if (series.key.experiment != experiment || series.key.controller != c) continue;
+        for (const Point& p : series.points) {
+          if ((row == 0 ? p.deviation_mm.n : p.completion_s.n) > 0) return true;
+        }
+      }
+      return false;
+    };
     std::ostringstream body;
     body << "set multiplot layout 2," << spec.controllers.size() << " title "
          << hil::gnuplot_quoted(std::string("Sweep: ") + experiment_axis_label(experiment) + ", " +
@@ -290,8 +311,13 @@ std::string plot_sweep(const std::filesystem::path& dir, const SweepSpec& spec,
              << "\n"
              << "set xlabel " << hil::gnuplot_quoted(experiment_axis_label(experiment)) << "\n"
              << "set ylabel '" << (row == 0 ? "mean FP deviation (mm)" : "completion time (s)") << "'\n"
-             << "set autoscale x\nset offsets graph 0.03, graph 0.03, 0, 0\n"
-             << "plot ";
+             << "set xrange [" << lo - pad << ":" << hi + pad << "]\n";
+        if (!has_data(c, row)) {
+          body << "set yrange [0:1]\nset label 1 '" << (row == 0 ? "no trial" : "no trial completed")
+               << "' at graph 0.5, graph 0.5 center\nplot NaN notitle\nunset label 1\nset yrange [0:*]\n";
+          continue;
+        }
+        body << "plot ";
         bool first = true;
         for (size_t b = 0; b < blocks.size(); ++b) {
           if (blocks[b].first != c) continue;
@@ -309,7 +335,7 @@ std::string plot_sweep(const std::filesystem::path& dir, const SweepSpec& spec,
     tools::write_output_file(dir / (name + "-body.gp"), body.str());
     std::ostringstream gp;
     gp << "# " << name << ": rerun with `gnuplot " << name << ".gp` in this folder\n"
-       << "set datafile missing '?'\nset grid\nset key top left noenhanced\nset termoption noenhanced\n"
+       << "set datafile missing '?'\nset grid\nset key below horizontal noenhanced\nset termoption noenhanced\n"
        << "set yrange [0:*]\n"
        << marks.str() << "set terminal svg size 1400,900 dynamic noenhanced\nset output '" << name
        << ".svg'\n"

@@ -5,10 +5,11 @@
 // Three experiments, each one swept value with the others at their defaults (eta 0, gap 240 mm,
 // 70 mm/s): noise (eq. 18 eta), width (the funnel's gap) and speed (the leader's formation speed). A
 // series is one experiment for one controller and one shape; it runs its values in order and stops
-// after the first value at which every trial failed (broke, the paper's definition, or did not
-// complete), or at the axis' stated limit. Trial t of every setting has seed first_seed + t: it seeds
-// the range noise, the camera model and a small jitter of every robot's start pose (the SIL world is
-// otherwise deterministic, so without the jitter the trials of a noise-free setting would be copies).
+// after the first value at which every trial broke (the paper's break: a follower detected none of its
+// LLs within R_scan; the paper: "until the formation consistently breaks"), or at the axis' stated limit.
+// Trial t of every setting has seed first_seed + t: it seeds the range noise, the camera model and a small
+// jitter of every robot's start pose (the SIL world is otherwise deterministic, so without the jitter the
+// trials of a noise-free setting would be copies).
 //
 // Output folder: sweep.json (the settings; a resumed run must match them), trials.csv (one row per
 // finished trial, appended and flushed to the disk row by row, so an interrupted sweep resumes without
@@ -104,8 +105,10 @@ struct TrialResult {
   int robots_left_arena = 0;
   double simulated_s = 0.0;
 };
-// Broke (the paper's break) or did not complete: a series stops after a value where every trial failed.
+// Broke (the paper's break) or did not complete.
 bool trial_failed(const TrialResult& result);
+// Broke: a series stops after a value where every trial broke.
+bool trial_broke(const TrialResult& result);
 
 // The run's configuration for one trial (finalized, start poses jittered). Throws ConfigError.
 DaemonConfig trial_config(const SweepSpec& spec, const TrialKey& key);

@@ -8,7 +8,7 @@
 // from the entry line until the rearmost body is past the exit, at the formation speed). Per series:
 //   first_break   the first value at which some trial broke
 //   break_point   the first value at which most trials (more than half) broke: the value plotted
-//   stopped_at    the value at which every trial failed, where the series stopped (null: it did not)
+//   stopped_at    the value at which every trial broke, where the series stopped (null: it did not)
 //   completes_to  the last value up to which every trial of every value completed (null: not even the first)
 // Per controller: trials, collisions and trials with a collision over the whole sweep.
 //
