@@ -762,7 +762,6 @@ std::vector<TrialResult> run_sweep(const SweepSpec& spec, const std::filesystem:
         const TrialResult result = run_trial(spec, *key);
         std::lock_guard<std::mutex> lock(log_mutex);
         log.append_line(trial_csv_row(result));
-        rows.push_back(result);
         const SweepProgress progress = scheduler.finished(result, elapsed());
         if (options.progress) options.progress(progress);
       }
@@ -779,7 +778,8 @@ std::vector<TrialResult> run_sweep(const SweepSpec& spec, const std::filesystem:
   for (int j = 0; j < jobs; ++j) workers.emplace_back(worker);
   for (std::thread& t : workers) t.join();
   if (failure) std::rethrow_exception(failure);
-  return rows;
+  // As written (fixed decimals), so that a resumed sweep and one run at once give the same summary.
+  return read_trials_csv(csv);
 }
 
 std::vector<TrialResult> merge_sweeps(const std::vector<std::filesystem::path>& shards,

@@ -200,22 +200,42 @@ TEST_F(SweepTest, ShardsMergedEqualTheUnshardedRun) {
   fs::remove_all(merged);
 }
 
-TEST(Sweep, SeriesStopsAtTheFirstValueWhereEveryTrialFailed) {
+TEST(Sweep, SeriesStopsAtTheFirstValueWhereEveryTrialBroke) {
+  // The paper controller's line loses its LLs within the first minute at eta 0 (docs/experiments.md).
   SweepSpec spec = tiny_spec();
   spec.shapes = {core::ShapeKind::kLine};
+  spec.controllers = {core::ControllerVariant::kPaper};
   spec.noise = SweepAxis{0.0, 0.1, 0.3};
-  spec.duration_s = 2.0;  // nobody completes in 2 s: every trial fails
   const fs::path dir = fresh_dir("stop");
   const std::vector<TrialResult> rows = run_sweep(spec, dir, SweepRunOptions{});
   ASSERT_EQ(rows.size(), 2u);
   for (const TrialResult& row : rows) {
     EXPECT_EQ(row.key.value_index, 0);
-    EXPECT_FALSE(row.completed);
-    EXPECT_TRUE(trial_failed(row));
+    EXPECT_TRUE(trial_broke(row)) << trial_csv_row(row);
   }
   const nlohmann::json summary = nlohmann::json::parse(sweep_summary_json(spec, rows));
   EXPECT_EQ(summary["series"][0]["stopped_at"], 0.0);
+  EXPECT_EQ(summary["series"][0]["break_point"], 0.0);
+  fs::remove_all(dir);
+}
+
+TEST(Sweep, SeriesWithoutBreaksRunsToItsLimit) {
+  SweepSpec spec = tiny_spec();
+  spec.shapes = {core::ShapeKind::kLine};
+  spec.noise = SweepAxis{0.0, 0.1, 0.2};
+  spec.duration_s = 2.0;  // nobody completes, nobody breaks in 2 s
+  const fs::path dir = fresh_dir("limit");
+  const std::vector<TrialResult> rows = run_sweep(spec, dir, SweepRunOptions{});
+  ASSERT_EQ(rows.size(), 6u);
+  for (const TrialResult& row : rows) {
+    EXPECT_FALSE(row.completed);
+    EXPECT_TRUE(trial_failed(row));
+    EXPECT_FALSE(trial_broke(row));
+  }
+  const nlohmann::json summary = nlohmann::json::parse(sweep_summary_json(spec, rows));
+  EXPECT_TRUE(summary["series"][0]["stopped_at"].is_null());
   EXPECT_TRUE(summary["series"][0]["completes_to"].is_null());
+  EXPECT_EQ(summary["series"][0]["points"][2]["value"], 0.2);
   EXPECT_EQ(summary["series"][0]["points"][0]["completion_time_s"]["n"], 0);
   fs::remove_all(dir);
 }

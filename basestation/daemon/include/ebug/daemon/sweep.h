@@ -156,7 +156,8 @@ struct SweepRunOptions {
 
 // Runs the shard's series of `spec` into `out_dir` (created): writes sweep.json, or checks it against
 // `spec` when resuming; appends each finished trial to trials.csv. Returns every row of the folder
-// (resumed and new). Throws ConfigError (settings differ, bad trials.csv) and ebug::tools::OutputError.
+// (resumed and new) as trials.csv holds it (fixed decimals). Throws ConfigError (settings differ, bad
+// trials.csv) and ebug::tools::OutputError.
 std::vector<TrialResult> run_sweep(const SweepSpec& spec, const std::filesystem::path& out_dir,
                                    const SweepRunOptions& options);
 
