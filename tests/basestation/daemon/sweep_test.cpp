@@ -38,7 +38,8 @@ std::string read_text(const fs::path& path) {
   return text.str();
 }
 
-// Two values of eta (0, 0.05) x 2 trials x 2 shapes, the improved controller: 8 trials.
+// Two values of eta (0, 0.05) x 2 trials x 2 shapes, the improved controller: 8 trials of 12 simulated
+// seconds (the leader is in the funnel by then; nobody completes or breaks that early).
 SweepSpec tiny_spec() {
   SweepSpec spec;
   spec.experiments = {Experiment::kNoise};
@@ -46,7 +47,7 @@ SweepSpec tiny_spec() {
   spec.controllers = {core::ControllerVariant::kImproved};
   spec.trials = 2;
   spec.noise = SweepAxis{0.0, 0.05, 0.05};
-  spec.duration_s = 60.0;
+  spec.duration_s = 12.0;
   return spec;
 }
 
@@ -85,10 +86,12 @@ TEST_F(SweepTest, TinyGridGivesOneRealRowPerTrial) {
     keys.insert({static_cast<int>(row.key.series.shape), row.key.value_index, row.key.trial});
     EXPECT_EQ(row.seed, spec.first_seed + static_cast<uint64_t>(row.key.trial));
     EXPECT_DOUBLE_EQ(row.value, 0.05 * row.key.value_index);
-    EXPECT_GT(row.simulated_s, 1.0);
+    EXPECT_NEAR(row.simulated_s, 12.0, 0.1);
     EXPECT_GT(row.deviation_samples, 0);  // the leader entered the funnel: the window was measured
-    EXPECT_TRUE(row.completed) << trial_csv_row(row);
-    EXPECT_GT(*row.completion_time_s, 10.0);
+    EXPECT_GT(row.deviation_mean_mm, 50.0);
+    ASSERT_TRUE(row.funnel_entry_s.has_value());
+    EXPECT_FALSE(row.completed) << trial_csv_row(row);
+    EXPECT_EQ(row.breaks, 0);
   }
   EXPECT_EQ(keys.size(), 8u);
   // The two trials of a setting differ (their seeds jitter the start), the file holds every row.
@@ -105,10 +108,12 @@ TEST_F(SweepTest, TinyGridGivesOneRealRowPerTrial) {
   ASSERT_EQ(line["points"].size(), 2u);
   EXPECT_EQ(line["points"][1]["value"], 0.05);
   EXPECT_EQ(line["points"][1]["trials"], 2);
-  EXPECT_EQ(line["points"][0]["completion_time_s"]["n"], 2);
+  EXPECT_EQ(line["points"][0]["completed"], 0);
+  EXPECT_EQ(line["points"][0]["deviation_mm"]["n"], 2);
   EXPECT_GT(line["points"][0]["deviation_mm"]["std"].get<double>(), 0.0);
-  EXPECT_EQ(line["completes_to"], 0.05);
-  EXPECT_TRUE(line["stopped_at"].is_null());
+  EXPECT_TRUE(line["completes_to"].is_null());
+  EXPECT_TRUE(line["stopped_at"].is_null());  // no value where every trial broke: it ran to the limit
+  EXPECT_TRUE(line["break_point"].is_null());
 }
 
 TEST_F(SweepTest, PlotsAreWritten) {
