@@ -211,6 +211,7 @@ TEST(Sweep, SeriesStopsAtTheFirstValueWhereEveryTrialBroke) {
   spec.shapes = {core::ShapeKind::kLine};
   spec.controllers = {core::ControllerVariant::kPaper};
   spec.noise = SweepAxis{0.0, 0.1, 0.3};
+  spec.duration_s = 60.0;
   const fs::path dir = fresh_dir("stop");
   const std::vector<TrialResult> rows = run_sweep(spec, dir, SweepRunOptions{});
   ASSERT_EQ(rows.size(), 2u);
