@@ -275,9 +275,8 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_st("ebug-basestation"));
   spdlog::set_pattern("[%^%l%$] %v");
   spdlog::set_level(spdlog::level::from_str(options.log_level));
-  if (sweep_command_wanted()) return run_sweep_command();
   try {
-    return run(options);
+    return sweep_command_wanted() ? run_sweep_command() : run(options);
   } catch (const UnsupportedDevice& error) {
     spdlog::error("{}", error.what());
     return kExitUnsupportedDevice;

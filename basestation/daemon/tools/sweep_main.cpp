@@ -21,8 +21,6 @@ namespace ebug::basestation::daemon {
 
 namespace {
 
-constexpr int kExitBadInput = 2;
-constexpr int kExitRunFailed = 1;
 constexpr int kMaxJobs = 256;
 
 struct SweepOptions {
@@ -262,15 +260,7 @@ bool sweep_command_wanted() {
 }
 
 int run_sweep_command() {
-  try {
-    return g_merge->parsed() ? run_merge(g_options) : run_sweep_only(g_options);
-  } catch (const ConfigError& error) {
-    spdlog::error("{}", error.what());
-    return kExitBadInput;
-  } catch (const std::exception& error) {
-    spdlog::error("{}", error.what());
-    return kExitRunFailed;
-  }
+  return g_merge->parsed() ? run_merge(g_options) : run_sweep_only(g_options);
 }
 
 }  // namespace ebug::basestation::daemon

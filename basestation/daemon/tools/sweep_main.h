@@ -8,7 +8,8 @@
 namespace ebug::basestation::daemon {
 
 // Adds the sweep subcommand (with its merge subcommand) to `app`. After parsing, sweep_command_wanted()
-// says whether it was given and run_sweep_command() runs it and returns the exit status.
+// says whether it was given and run_sweep_command() runs it and returns 0. Throws ConfigError for bad
+// input (exit status 2) and other exceptions when the sweep fails (1), as ebug-basestation's run does.
 void add_sweep_command(CLI::App* app);
 bool sweep_command_wanted();
 int run_sweep_command();
