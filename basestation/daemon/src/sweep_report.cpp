@@ -335,7 +335,8 @@ std::string plot_sweep(const std::filesystem::path& dir, const SweepSpec& spec,
     tools::write_output_file(dir / (name + "-body.gp"), body.str());
     std::ostringstream gp;
     gp << "# " << name << ": rerun with `gnuplot " << name << ".gp` in this folder\n"
-       << "set datafile missing '?'\nset grid\nset key below horizontal noenhanced\nset termoption noenhanced\n"
+       << "set datafile missing '?'\nset grid\nset key below horizontal noenhanced\nset termoption "
+          "noenhanced\n"
        << "set yrange [0:*]\n"
        << marks.str() << "set terminal svg size 1400,900 dynamic noenhanced\nset output '" << name
        << ".svg'\n"
