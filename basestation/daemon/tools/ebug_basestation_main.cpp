@@ -31,6 +31,7 @@
 #include "ebug/tools/standard_streams.h"
 #include "ebug/tracking/toml_fields.h"
 #include "lab_main.h"
+#include "sweep_main.h"
 
 namespace {
 
@@ -295,7 +296,8 @@ int main(int argc, char** argv) {
       "Exit status: 0 the run worked (whether or not the course was completed; a lab run stopped by a\n"
       "signal), 2 bad input, 3 a device this build cannot drive, 1 the run itself failed (e.g. output not\n"
       "writable, a coordinator refused at start-up, or a lab run's start-up refused with [run]\n"
-      "missing_robot = \"stop\")."};
+      "missing_robot = \"stop\").\n"
+      "`ebug-basestation sweep --help`: the §5 sweeps (noise, width, speed) over many trials."};
   Options options;
   app.add_option(
          "--config", options.config_file,
@@ -366,6 +368,7 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", options.log_level,
                  "messages on stderr from this level up: trace, debug, info, warn, error, off; default info")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "off"}));
+  add_sweep_command(&app);
   if (const std::optional<int> status = ebug::tools::parse_command_line(app, argc, argv)) {
     return *status;  // --help is 0; a bad option is bad input (2)
   }
@@ -374,7 +377,7 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("[%^%l%$] %v");
   spdlog::set_level(spdlog::level::from_str(options.log_level));
   try {
-    const int status = run(options);
+    const int status = sweep_command_wanted() ? run_sweep_command() : run(options);
     ebug::tools::flush_standard_output();  // a summary that did not reach stdout is a failed run
     return status;
   } catch (const UnsupportedDevice& error) {
