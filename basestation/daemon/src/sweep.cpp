@@ -759,7 +759,8 @@ std::vector<TrialResult> run_sweep(const SweepSpec& spec, const std::filesystem:
   auto worker = [&] {
     try {
       while (const std::optional<TrialKey> key = scheduler.next()) {
-        const TrialResult result = run_trial(spec, *key);
+        const TrialResult result =
+            options.trial_runner ? options.trial_runner(spec, *key) : run_trial(spec, *key);
         std::lock_guard<std::mutex> lock(log_mutex);
         log.append_line(trial_csv_row(result));
         const SweepProgress progress = scheduler.finished(result, elapsed());

@@ -15,6 +15,7 @@
 #include <signal.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -231,6 +232,55 @@ TEST(LiveViewSil, StopAllEndsTheSilRunWithItsResults) {
   const hil::SessionLogContents log = hil::read_session_log(dir / "run" / "session.slog");
   EXPECT_TRUE(log.clean()) << log.summary();
   EXPECT_EQ(count_of(decode_sent(logged_at_coordinator(log)), protocol::MessageType::kStop, true), 3u);
+  fs::remove_all(dir);
+}
+
+// A page watching the SIL run paces it to the wall clock: while a client reads /events, simulated
+// time advances no faster than real time (unpaced, the funnel runs many times faster than that).
+// Only an upper bound on simulated progress is asserted, so a loaded machine cannot fail it.
+TEST(LiveViewSil, APageWatchingPacesTheRunToTheWallClock) {
+  const fs::path dir = fresh_dir("ebug-live-view-paced-");
+  Child child =
+      start({"--web", "127.0.0.1:0", "--quiet", "--duration-s", "600", "--out", (dir / "run").string()},
+            dir / "stdout.txt");
+  int port = 0;
+  std::string token;
+  ASSERT_TRUE(read_address(child, &port, &token));
+  httplib::Client events("127.0.0.1", port);
+  events.set_read_timeout(10);
+  std::string buffer;
+  std::optional<double> first_sim_ms;
+  double last_sim_ms = 0;
+  std::chrono::steady_clock::time_point first_wall{};
+  constexpr auto kWatch = std::chrono::milliseconds(1500);
+  events.Get("/events", [&](const char* data, size_t length) {
+    buffer.append(data, length);
+    size_t end = 0;
+    while ((end = buffer.find("\n\n")) != std::string::npos) {
+      const std::string event = buffer.substr(0, end);
+      buffer.erase(0, end + 2);
+      if (event.rfind("data: ", 0) != 0) continue;
+      last_sim_ms = nlohmann::json::parse(event.substr(6))["time_ms"].get<double>();
+      if (!first_sim_ms) {
+        first_sim_ms = last_sim_ms;
+        first_wall = std::chrono::steady_clock::now();
+      }
+    }
+    return !first_sim_ms || std::chrono::steady_clock::now() - first_wall < kWatch;
+  });
+  const double wall_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - first_wall).count();
+  ASSERT_TRUE(first_sim_ms.has_value()) << child.stderr_text;
+  EXPECT_GE(wall_ms, 1500.0);
+  // Paced: about wall_ms of simulated time; the slack covers the stream's 50 ms granularity and the
+  // run catching up after a slow step.
+  EXPECT_LE(last_sim_ms - *first_sim_ms, wall_ms + 500.0);
+  httplib::Client control("127.0.0.1", port);
+  const auto stopped =
+      control.Post("/control", {{"X-Ebug-Token", token}}, R"({"action": "stop"})", "application/json");
+  ASSERT_TRUE(stopped);
+  EXPECT_EQ(stopped->status, 202);
+  EXPECT_EQ(child.wait_exit(), 0) << child.stderr_text;
   fs::remove_all(dir);
 }
 

@@ -206,22 +206,33 @@ TEST_F(SweepTest, ShardsMergedEqualTheUnshardedRun) {
 }
 
 TEST(Sweep, SeriesStopsAtTheFirstValueWhereEveryTrialBroke) {
-  // The paper controller's line loses its LLs within the first minute at eta 0 (docs/experiments.md).
+  // Outcomes chosen here, not by a controller: at the second value (index 1) every trial breaks,
+  // at the first only one does. The series must run values 0 and 1 and stop there.
   SweepSpec spec = tiny_spec();
   spec.shapes = {core::ShapeKind::kLine};
   spec.controllers = {core::ControllerVariant::kPaper};
   spec.noise = SweepAxis{0.0, 0.1, 0.3};
-  spec.duration_s = 60.0;
+  SweepRunOptions options;
+  options.trial_runner = [](const SweepSpec& s, const TrialKey& key) {
+    TrialResult result;
+    result.key = key;
+    result.value = axis_value(s.noise, key.value_index);
+    result.seed = s.first_seed + static_cast<uint64_t>(key.trial);
+    result.breaks = key.value_index >= 1 || key.trial == 0 ? 1 : 0;
+    result.completed = result.breaks == 0;
+    if (result.completed) result.completion_time_s = 20.0;
+    return result;
+  };
   const fs::path dir = fresh_dir("stop");
-  const std::vector<TrialResult> rows = run_sweep(spec, dir, SweepRunOptions{});
-  ASSERT_EQ(rows.size(), 2u);
+  const std::vector<TrialResult> rows = run_sweep(spec, dir, options);
+  ASSERT_EQ(rows.size(), 4u);  // 2 values x 2 trials; values 0.2 and 0.3 never ran
   for (const TrialResult& row : rows) {
-    EXPECT_EQ(row.key.value_index, 0);
-    EXPECT_TRUE(trial_broke(row)) << trial_csv_row(row);
+    EXPECT_LE(row.key.value_index, 1);
+    EXPECT_EQ(trial_broke(row), row.key.value_index == 1 || row.key.trial == 0) << trial_csv_row(row);
   }
   const nlohmann::json summary = nlohmann::json::parse(sweep_summary_json(spec, rows));
-  EXPECT_EQ(summary["series"][0]["stopped_at"], 0.0);
-  EXPECT_EQ(summary["series"][0]["break_point"], 0.0);
+  EXPECT_DOUBLE_EQ(summary["series"][0]["stopped_at"].get<double>(), 0.1);
+  EXPECT_DOUBLE_EQ(summary["series"][0]["break_point"].get<double>(), 0.1);
   fs::remove_all(dir);
 }
 

@@ -152,6 +152,9 @@ struct SweepRunOptions {
   Shard shard;
   // Called from the workers (one at a time) after each trial.
   std::function<void(const SweepProgress&)> progress;
+  // What runs one trial; empty: run_trial() (the SIL run). Tests give the stop rule and the
+  // bookkeeping outcomes of their own choosing, independent of how the controller does.
+  std::function<TrialResult(const SweepSpec&, const TrialKey&)> trial_runner;
 };
 
 // Runs the shard's series of `spec` into `out_dir` (created): writes sweep.json, or checks it against
