@@ -52,7 +52,7 @@ void soft_aes128_set_key(SoftAes128* aes, const uint8_t key[kKeyBytes]) {
   uint8_t* w = aes->round_keys;
   memcpy(w, key, kKeyBytes);
   uint8_t rcon = 1;
-  for (uint8_t i = kKeyBytes; i < sizeof(aes->round_keys); i = static_cast<uint8_t>(i + 4)) {
+  for (size_t i = kKeyBytes; i < sizeof(aes->round_keys); i += 4) {
     uint8_t t[4] = {w[i - 4], w[i - 3], w[i - 2], w[i - 1]};
     if (i % kKeyBytes == 0) {  // RotWord, SubWord, Rcon (FIPS-197 section 5.2)
       const uint8_t first = t[0];
@@ -84,7 +84,7 @@ void soft_aes128_encrypt(const SoftAes128& aes, uint8_t block[kBlockBytes]) {
     }
     if (round != kAes128Rounds) {  // MixColumns (FIPS-197 section 5.1.3), not in the last round
       for (uint8_t c = 0; c < 4; ++c) {
-        uint8_t* col = t + 4 * c;
+        uint8_t* col = t + static_cast<size_t>(c) * 4u;
         const uint8_t a0 = col[0];
         const uint8_t a1 = col[1];
         const uint8_t a2 = col[2];
@@ -96,7 +96,7 @@ void soft_aes128_encrypt(const SoftAes128& aes, uint8_t block[kBlockBytes]) {
         col[3] = static_cast<uint8_t>(a3 ^ all ^ xtime(static_cast<uint8_t>(a3 ^ a0)));
       }
     }
-    const uint8_t* rk = aes.round_keys + kBlockBytes * round;
+    const uint8_t* rk = aes.round_keys + static_cast<size_t>(kBlockBytes) * round;
     for (uint8_t i = 0; i < kBlockBytes; ++i) {
       s[i] = static_cast<uint8_t>(t[i] ^ rk[i]);
     }
