@@ -115,67 +115,66 @@ TEST(RobotLinksRadio, FramesGoOutInTheCoordinatorsApiMode) {
       std::equal(payload.begin(), payload.end(), link.written.end() - 5));  // unescaped, then checksum
 }
 
-TEST(RobotLinksRetries, AFailedUnicastIsSentAgainAsItWasUpToTheRetriesThenGivenUp) {
+// One robot's link with two retries; answer() plays the coordinator's TX status for the last request.
+class RobotLinksRetries : public testing::Test {
+ protected:
+  RobotLinksRetries() { links.set_unicast_retries(2); }
+  std::vector<TxRequest> sent() const { return tx_requests(link.written); }
+  void answer_last(uint8_t delivery, uint32_t now_ms = 0) {
+    link.incoming = tx_status(sent().back().frame_id, delivery);
+    links.receive(now_ms, uint64_t{now_ms} * 1000u);
+  }
+  const RobotLink& robot() const { return links.robots()[0]; }
+
   RecordingLink link;
-  RobotLinks links(link, nullptr, one_robot());
-  links.set_unicast_retries(2);
+  RobotLinks links{link, nullptr, one_robot()};
+};
+
+TEST_F(RobotLinksRetries, AFailedUnicastIsSentAgainAsItWasUpToTheRetriesThenGivenUp) {
   const std::vector<uint8_t> payload = {1, 2, 3, 4, 5};
   links.unicast_payload(payload, 0, 0);
-  for (int attempt = 0; attempt < 3; ++attempt) {
-    const std::vector<TxRequest> sent = tx_requests(link.written);
-    ASSERT_EQ(sent.size(), static_cast<size_t>(attempt + 1)) << "attempt " << attempt;
-    EXPECT_EQ(sent.back().data, payload);
+  for (size_t attempt = 0; attempt < 3; ++attempt) {
+    const std::vector<TxRequest> requests = sent();
+    ASSERT_EQ(requests.size(), attempt + 1) << "attempt " << attempt;
+    EXPECT_EQ(requests.back().data, payload);
     if (attempt > 0) {
-      EXPECT_NE(sent.back().frame_id, sent[attempt - 1].frame_id);  // a status of its own
+      EXPECT_NE(requests.back().frame_id, requests[attempt - 1].frame_id);  // a status of its own
     }
-    link.incoming = tx_status(sent.back().frame_id, kNetworkAckFailure);
-    links.receive(0, 0);
+    answer_last(kNetworkAckFailure);
   }
-  EXPECT_EQ(tx_requests(link.written).size(), 3u);  // the first try and two retries, no more
-  EXPECT_EQ(links.robots()[0].unicasts_failed, 3u);
-  EXPECT_EQ(links.robots()[0].unicasts_resent, 2u);
-  EXPECT_EQ(links.robots()[0].unicasts_acked, 0u);
+  EXPECT_EQ(sent().size(), 3u);  // the first try and two retries, no more
+  EXPECT_EQ(robot().unicasts_failed, 3u);
+  EXPECT_EQ(robot().unicasts_resent, 2u);
+  EXPECT_EQ(robot().unicasts_acked, 0u);
 }
 
-TEST(RobotLinksRetries, ARetryThatGetsThroughCountsAsAcknowledged) {
-  RecordingLink link;
-  RobotLinks links(link, nullptr, one_robot());
-  links.set_unicast_retries(2);
+TEST_F(RobotLinksRetries, ARetryThatGetsThroughCountsAsAcknowledged) {
   links.unicast_payload(std::vector<uint8_t>{9, 9}, 0, 0);
-  link.incoming = tx_status(tx_requests(link.written).back().frame_id, kNetworkAckFailure);
-  links.receive(0, 0);
-  link.incoming = tx_status(tx_requests(link.written).back().frame_id, kDelivered);
-  links.receive(10, 10000);
-  EXPECT_EQ(tx_requests(link.written).size(), 2u);
-  EXPECT_EQ(links.robots()[0].unicasts_acked, 1u);
-  EXPECT_EQ(links.robots()[0].last_acked_ms, 10u);
-  EXPECT_EQ(links.robots()[0].unicasts_resent, 1u);
+  answer_last(kNetworkAckFailure);
+  answer_last(kDelivered, 10);
+  EXPECT_EQ(sent().size(), 2u);
+  EXPECT_EQ(robot().unicasts_acked, 1u);
+  EXPECT_EQ(robot().last_acked_ms, 10u);
+  EXPECT_EQ(robot().unicasts_resent, 1u);
 }
 
-TEST(RobotLinksRetries, AFailedUnicastIsNotResentOnceANewerOneWentToTheSameRobot) {
-  RecordingLink link;
-  RobotLinks links(link, nullptr, one_robot());
-  links.set_unicast_retries(2);
+TEST_F(RobotLinksRetries, AFailedUnicastIsNotResentOnceANewerOneWentToTheSameRobot) {
   links.unicast_payload(std::vector<uint8_t>{1}, 0, 0);
   links.unicast_payload(std::vector<uint8_t>{2}, 0, 0);
-  const std::vector<TxRequest> sent = tx_requests(link.written);
-  ASSERT_EQ(sent.size(), 2u);
-  link.incoming = tx_status(sent[0].frame_id, kNetworkAckFailure);
+  ASSERT_EQ(sent().size(), 2u);
+  link.incoming = tx_status(sent()[0].frame_id, kNetworkAckFailure);
   links.receive(0, 0);
-  EXPECT_EQ(tx_requests(link.written).size(), 2u);  // the stale one stays lost
-  EXPECT_EQ(links.robots()[0].unicasts_failed, 1u);
-  EXPECT_EQ(links.robots()[0].unicasts_resent, 0u);
+  EXPECT_EQ(sent().size(), 2u);  // the stale one stays lost
+  EXPECT_EQ(robot().unicasts_failed, 1u);
+  EXPECT_EQ(robot().unicasts_resent, 0u);
 }
 
-TEST(RobotLinksRetries, WithNoRetriesAFailureIsOnlyCounted) {
-  RecordingLink link;
-  RobotLinks links(link, nullptr, one_robot());
+TEST_F(RobotLinksRetries, WithNoRetriesAFailureIsOnlyCounted) {
   links.set_unicast_retries(0);
   links.unicast_payload(std::vector<uint8_t>{7}, 0, 0);
-  link.incoming = tx_status(tx_requests(link.written).back().frame_id, kNetworkAckFailure);
-  links.receive(0, 0);
-  EXPECT_EQ(tx_requests(link.written).size(), 1u);
-  EXPECT_EQ(links.robots()[0].unicasts_failed, 1u);
+  answer_last(kNetworkAckFailure);
+  EXPECT_EQ(sent().size(), 1u);
+  EXPECT_EQ(robot().unicasts_failed, 1u);
 }
 
 }  // namespace
