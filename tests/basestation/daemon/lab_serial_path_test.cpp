@@ -181,12 +181,21 @@ class LabSerialPath : public ebug::testing::ToolTest {
     ASSERT_TRUE(fs::is_symlink(link())) << world_.err();
   }
 
+  // TOML's quotes around `text`, appended piece by piece: GCC 12 at -O3 warns (-Wrestrict, a false
+  // positive) on `"\"" + string`.
+  static std::string quoted(const std::string& text) {
+    std::string out(1, '"');
+    out += text;
+    out += '"';
+    return out;
+  }
+
   // The daemon on the example configuration, pointed at this test's link and feed.
   void start_daemon(const std::vector<std::string>& options,
                     const std::function<std::string(std::string)>& edit = {}) {
     std::string text = slurp(kDaemonExample);
-    text = replaced(text, "\"/tmp/ebug-fake-lab-xbee\"", "\"" + link().string() + "\"");
-    text = replaced(text, "\"127.0.0.1:9870\"", "\"" + feed_ + "\"");
+    text = replaced(text, "\"/tmp/ebug-fake-lab-xbee\"", quoted(link().string()));
+    text = replaced(text, "\"127.0.0.1:9870\"", quoted(feed_));
     if (edit) text = edit(text);
     const fs::path config = write("lab.toml", text);
     std::vector<std::string> words = {EBUG_BASESTATION_BIN, "--config", config.string(), "--out",
