@@ -85,6 +85,13 @@ void dispatch(const PeerMessage& m, const ControllerInput& in, ControllerState* 
     case PeerKind::kJoinReply:
       join_receive_reply(&s->join, m, &s->assignment);
       break;
+    case PeerKind::kLeaderSpeed:
+      if (s->assignment.fp_count > 0 && m.sender_id == s->assignment.robot_at[0]) {
+        s->leader_speed.heard = true;
+        s->leader_speed.heard_mm_s = m.value;
+        s->leader_speed.heard_ms = in.now_ms;
+      }
+      break;
     case PeerKind::kCount:
       break;
   }
@@ -228,6 +235,45 @@ ControlMode control_mode_of(MotionMode mode) {
   return ControlMode::kStopped;
 }
 
+// Improved (leader_speed_feed_forward): the FL sends its commanded speed when it changed by
+// kLeaderSpeedChangeMmS or more, and at least every kLeaderSpeedRefreshMs (a lost message is replaced
+// soon), but not during an assignment round, whose bids may fill the air. Outbox only: the FL does not
+// need its own speed back.
+constexpr float kLeaderSpeedChangeMmS = 2.0f;
+constexpr uint32_t kLeaderSpeedRefreshMs = 250;
+
+void send_leader_speed(const ControllerInput& in, const Params& params, ControllerState* s,
+                       ControllerOutput* out) {
+  LeaderSpeed& speed = s->leader_speed;
+  if (params.leader_speed_feed_forward == 0u || s->session.active) {
+    return;
+  }
+  if (speed.sent && fabsf(out->v_mm_s - speed.sent_mm_s) < kLeaderSpeedChangeMmS &&
+      in.now_ms - speed.sent_ms < kLeaderSpeedRefreshMs) {
+    return;
+  }
+  const PeerMessage message{PeerKind::kLeaderSpeed, in.self_id, kNoRobot, s->shape_index, 0,
+                            s->session.epoch,       out->v_mm_s};
+  if (peer_list_push(&out->outbox, message) != Status::kOk) {
+    out->overflow = true;
+    return;
+  }
+  speed.sent = true;
+  speed.sent_mm_s = out->v_mm_s;
+  speed.sent_ms = in.now_ms;
+}
+
+// The FL's speed a follower adds to eq. 5: 0 with the option off, or when nothing was heard from the FL
+// for t_lost_ms (the FL then counts as lost anyway).
+float heard_leader_speed_mm_s(const ControllerInput& in, const Params& params, const ControllerState& s) {
+  const LeaderSpeed& speed = s.leader_speed;
+  if (params.leader_speed_feed_forward == 0u || !speed.heard ||
+      in.now_ms - speed.heard_ms > params.t_lost_ms) {
+    return 0.0f;
+  }
+  return speed.heard_mm_s;
+}
+
 void follower_motion(const ControllerInput& in, const Params& params, ControllerState* s,
                      ControllerOutput* out) {
   FormationError errors[kMaxLocalLeaders];
@@ -244,8 +290,14 @@ void follower_motion(const ControllerInput& in, const Params& params, Controller
     return;
   }
   out->error = seen == 2 ? combine_leader_errors(errors[0], errors[1]) : errors[0];
-  const MotionInput motion_in{in.now_ms, out->error.e_forward_mm, out->error.e_normal_mm,
-                              formation_frame_heading_rad(out->error.heading_bearing_rad), in.obs};
+  const MotionInput motion_in{in.now_ms,
+                              out->error.e_forward_mm,
+                              out->error.e_normal_mm,
+                              formation_frame_heading_rad(out->error.heading_bearing_rad),
+                              in.obs,
+                              heard_leader_speed_mm_s(in, params, *s),
+                              in.motion_measured,
+                              in.measured_v_mm_s};
   const MotionCommand command = motion_step(motion_in, &s->motion, params);
   out->error.d_error_mm = command.d_error_mm;  // eq. 4, computed once, by the motion step
   out->v_mm_s = command.v_mm_s;
@@ -353,6 +405,7 @@ void controller_init(ControllerState* state, const Params& params) {
   state->links.for_shape = 0;
   state->links.for_epoch = 0;
   motion_init(&state->motion);
+  state->leader_speed = LeaderSpeed{false, false, 0.0f, 0, 0.0f, 0};
   state->echo_count = 0;
 }
 
@@ -416,6 +469,7 @@ Status controller_step(const Params& params, const ShapeTable& shapes, const Con
   refresh_links(shape, in.now_ms, s);
   if (s->fp == 0) {
     leader_motion(in.leader, obs, params, out);
+    send_leader_speed(in, params, s, out);
   } else if (s->fp != kNoFp) {
     follower_motion(in, params, s, out);
     // (8) A robot on an LL FP unseen for t_lost_ms has failed (§4).

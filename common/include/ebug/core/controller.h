@@ -73,6 +73,10 @@ struct ControllerInput {
   const PeerMessageList* inbox;  // messages received since the last step; may be null
   LeaderCommand leader;
   FormationCommand command;
+  // The robot's forward speed as measured (the eBug: its stepper odometry; offboard: the tracked
+  // displacement), valid when motion_measured. Used by trap detection with trap_from_motion.
+  bool motion_measured;
+  float measured_v_mm_s;
 };
 
 enum class ControlMode : uint8_t {
@@ -117,6 +121,17 @@ struct FpLinks {
   uint16_t for_epoch;
 };
 
+// Improved (leader_speed_feed_forward): the FL's speed, as the FL last sent it and as a follower last
+// heard it (PeerKind::kLeaderSpeed).
+struct LeaderSpeed {
+  bool heard;  // a follower: heard_mm_s is the FL's, received at heard_ms
+  bool sent;   // the FL: sent_mm_s went out at sent_ms
+  float heard_mm_s;
+  uint32_t heard_ms;
+  float sent_mm_s;
+  uint32_t sent_ms;
+};
+
 struct ControllerState {
   uint8_t shape_index;
   uint8_t start_shape;  // the shape the formation was assigned (or a newcomer joined) in
@@ -130,6 +145,7 @@ struct ControllerState {
   LeaderWatch watch;
   FpLinks links;
   MotionState motion;
+  LeaderSpeed leader_speed;
   uint8_t echo_count;
   PeerMessage echo[kMaxEchoMessages];
 };

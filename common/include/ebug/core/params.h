@@ -66,7 +66,13 @@ namespace core {
   /* improved: only obstacles in the forward arc trigger scaling, so a formation past them grows back */   \
   P(kScaleAheadOnly, scale_ahead_only, B, 0, 0.0f, 1.0f, "")                                               \
   /* improved: with no obstacle in sight the FL morphs back to the shape the formation was assigned */     \
-  P(kMorphBackToStart, morph_back_to_start, B, 0, 0.0f, 1.0f, "")
+  P(kMorphBackToStart, morph_back_to_start, B, 0, 0.0f, 1.0f, "")                                          \
+  /* improved: the FL broadcasts its speed and followers add it to eq. 5 (no steady lag)                */ \
+  P(kLeaderSpeedFeedForward, leader_speed_feed_forward, B, 0, 0.0f, 1.0f, "")                              \
+  /* improved: outside wall following the VC's sign flips only once the FP is within Theta_side of it   */ \
+  P(kVcSignHold, vc_sign_hold, B, 0, 0.0f, 1.0f, "")                                                       \
+  /* improved: a trap is declared from the measured motion (ControllerInput), not the speed commanded   */ \
+  P(kTrapFromMotion, trap_from_motion, B, 0, 0.0f, 1.0f, "")
 
 // The C++ type of a parameter of kind F or Ms.
 typedef float ParamTypeF;
