@@ -110,6 +110,7 @@ void start_session(ControllerState* s, uint16_t epoch, uint8_t from_fp, uint8_t 
 void apply_requests(const Requests& requests, const ShapeTable& shapes, uint32_t now_ms, ControllerState* s) {
   if (requests.decision_seen && requests.decided_shape < shapes.count) {
     s->shape_index = requests.decided_shape;
+    s->fp_blocked = false;  // found on the way to the old shape's FP
     morph_record_switch(&s->morph, now_ms);
   }
   if (requests.pick.present) {
@@ -284,6 +285,7 @@ void follower_motion(const ControllerInput& in, const Params& params, Controller
       errors[seen++] = error_components_to_leader(s->links.target[i], s->scaling.l_mm, *leader, params);
     }
   }
+  s->fp_blocked = false;
   if (seen == 0) {
     out->ll_lost = true;  // nothing to measure against: stand and let the watch decide on a rebuild
     out->mode = ControlMode::kStopped;
@@ -303,6 +305,8 @@ void follower_motion(const ControllerInput& in, const Params& params, Controller
   out->v_mm_s = command.v_mm_s;
   out->omega_rad_s = command.omega_rad_s;
   out->mode = control_mode_of(command.mode);
+  // Blocked: held up (slower than V_trap) by an obstacle on the way to the FP, not passing a corner.
+  s->fp_blocked = command.fp_blocked && fabsf(command.v_mm_s) < params.v_trap_mm_s;
 }
 
 bool object_within_avoid(const Observation& obs, const Params& params) {
@@ -329,6 +333,12 @@ void run_morph_round(const ControllerInput& in, const Params& params, const Shap
     float d_error_mm = -1.0f;
     if (!fp_bid_mm(shapes.shapes[step.shape_index], s->fp, s->assignment, *in.obs, s->scaling.l_mm, params,
                    &d_error_mm)) {
+      d_error_mm = -1.0f;
+    }
+    // Improved (morph_when_blocked): an FP behind an obstacle (a wedge's FP beyond a funnel's wall) makes
+    // the current shape not eligible, so the FL picks another one instead of waiting until the error of
+    // the stuck follower has grown k_morph times past the others'.
+    if (params.morph_when_blocked != 0u && step.shape_index == s->shape_index && s->fp_blocked) {
       d_error_mm = -1.0f;
     }
     send(s, out,
@@ -406,6 +416,7 @@ void controller_init(ControllerState* state, const Params& params) {
   state->links.for_epoch = 0;
   motion_init(&state->motion);
   state->leader_speed = LeaderSpeed{false, false, 0.0f, 0, 0.0f, 0};
+  state->fp_blocked = false;
   state->echo_count = 0;
 }
 

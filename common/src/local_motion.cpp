@@ -20,10 +20,10 @@ constexpr float kHeldReverseMmS = 0.001f;
 // alpha, so turning towards the FP turns away from everything near. The paper hands the steering to
 // eq. 15 whenever anything is within R_avoid; a follower whose FP is abeam then gets v ~ 0 from eq. 5's
 // cosine and parks where two objects' turn demands cancel.
-bool way_to_fp_clear(float alpha_rad, const Observation& obs, const Params& params) {
+bool way_to_fp_clear(float alpha_rad, const Observation& obs, const Params& params, bool obstacles_only) {
   for (uint8_t i = 0; i < obs.object_count; ++i) {
     const SensedObject& object = obs.objects[i];
-    if (object.range_mm < params.r_avoid_mm &&
+    if ((!obstacles_only || object.kind == ObjectKind::kObstacle) && object.range_mm < params.r_avoid_mm &&
         !(fabsf(wrap_rad(object.bearing_rad - alpha_rad)) > params.theta_side_rad)) {
       return false;
     }
@@ -99,9 +99,10 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
   // §3.1: within R_avoid the avoidance output replaces the AVC and scales the VC.
   const AvoidanceResult avoidance = avoid_obstacles(command.v_vc_mm_s, obs, params);
   command.object_in_avoid = avoidance.active;
+  command.fp_blocked = avoidance.active && !way_to_fp_clear(alpha_rad, obs, params, true);
   if (avoidance.active) {
     v_mm_s = avoidance.v_final_mm_s;
-    if (params.avc_when_clear == 0u || !way_to_fp_clear(alpha_rad, obs, params)) {
+    if (params.avc_when_clear == 0u || !way_to_fp_clear(alpha_rad, obs, params, false)) {
       omega_rad_s = avoidance.omega_final_rad_s;
     }
     command.mode = avoidance.stopped ? MotionMode::kStopped : MotionMode::kAvoiding;

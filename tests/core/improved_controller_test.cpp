@@ -156,6 +156,83 @@ TEST(ImprovedController, EscapeAtVLockStillStopsForAnObjectAheadInsideRStop) {
   EXPECT_NE(step.omega_rad_s, 0.0f);
 }
 
+// Default run with the leader-speed feed-forward: a follower escaping along the funnel's taper on a
+// heading 4 degrees into the wall slid along it in contact (the search had cleared +-Theta_side only and
+// the wall's nearest point was at 86 degrees). The escape now turns such an object behind abeam.
+EscapeStep escape_beside_a_wall(const Params& p) {
+  EscapeState state;
+  escape_init(&state);
+  const Observation obs = testing::observe({obstacle(10.0f, 80.0f)});  // within R_wf, ahead-left
+  EscapeStep step{};
+  for (uint32_t t = 0; t <= p.t_trap_ms + 50u; t += 50u) {
+    step = escape_update(&state, t, 0.0f, 0.0f, 400.0f, obs, p);
+  }
+  return step;
+}
+
+TEST(ImprovedController, PaperEscapeHeadsOnAlongAWallBesideIt) {
+  Params p = default_params();
+  const EscapeStep step = escape_beside_a_wall(p);
+  ASSERT_TRUE(step.active);
+  EXPECT_FLOAT_EQ(step.omega_rad_s, 0.0f);  // theta_escape = 0 is clear: straight on
+}
+
+TEST(ImprovedController, EscapeAtVLockTurnsAWallBesideItBehindAbeam) {
+  Params p = default_params();
+  p.escape_at_v_lock = 1u;
+  const EscapeStep step = escape_beside_a_wall(p);
+  ASSERT_TRUE(step.active);
+  EXPECT_NEAR(step.omega_rad_s, p.k_omega_per_s * deg_to_rad(80.0f - 90.0f - 10.0f), 1e-3f);  // right
+  EXPECT_GT(step.v_mm_s, 0.5f * p.v_lock_mm_s);  // and on at V_lock * cos(remaining turn)
+}
+
+// Default run with the leader-speed feed-forward: the triangle reached the funnel's taper at full size
+// (no lag to squeeze it), its followers stood at the walls with their FPs beyond them, and the morph to
+// the line waited for the stuck follower's error to exceed k_morph times the line's, which it never did
+// (both grow at the leader's speed). Robot 2 on its FP 2, robot 1 held up 200 mm behind FP 1 by an
+// obstacle ahead-left (within R_stop, 30 degrees off: in the way to FP 1 of the triangle, not of the line).
+// Returns whether the FL morphed into the line. (Back in the triangle, by the lower error, the scene
+// repeats: in the funnel the robots then move into the line and its error becomes the lower.)
+bool left_shape_when_blocked(const Params& params) {
+  testing::Swarm swarm;
+  swarm.params = params;
+  swarm.shapes.count = 2;
+  swarm.shapes.shapes[0] = shape_line3();
+  swarm.shapes.shapes[1] = shape_equilateral_triangle();
+  const uint8_t ids[] = {1, 2, 3};
+  swarm.move = false;
+  for (int r = 0; r < 3; ++r) {
+    swarm.add(ids[r], PlanarPose{0.0, 0.0, 0.0});
+  }
+  swarm.place_on_shape(swarm.shapes.shapes[1], PlanarPose{0.0, 0.0, 0.0});
+  swarm.pending[0] = FormationCommand{FormationCommandKind::kAssign, 1, ids[0]};
+  swarm.run(6);
+  EXPECT_EQ(swarm.outputs[0].shape_index, 1);
+  const int first = swarm.index_of_fp(1);
+  EXPECT_GE(first, 0);
+  swarm.poses[first].x_mm -= 200.0;
+  swarm.obstacles[0] = testing::PointObstacle{static_cast<float>(swarm.poses[first].x_mm) + 54.6f,
+                                              static_cast<float>(swarm.poses[first].y_mm) + 31.5f};
+  swarm.obstacle_count = 1;
+  bool left = false;
+  for (int i = 0; i < 25; ++i) {  // 1.25 s, less than T_trap: morph rounds (T_morph 0.5 s)
+    swarm.step();
+    left = left || swarm.outputs[0].shape_index == 0;
+  }
+  EXPECT_EQ(swarm.outputs[first].mode, ControlMode::kStopped);
+  return left;
+}
+
+TEST(ImprovedController, PaperKeepsTheShapeWhoseFpIsBehindAnObstacle) {
+  EXPECT_FALSE(left_shape_when_blocked(default_params()));
+}
+
+TEST(ImprovedController, MorphWhenBlockedLeavesTheShapeWhoseFpIsBehindAnObstacle) {
+  Params p = default_params();
+  p.morph_when_blocked = 1u;
+  EXPECT_TRUE(left_shape_when_blocked(p));
+}
+
 // Default run: a follower beside the neck's wall with its FP abeam; e_forward wavering around 0 flips
 // eq. 5's cosine every step, and wall following forced +70, -70, +70 mm/s.
 int wall_direction_flips(const Params& p) {
@@ -488,12 +565,14 @@ TEST(ImprovedController, VariantsSetEveryOptionAndNothingElse) {
   EXPECT_EQ(p.wf_hold_direction, 1u);
   EXPECT_EQ(p.scale_ahead_only, 1u);
   EXPECT_EQ(p.morph_back_to_start, 1u);
-  EXPECT_EQ(p.leader_speed_feed_forward, 1u);
+  EXPECT_EQ(p.leader_speed_feed_forward, 0u);  // not in the improved set yet (docs/algorithm.md)
   EXPECT_EQ(p.vc_sign_hold, 1u);
   EXPECT_EQ(p.trap_from_motion, 1u);
+  EXPECT_EQ(p.morph_when_blocked, 1u);
   params_set_variant(&p, ControllerVariant::kPaper);
   EXPECT_EQ(p.avc_when_clear + p.escape_at_v_lock + p.wf_hold_direction + p.scale_ahead_only +
-                p.morph_back_to_start + p.leader_speed_feed_forward + p.vc_sign_hold + p.trap_from_motion,
+                p.morph_back_to_start + p.leader_speed_feed_forward + p.vc_sign_hold + p.trap_from_motion +
+                p.morph_when_blocked,
             0);
   EXPECT_EQ(params_validate(improved_params()), Status::kOk);
 }

@@ -78,7 +78,8 @@ TEST(Params, KeysKeepTheirPublishedOrder) {
                                    "morph_back_to_start",
                                    "leader_speed_feed_forward",
                                    "vc_sign_hold",
-                                   "trap_from_motion"};
+                                   "trap_from_motion",
+                                   "morph_when_blocked"};
   ASSERT_EQ(std::size(published), static_cast<size_t>(ParamId::kCount));
   for (uint8_t i = 0; i < static_cast<uint8_t>(ParamId::kCount); ++i) {
     EXPECT_STREQ(param_info(static_cast<ParamId>(i)).name, published[i]) << "key " << int{i};

@@ -146,6 +146,7 @@ struct ControllerState {
   FpLinks links;
   MotionState motion;
   LeaderSpeed leader_speed;
+  bool fp_blocked;  // the last motion step was held up by an obstacle on the way to the FP
   uint8_t echo_count;
   PeerMessage echo[kMaxEchoMessages];
 };

@@ -54,6 +54,7 @@ struct MotionCommand {
   bool no_clear_angle;   // ... and the theta_escape search found no clear angle
   float v_vc_mm_s;       // eq. 5 output, for logs
   float d_error_mm;      // eq. 4
+  bool fp_blocked;       // an obstacle (not a robot) within R_avoid lies within Theta_side of the FP bearing
 };
 
 MotionCommand motion_step(const MotionInput& input, MotionState* state, const Params& params);
