@@ -43,16 +43,22 @@ namespace {
 
 enum class Field : uint8_t { kF, kMs, kB };
 
+// 12 bytes a row on the AVR (the table lives in the eBug's RAM): the option flag of ParamInfo is field == kB, and
+// the offset fits a byte (static_assert below).
 struct ParamEntry {
-  ParamInfo info;
+  const char* name;
+  float min_value;
+  float max_value;
   Field field;
-  size_t offset;
+  uint8_t offset;
 };
+
+static_assert(sizeof(Params) <= 255, "ParamEntry::offset is one byte");
 
 // Indexed by ParamId: the rows of EBUG_CORE_PARAMS in order.
 const ParamEntry kParamTable[] = {
 #define EBUG_PARAM_ENTRY(id, member, kind, value, lo, hi, unit) \
-  {{#member, lo, hi, Field::k##kind == Field::kB}, Field::k##kind, offsetof(Params, member)},
+  {#member, lo, hi, Field::k##kind, static_cast<uint8_t>(offsetof(Params, member))},
     EBUG_CORE_PARAMS(EBUG_PARAM_ENTRY)
 #undef EBUG_PARAM_ENTRY
 };
@@ -69,7 +75,7 @@ ParamInfo param_info(ParamId id) {
   if (e == nullptr) {
     return ParamInfo{nullptr, 0.0f, 0.0f, false};
   }
-  return e->info;
+  return ParamInfo{e->name, e->min_value, e->max_value, e->field == Field::kB};
 }
 
 Status param_get(const Params& params, ParamId id, float* value) {
@@ -96,7 +102,7 @@ Status param_set(Params* params, ParamId id, float value) {
     return Status::kNotFound;
   }
   // The negated comparison also rejects NaN.
-  if (!(value >= e->info.min_value && value <= e->info.max_value)) {
+  if (!(value >= e->min_value && value <= e->max_value)) {
     return Status::kInvalidArgument;
   }
   unsigned char* base = reinterpret_cast<unsigned char*>(params) + e->offset;
@@ -118,7 +124,7 @@ Status param_set(Params* params, ParamId id, float value) {
 
 Status param_find(const char* name, ParamId* id) {
   for (uint8_t i = 0; i < static_cast<uint8_t>(ParamId::kCount); ++i) {
-    if (strcmp(kParamTable[i].info.name, name) == 0) {
+    if (strcmp(kParamTable[i].name, name) == 0) {
       *id = static_cast<ParamId>(i);
       return Status::kOk;
     }
@@ -130,7 +136,7 @@ Status params_validate(const Params& p) {
   for (uint8_t i = 0; i < static_cast<uint8_t>(ParamId::kCount); ++i) {
     float value = 0.0f;
     param_get(p, static_cast<ParamId>(i), &value);
-    if (!(value >= kParamTable[i].info.min_value && value <= kParamTable[i].info.max_value)) {
+    if (!(value >= kParamTable[i].min_value && value <= kParamTable[i].max_value)) {
       return Status::kInvalidArgument;
     }
   }
