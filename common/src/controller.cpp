@@ -243,8 +243,8 @@ ControlMode control_mode_of(MotionMode mode) {
 constexpr float kLeaderSpeedChangeMmS = 2.0f;
 constexpr uint32_t kLeaderSpeedRefreshMs = 250;
 
-void send_leader_speed(const ControllerInput& in, const Params& params, ControllerState* s,
-                       ControllerOutput* out) {
+__attribute__((noinline)) void send_leader_speed(const ControllerInput& in, const Params& params,
+                                                 ControllerState* s, ControllerOutput* out) {
   LeaderSpeed& speed = s->leader_speed;
   if (params.leader_speed_feed_forward == 0u || s->session.active) {
     return;
@@ -266,7 +266,8 @@ void send_leader_speed(const ControllerInput& in, const Params& params, Controll
 
 // The FL's speed a follower adds to eq. 5: 0 with the option off, or when nothing was heard from the FL
 // for t_lost_ms (the FL then counts as lost anyway).
-float heard_leader_speed_mm_s(const ControllerInput& in, const Params& params, const ControllerState& s) {
+__attribute__((noinline)) float heard_leader_speed_mm_s(const ControllerInput& in, const Params& params,
+                                                        const ControllerState& s) {
   const LeaderSpeed& speed = s.leader_speed;
   if (params.leader_speed_feed_forward == 0u || !speed.heard ||
       in.now_ms - speed.heard_ms > params.t_lost_ms) {
@@ -275,8 +276,8 @@ float heard_leader_speed_mm_s(const ControllerInput& in, const Params& params, c
   return speed.heard_mm_s;
 }
 
-void follower_motion(const ControllerInput& in, const Params& params, ControllerState* s,
-                     ControllerOutput* out) {
+__attribute__((noinline)) void follower_motion(const ControllerInput& in, const Params& params,
+                                               ControllerState* s, ControllerOutput* out) {
   FormationError errors[kMaxLocalLeaders];
   uint8_t seen = 0;
   for (uint8_t i = 0; i < s->links.count; ++i) {

@@ -35,7 +35,8 @@ bool way_to_fp_clear(float alpha_rad, const Observation& obs, const Params& para
 // as forwards). Improved (wf_hold_direction): once following, the direction flips only when the FP lies
 // within Theta_side of the other direction, not each time eq. 5's cosine changes sign around a FP abeam
 // (which made V_lock chatter between +70 and -70 mm/s).
-int8_t held_direction(bool hold, float v_vc_mm_s, float alpha_rad, int8_t held, const Params& params) {
+__attribute__((noinline)) int8_t held_direction(bool hold, float v_vc_mm_s, float alpha_rad, int8_t held,
+                                                const Params& params) {
   const int8_t wanted = v_vc_mm_s < 0.0f ? static_cast<int8_t>(-1) : static_cast<int8_t>(1);
   if (!hold || held == 0 || held == wanted) {
     return wanted;
