@@ -86,8 +86,7 @@ void dispatch(const PeerMessage& m, const ControllerInput& in, ControllerState* 
       join_receive_reply(&s->join, m, &s->assignment);
       break;
     case PeerKind::kLeaderSpeed:
-      if (s->assignment.fp_count > 0 && m.sender_id == s->assignment.robot_at[0]) {
-        s->leader_speed.heard = true;
+      if (m.sender_id == s->assignment.robot_at[0]) {  // kNoRobot without an assignment
         s->leader_speed.heard_mm_s = m.value;
         s->leader_speed.heard_ms = in.now_ms;
       }
@@ -100,7 +99,8 @@ void dispatch(const PeerMessage& m, const ControllerInput& in, ControllerState* 
   }
 }
 
-void start_session(ControllerState* s, uint16_t epoch, uint8_t from_fp, uint8_t chosen_leader) {
+__attribute__((noinline)) void start_session(ControllerState* s, uint16_t epoch, uint8_t from_fp,
+                                             uint8_t chosen_leader) {
   assignment_session_start(&s->session, &s->assignment, epoch, from_fp, chosen_leader);
   s->morph.evaluating = false;
   s->join.collecting = false;
@@ -236,41 +236,26 @@ ControlMode control_mode_of(MotionMode mode) {
   return ControlMode::kStopped;
 }
 
-// Improved (leader_speed_feed_forward): the FL sends its commanded speed when it changed by
-// kLeaderSpeedChangeMmS or more, and at least every kLeaderSpeedRefreshMs (a lost message is replaced
-// soon), but not during an assignment round, whose bids may fill the air. Outbox only: the FL does not
-// need its own speed back.
-constexpr float kLeaderSpeedChangeMmS = 2.0f;
-constexpr uint32_t kLeaderSpeedRefreshMs = 250;
+// Improved (leader_speed_feed_forward): the FL sends its commanded speed every kLeaderSpeedPeriodMs (a
+// lost message is replaced soon; a change reaches the followers within that period), but not during an
+// assignment round, whose bids may fill the air.
+constexpr uint32_t kLeaderSpeedPeriodMs = 250;
 
-__attribute__((noinline)) void send_leader_speed(const ControllerInput& in, const Params& params,
-                                                 ControllerState* s, ControllerOutput* out) {
-  LeaderSpeed& speed = s->leader_speed;
-  if (params.leader_speed_feed_forward == 0u || s->session.active) {
+void send_leader_speed(const ControllerInput& in, const Params& params, ControllerState* s,
+                       ControllerOutput* out) {
+  if (params.leader_speed_feed_forward == 0u || s->session.active ||
+      in.now_ms - s->leader_speed.sent_ms < kLeaderSpeedPeriodMs) {
     return;
   }
-  if (speed.sent && fabsf(out->v_mm_s - speed.sent_mm_s) < kLeaderSpeedChangeMmS &&
-      in.now_ms - speed.sent_ms < kLeaderSpeedRefreshMs) {
-    return;
-  }
-  const PeerMessage message{PeerKind::kLeaderSpeed, in.self_id, kNoRobot, s->shape_index, 0,
-                            s->session.epoch,       out->v_mm_s};
-  if (peer_list_push(&out->outbox, message) != Status::kOk) {
-    out->overflow = true;
-    return;
-  }
-  speed.sent = true;
-  speed.sent_mm_s = out->v_mm_s;
-  speed.sent_ms = in.now_ms;
+  send(s, out, PeerMessage{PeerKind::kLeaderSpeed, in.self_id, kNoRobot, 0, 0, 0, out->v_mm_s});
+  s->leader_speed.sent_ms = in.now_ms;
 }
 
-// The FL's speed a follower adds to eq. 5: 0 with the option off, or when nothing was heard from the FL
-// for t_lost_ms (the FL then counts as lost anyway).
-__attribute__((noinline)) float heard_leader_speed_mm_s(const ControllerInput& in, const Params& params,
-                                                        const ControllerState& s) {
+// The FL's speed for eq. 5 (motion_step adds it only with the option on): 0 when nothing was heard
+// (heard_mm_s starts at 0), or nothing from the FL for t_lost_ms (the FL then counts as lost anyway).
+float heard_leader_speed_mm_s(const ControllerInput& in, const Params& params, const ControllerState& s) {
   const LeaderSpeed& speed = s.leader_speed;
-  if (params.leader_speed_feed_forward == 0u || !speed.heard ||
-      in.now_ms - speed.heard_ms > params.t_lost_ms) {
+  if (in.now_ms - speed.heard_ms > params.t_lost_ms) {
     return 0.0f;
   }
   return speed.heard_mm_s;
@@ -286,8 +271,7 @@ __attribute__((noinline)) void follower_motion(const ControllerInput& in, const 
       errors[seen++] = error_components_to_leader(s->links.target[i], s->scaling.l_mm, *leader, params);
     }
   }
-  s->fp_blocked = false;
-  if (seen == 0) {
+  if (seen == 0) {        // (fp_blocked may stay set: without an LL in view no shape is eligible anyway)
     out->ll_lost = true;  // nothing to measure against: stand and let the watch decide on a rebuild
     out->mode = ControlMode::kStopped;
     return;
@@ -307,7 +291,8 @@ __attribute__((noinline)) void follower_motion(const ControllerInput& in, const 
   out->omega_rad_s = command.omega_rad_s;
   out->mode = control_mode_of(command.mode);
   // Blocked: held up (slower than V_trap) by an obstacle on the way to the FP, not passing a corner.
-  s->fp_blocked = command.fp_blocked && fabsf(command.v_mm_s) < params.v_trap_mm_s;
+  s->fp_blocked =
+      params.morph_when_blocked != 0u && command.fp_blocked && fabsf(command.v_mm_s) < params.v_trap_mm_s;
 }
 
 bool object_within_avoid(const Observation& obs, const Params& params) {
@@ -339,7 +324,7 @@ void run_morph_round(const ControllerInput& in, const Params& params, const Shap
     // Improved (morph_when_blocked): an FP behind an obstacle (a wedge's FP beyond a funnel's wall) makes
     // the current shape not eligible, so the FL picks another one instead of waiting until the error of
     // the stuck follower has grown k_morph times past the others'.
-    if (params.morph_when_blocked != 0u && step.shape_index == s->shape_index && s->fp_blocked) {
+    if (step.shape_index == s->shape_index && s->fp_blocked) {  // only set with the option
       d_error_mm = -1.0f;
     }
     send(s, out,
@@ -362,7 +347,7 @@ void run_morph_round(const ControllerInput& in, const Params& params, const Shap
   }
 }
 
-void clear_output(const ControllerState& s, ControllerOutput* out) {
+__attribute__((noinline)) void clear_output(const ControllerState& s, ControllerOutput* out) {
   out->v_mm_s = 0.0f;
   out->omega_rad_s = 0.0f;
   out->mode = ControlMode::kUnassigned;
@@ -416,7 +401,7 @@ void controller_init(ControllerState* state, const Params& params) {
   state->links.for_shape = 0;
   state->links.for_epoch = 0;
   motion_init(&state->motion);
-  state->leader_speed = LeaderSpeed{false, false, 0.0f, 0, 0.0f, 0};
+  state->leader_speed = LeaderSpeed{0.0f, 0, 0};
   state->fp_blocked = false;
   state->echo_count = 0;
 }

@@ -19,16 +19,23 @@ constexpr float kHeldReverseMmS = 0.001f;
 // Improved (avc_when_clear): no object within R_avoid lies within Theta_side of the FP's bearing
 // alpha, so turning towards the FP turns away from everything near. The paper hands the steering to
 // eq. 15 whenever anything is within R_avoid; a follower whose FP is abeam then gets v ~ 0 from eq. 5's
-// cosine and parks where two objects' turn demands cancel.
-bool way_to_fp_clear(float alpha_rad, const Observation& obs, const Params& params, bool obstacles_only) {
+// cosine and parks where two objects' turn demands cancel. The objects within R_avoid and within
+// Theta_side of alpha: kSomethingInTheWay if any, plus kObstacleInTheWay if one is an obstacle (the
+// robot is then held up on the way to its FP, morph_when_blocked).
+constexpr uint8_t kSomethingInTheWay = 1u;
+constexpr uint8_t kObstacleInTheWay = 2u;
+
+uint8_t in_the_way_to_fp(float alpha_rad, const Observation& obs, const Params& params) {
+  uint8_t found = 0;
   for (uint8_t i = 0; i < obs.object_count; ++i) {
     const SensedObject& object = obs.objects[i];
-    if ((!obstacles_only || object.kind == ObjectKind::kObstacle) && object.range_mm < params.r_avoid_mm &&
+    if (object.range_mm < params.r_avoid_mm &&
         !(fabsf(wrap_rad(object.bearing_rad - alpha_rad)) > params.theta_side_rad)) {
-      return false;
+      found |= object.kind == ObjectKind::kObstacle ? (kSomethingInTheWay | kObstacleInTheWay)
+                                                    : kSomethingInTheWay;
     }
   }
-  return true;
+  return found;
 }
 
 // The direction wall following forces (+1 forwards, -1 backwards): the sign of the VC output (0 counts
@@ -41,8 +48,9 @@ __attribute__((noinline)) int8_t held_direction(bool hold, float v_vc_mm_s, floa
   if (!hold || held == 0 || held == wanted) {
     return wanted;
   }
-  const float towards_fp = wanted > 0 ? cos_rad(alpha_rad) : -cos_rad(alpha_rad);
-  return towards_fp > cos_rad(params.theta_side_rad) ? wanted : held;
+  // The FP's angle from the wanted direction (alpha is wrapped): within Theta_side, the flip is taken.
+  const float off_rad = wanted > 0 ? fabsf(alpha_rad) : kPi - fabsf(alpha_rad);
+  return off_rad < params.theta_side_rad ? wanted : held;
 }
 
 int8_t wall_direction(float v_vc_mm_s, float alpha_rad, int8_t held, const Params& params) {
@@ -100,10 +108,11 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
   // §3.1: within R_avoid the avoidance output replaces the AVC and scales the VC.
   const AvoidanceResult avoidance = avoid_obstacles(command.v_vc_mm_s, obs, params);
   command.object_in_avoid = avoidance.active;
-  command.fp_blocked = avoidance.active && !way_to_fp_clear(alpha_rad, obs, params, true);
+  const uint8_t in_the_way = avoidance.active ? in_the_way_to_fp(alpha_rad, obs, params) : 0u;
+  command.fp_blocked = (in_the_way & kObstacleInTheWay) != 0u;
   if (avoidance.active) {
     v_mm_s = avoidance.v_final_mm_s;
-    if (params.avc_when_clear == 0u || !way_to_fp_clear(alpha_rad, obs, params, false)) {
+    if (params.avc_when_clear == 0u || (in_the_way & kSomethingInTheWay) != 0u) {
       omega_rad_s = avoidance.omega_final_rad_s;
     }
     command.mode = avoidance.stopped ? MotionMode::kStopped : MotionMode::kAvoiding;

@@ -43,8 +43,8 @@ namespace {
 
 enum class Field : uint8_t { kF, kMs, kB };
 
-// 12 bytes a row on the AVR (the table lives in the eBug's RAM): the option flag of ParamInfo is field == kB, and
-// the offset fits a byte (static_assert below).
+// 12 bytes a row on the AVR (the table lives in the eBug's RAM): the option flag of ParamInfo is field == kB,
+// and the offset fits a byte (static_assert below).
 struct ParamEntry {
   const char* name;
   float min_value;

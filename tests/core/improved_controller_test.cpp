@@ -438,7 +438,7 @@ TEST(ImprovedController, LeaderSpeedIsTakenFromTheFlOnlyAndAgesOut) {
   EXPECT_NEAR(swarm.outputs[first].v_mm_s, 0.0f, 5.0f);
 }
 
-TEST(ImprovedController, TheFlSendsItsSpeedOnChangeAndEvery250Ms) {
+TEST(ImprovedController, TheFlSendsItsSpeedEvery250Ms) {
   Params p = default_params();
   p.leader_speed_feed_forward = 1u;
   testing::Swarm swarm;
@@ -459,13 +459,21 @@ TEST(ImprovedController, TheFlSendsItsSpeedOnChangeAndEvery250Ms) {
       }
     }
   }
-  EXPECT_GE(sent, 8);  // the change to 70 mm/s, then every 250 ms
-  EXPECT_LE(sent, 10);
+  EXPECT_GE(sent, 7);  // every 250 ms
+  EXPECT_LE(sent, 9);
   // Off: never sent.
-  Params off = default_params();
-  ControllerState state;
-  controller_init(&state, off);
-  EXPECT_EQ(state.leader_speed.sent, false);
+  testing::Swarm plain;
+  plain.shapes.count = 1;
+  plain.shapes.shapes[0] = shape_line3();
+  testing::form_still(&plain, plain.shapes.shapes[0], ids, 3, 3);
+  plain.leader = swarm.leader;
+  for (int i = 0; i < 40; ++i) {
+    plain.step();
+    const ControllerOutput& fl = plain.outputs[plain.index_of_fp(0)];
+    for (uint8_t m = 0; m < fl.outbox.count; ++m) {
+      EXPECT_NE(fl.outbox.items[m].kind, PeerKind::kLeaderSpeed);
+    }
+  }
 }
 
 // Default run, neck: a follower with its FP near abeam and a wall ahead. e_forward wavering around 0

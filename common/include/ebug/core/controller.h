@@ -106,8 +106,8 @@ struct ControllerOutput {
   PeerMessageList outbox;  // broadcast these to every other robot
 };
 
-// Own broadcasts fed back to the next step; a step sends at most a bid, a scale trigger, a morph
-// message, a rebuild request and a join reply.
+// Own broadcasts fed back to the next step; a step sends at most a bid (or, never in the same step,
+// the FL's speed), a scale trigger, a morph message, a rebuild request and a join reply.
 constexpr uint8_t kMaxEchoMessages = 5;
 
 // The FP links of this robot, with their trigonometry done (refreshed on an FP or shape change).
@@ -124,12 +124,9 @@ struct FpLinks {
 // Improved (leader_speed_feed_forward): the FL's speed, as the FL last sent it and as a follower last
 // heard it (PeerKind::kLeaderSpeed).
 struct LeaderSpeed {
-  bool heard;  // a follower: heard_mm_s is the FL's, received at heard_ms
-  bool sent;   // the FL: sent_mm_s went out at sent_ms
-  float heard_mm_s;
+  float heard_mm_s;  // a follower: the FL's speed (0 until heard), received at heard_ms
   uint32_t heard_ms;
-  float sent_mm_s;
-  uint32_t sent_ms;
+  uint32_t sent_ms;  // the FL: when it last sent its speed
 };
 
 struct ControllerState {
@@ -146,7 +143,8 @@ struct ControllerState {
   FpLinks links;
   MotionState motion;
   LeaderSpeed leader_speed;
-  bool fp_blocked;  // the last motion step was held up by an obstacle on the way to the FP
+  bool
+      fp_blocked;  // morph_when_blocked: the last motion step was held up by an obstacle on the way to the FP
   uint8_t echo_count;
   PeerMessage echo[kMaxEchoMessages];
 };

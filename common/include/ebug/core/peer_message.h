@@ -28,7 +28,7 @@ enum class PeerKind : uint8_t {
   kJoinReply = 7,    // answer to kAdded: fp_index = sender's FP, shape_index = current shape,
                      // round = sender's epoch, value = sender's range to subject_id (mm, < 0 unseen)
   kLeaderSpeed = 8,  // improved (leader_speed_feed_forward): value = the FL's commanded speed (mm/s),
-                     // round = its epoch; sent on a change of 2 mm/s or more, and every 250 ms
+                     // sent every 250 ms; subject, shape, FP and round unused (kNoRobot, 0, 0, 0)
   kCount
 };
 
