@@ -186,6 +186,31 @@ TEST(ImprovedController, EscapeAtVLockTurnsAWallBesideItBehindAbeam) {
   EXPECT_GT(step.v_mm_s, 0.5f * p.v_lock_mm_s);  // and on at V_lock * cos(remaining turn)
 }
 
+// Three robots standing on the triangle's FPs, assigned the triangle, with the line as the other shape.
+void assign_triangle_of_two_shapes(const Params& params, testing::Swarm* swarm) {
+  swarm->params = params;
+  swarm->shapes.count = 2;
+  swarm->shapes.shapes[0] = shape_line3();
+  swarm->shapes.shapes[1] = shape_equilateral_triangle();
+  swarm->move = false;
+  for (uint8_t id = 1; id <= 3; ++id) {
+    swarm->add(id, PlanarPose{0.0, 0.0, 0.0});
+  }
+  swarm->place_on_shape(swarm->shapes.shapes[1], PlanarPose{0.0, 0.0, 0.0});
+  swarm->pending[0] = FormationCommand{FormationCommandKind::kAssign, 1, 1};  // the triangle, FL robot 1
+  swarm->run(6);
+  EXPECT_EQ(swarm->outputs[0].shape_index, 1);
+}
+
+// The line of robots 1, 2, 3 formed standing (testing::form_still) with `params`.
+void form_line(const Params& params, testing::Swarm* swarm) {
+  swarm->params = params;
+  swarm->shapes.count = 1;
+  swarm->shapes.shapes[0] = shape_line3();
+  const uint8_t ids[] = {1, 2, 3};
+  testing::form_still(swarm, swarm->shapes.shapes[0], ids, 3, 3);
+}
+
 // Default run with the leader-speed feed-forward: the triangle reached the funnel's taper at full size
 // (no lag to squeeze it), its followers stood at the walls with their FPs beyond them, and the morph to
 // the line waited for the stuck follower's error to exceed k_morph times the line's, which it never did
@@ -195,19 +220,7 @@ TEST(ImprovedController, EscapeAtVLockTurnsAWallBesideItBehindAbeam) {
 // repeats: in the funnel the robots then move into the line and its error becomes the lower.)
 bool left_shape_when_blocked(const Params& params) {
   testing::Swarm swarm;
-  swarm.params = params;
-  swarm.shapes.count = 2;
-  swarm.shapes.shapes[0] = shape_line3();
-  swarm.shapes.shapes[1] = shape_equilateral_triangle();
-  const uint8_t ids[] = {1, 2, 3};
-  swarm.move = false;
-  for (int r = 0; r < 3; ++r) {
-    swarm.add(ids[r], PlanarPose{0.0, 0.0, 0.0});
-  }
-  swarm.place_on_shape(swarm.shapes.shapes[1], PlanarPose{0.0, 0.0, 0.0});
-  swarm.pending[0] = FormationCommand{FormationCommandKind::kAssign, 1, ids[0]};
-  swarm.run(6);
-  EXPECT_EQ(swarm.outputs[0].shape_index, 1);
+  assign_triangle_of_two_shapes(params, &swarm);
   const int first = swarm.index_of_fp(1);
   EXPECT_GE(first, 0);
   swarm.poses[first].x_mm -= 200.0;
@@ -235,21 +248,30 @@ TEST(ImprovedController, MorphWhenBlockedLeavesTheShapeWhoseFpIsBehindAnObstacle
 
 // Default run: a follower beside the neck's wall with its FP abeam; e_forward wavering around 0 flips
 // eq. 5's cosine every step, and wall following forced +70, -70, +70 mm/s.
-int wall_direction_flips(const Params& p) {
-  const SensedObject wall[] = {obstacle(15.0f, -90.0f)};
+// 40 steps with the FP 300 mm to the left and e_forward alternating +-amplitude_mm: how often the sign of
+// v (or, with vc_output, of the VC's output) changed, zeros skipped; every step must (or, with
+// wall_following false, must not) be wall following.
+int sign_flips(const Params& p, const SensedObject& wall, float amplitude_mm, bool vc_output,
+               bool wall_following) {
   Follower robot(p);
   int flips = 0;
   float last_v = 0.0f;
   for (int i = 0; i < 40; ++i) {
-    const float e_forward_mm = (i % 2 == 0) ? 15.0f : -15.0f;
-    const MotionCommand c = robot.step(e_forward_mm, 300.0f, wall, 1);
-    EXPECT_EQ(c.mode, MotionMode::kWallFollowing) << i;
-    if (last_v != 0.0f && (c.v_mm_s > 0.0f) != (last_v > 0.0f)) {
+    const MotionCommand c = robot.step((i % 2 == 0) ? amplitude_mm : -amplitude_mm, 300.0f, &wall, 1);
+    EXPECT_EQ(c.mode == MotionMode::kWallFollowing, wall_following) << i;
+    const float v = vc_output ? c.v_vc_mm_s : c.v_mm_s;
+    if (last_v != 0.0f && v != 0.0f && (v > 0.0f) != (last_v > 0.0f)) {
       ++flips;
     }
-    last_v = c.v_mm_s;
+    if (v != 0.0f) {
+      last_v = v;
+    }
   }
   return flips;
+}
+
+int wall_direction_flips(const Params& p) {
+  return sign_flips(p, obstacle(15.0f, -90.0f), 15.0f, false, true);
 }
 
 TEST(ImprovedController, PaperWallFollowingChattersWithTheVcSign) {
@@ -286,11 +308,7 @@ TEST(ImprovedController, WfHoldDirectionTurnsBackWhenTheFpIsClearlyBehind) {
 // R_scan, so l_constraint never grew back to l(0).
 float l_after_passing_walls(const Params& params) {
   testing::Swarm swarm;
-  swarm.params = params;
-  swarm.shapes.count = 1;
-  swarm.shapes.shapes[0] = shape_line3();
-  const uint8_t ids[] = {1, 2, 3};
-  testing::form_still(&swarm, swarm.shapes.shapes[0], ids, 3, 3);
+  form_line(params, &swarm);
   // Wall ends 200 mm behind the last robot (at x = -720), on both sides.
   swarm.obstacles[0] = testing::PointObstacle{-920.0f, 300.0f};
   swarm.obstacles[1] = testing::PointObstacle{-920.0f, -300.0f};
@@ -318,19 +336,7 @@ TEST(ImprovedController, ScaleAheadOnlyLetsTheFormationGrowBack) {
 // is triggered only by an object within R_avoid), so it never rebuilt its starting shape.
 uint8_t shape_after_open_ground(const Params& params) {
   testing::Swarm swarm;
-  swarm.params = params;
-  swarm.shapes.count = 2;
-  swarm.shapes.shapes[0] = shape_line3();
-  swarm.shapes.shapes[1] = shape_equilateral_triangle();
-  const uint8_t ids[] = {1, 2, 3};
-  swarm.move = false;
-  for (int r = 0; r < 3; ++r) {
-    swarm.add(ids[r], PlanarPose{0.0, 0.0, 0.0});
-  }
-  swarm.place_on_shape(swarm.shapes.shapes[1], PlanarPose{0.0, 0.0, 0.0});
-  swarm.pending[0] = FormationCommand{FormationCommandKind::kAssign, 1, ids[0]};  // the triangle
-  swarm.run(6);
-  EXPECT_EQ(swarm.outputs[0].shape_index, 1);
+  assign_triangle_of_two_shapes(params, &swarm);
   // The neck morphed it into the line (as the FL's decision does: every robot switches).
   for (int r = 0; r < 3; ++r) {
     swarm.states[r].shape_index = 0;
@@ -360,11 +366,7 @@ TEST(ImprovedController, MorphBackToStartRebuildsTheStartingShape) {
 // distance of a follower from its FP over the last 10 s of 40.
 float steady_fp_error_mm(const Params& params, float speed_mm_s, bool* any_lost) {
   testing::Swarm swarm;
-  swarm.params = params;
-  swarm.shapes.count = 1;
-  swarm.shapes.shapes[0] = shape_line3();
-  const uint8_t ids[] = {1, 2, 3};
-  testing::form_still(&swarm, swarm.shapes.shapes[0], ids, 3, 3);
+  form_line(params, &swarm);
   swarm.move = true;
   swarm.leader = LeaderCommand{LeaderCommandKind::kVelocity, speed_mm_s, 0.0f, 0.0f, -1.0f, 0.0f};
   *any_lost = false;
@@ -409,24 +411,20 @@ TEST(ImprovedController, LeaderSpeedIsTakenFromTheFlOnlyAndAgesOut) {
   Params p = default_params();
   p.leader_speed_feed_forward = 1u;
   testing::Swarm swarm;
-  swarm.params = p;
-  swarm.shapes.count = 1;
-  swarm.shapes.shapes[0] = shape_line3();
-  const uint8_t ids[] = {1, 2, 3};
-  testing::form_still(&swarm, swarm.shapes.shapes[0], ids, 3, 3);
+  form_line(p, &swarm);
   swarm.move = false;
   // The robot on FP 2 claims 100 mm/s: FP 1's follower, on its FP, must not take it.
   const int first = swarm.index_of_fp(1);
   ASSERT_GE(first, 0);
   swarm.air.count = 0;
-  peer_list_push(&swarm.air, PeerMessage{PeerKind::kLeaderSpeed, ids[swarm.index_of_fp(2)], kNoRobot, 0, 0,
-                                         swarm.states[first].session.epoch, 100.0f});
+  peer_list_push(&swarm.air, PeerMessage{PeerKind::kLeaderSpeed, swarm.ids[swarm.index_of_fp(2)], kNoRobot, 0,
+                                         0, swarm.states[first].session.epoch, 100.0f});
   swarm.step();
   EXPECT_NEAR(swarm.outputs[first].v_mm_s, 0.0f, 5.0f);
   // The FL's own claim is taken ...
   swarm.air.count = 0;
-  peer_list_push(&swarm.air, PeerMessage{PeerKind::kLeaderSpeed, ids[swarm.index_of_fp(0)], kNoRobot, 0, 0,
-                                         swarm.states[first].session.epoch, 100.0f});
+  peer_list_push(&swarm.air, PeerMessage{PeerKind::kLeaderSpeed, swarm.ids[swarm.index_of_fp(0)], kNoRobot, 0,
+                                         0, swarm.states[first].session.epoch, 100.0f});
   swarm.step();
   EXPECT_NEAR(swarm.outputs[first].v_mm_s, 100.0f, 5.0f);
   // ... until nothing more is heard from the FL for t_lost_ms (it stands: it sends 0 every 250 ms, so
@@ -442,11 +440,7 @@ TEST(ImprovedController, TheFlSendsItsSpeedEvery250Ms) {
   Params p = default_params();
   p.leader_speed_feed_forward = 1u;
   testing::Swarm swarm;
-  swarm.params = p;
-  swarm.shapes.count = 1;
-  swarm.shapes.shapes[0] = shape_line3();
-  const uint8_t ids[] = {1, 2, 3};
-  testing::form_still(&swarm, swarm.shapes.shapes[0], ids, 3, 3);
+  form_line(p, &swarm);
   swarm.leader = LeaderCommand{LeaderCommandKind::kVelocity, 70.0f, 0.0f, 0.0f, -1.0f, 0.0f};
   int sent = 0;
   for (int i = 0; i < 40; ++i) {  // 2 s at a constant speed
@@ -463,9 +457,7 @@ TEST(ImprovedController, TheFlSendsItsSpeedEvery250Ms) {
   EXPECT_LE(sent, 9);
   // Off: never sent.
   testing::Swarm plain;
-  plain.shapes.count = 1;
-  plain.shapes.shapes[0] = shape_line3();
-  testing::form_still(&plain, plain.shapes.shapes[0], ids, 3, 3);
+  form_line(default_params(), &plain);
   plain.leader = swarm.leader;
   for (int i = 0; i < 40; ++i) {
     plain.step();
@@ -480,22 +472,7 @@ TEST(ImprovedController, TheFlSendsItsSpeedEvery250Ms) {
 // flips eq. 5's cosine every step; the VC output changed sign with it, and with it the arc eqs. 9-15
 // call blocking (front or back), outside wall following too.
 int vc_sign_flips(const Params& p) {
-  const SensedObject wall[] = {obstacle(60.0f, 10.0f)};  // ahead, within R_avoid, beyond R_wf
-  Follower robot(p);
-  int flips = 0;
-  float last_v = 0.0f;
-  for (int i = 0; i < 40; ++i) {
-    const float e_forward_mm = (i % 2 == 0) ? 40.0f : -40.0f;
-    const MotionCommand c = robot.step(e_forward_mm, 300.0f, wall, 1);
-    EXPECT_NE(c.mode, MotionMode::kWallFollowing) << i;
-    if (last_v != 0.0f && c.v_vc_mm_s != 0.0f && (c.v_vc_mm_s > 0.0f) != (last_v > 0.0f)) {
-      ++flips;
-    }
-    if (c.v_vc_mm_s != 0.0f) {
-      last_v = c.v_vc_mm_s;
-    }
-  }
-  return flips;
+  return sign_flips(p, obstacle(60.0f, 10.0f), 40.0f, true, false);  // ahead, within R_avoid, beyond R_wf
 }
 
 Params held_abeam(Params p) {
