@@ -42,10 +42,17 @@ void app_send_pong(App* app, uint32_t token);
 void app_send_telemetry(App* app);
 void app_send_peer_messages(App* app, const core::PeerMessageList& outbox);
 
+// The largest message a robot encodes: a frame's data, or the PARAM_BLOCK reply (an f32 per core
+// parameter), which app_send_payload() then sends in FRAGMENTs.
+constexpr size_t kParamBlockMessageBytes =
+    protocol::kMessageOverhead + 4u * static_cast<size_t>(core::ParamId::kCount);
+constexpr size_t kMaxSentMessageBytes =
+    kParamBlockMessageBytes > protocol::kMaxFrameData ? kParamBlockMessageBytes : protocol::kMaxFrameData;
+
 // Encodes any message body with this robot's id and the next sequence number.
 template <class Record>
 bool app_send(App* app, const Record& body, Destination destination) {
-  uint8_t payload[protocol::kMaxFrameData];
+  uint8_t payload[kMaxSentMessageBytes];
   size_t size = 0;
   const protocol::Error error = protocol::message_encode(app->settings.firmware.robot_id, app->tx_sequence,
                                                          body, payload, sizeof(payload), &size);
