@@ -43,10 +43,10 @@ namespace {
 
 enum class Field : uint8_t { kF, kMs, kB };
 
-// 12 bytes a row on the AVR (the table lives in the eBug's RAM): the option flag of ParamInfo is field == kB,
-// and the offset fits a byte (static_assert below).
+// 10 bytes a row on the AVR (the table lives in the eBug's RAM): the option flag of ParamInfo is field == kB,
+// and the offset fits a byte (static_assert below). The names are a table of their own: only param_info and
+// param_find read them, which the firmware does not call, so the AVR link drops them (about 430 B of RAM).
 struct ParamEntry {
-  const char* name;
   float min_value;
   float max_value;
   Field field;
@@ -58,9 +58,15 @@ static_assert(sizeof(Params) <= 255, "ParamEntry::offset is one byte");
 // Indexed by ParamId: the rows of EBUG_CORE_PARAMS in order.
 const ParamEntry kParamTable[] = {
 #define EBUG_PARAM_ENTRY(id, member, kind, value, lo, hi, unit) \
-  {#member, lo, hi, Field::k##kind, static_cast<uint8_t>(offsetof(Params, member))},
+  {lo, hi, Field::k##kind, static_cast<uint8_t>(offsetof(Params, member))},
     EBUG_CORE_PARAMS(EBUG_PARAM_ENTRY)
 #undef EBUG_PARAM_ENTRY
+};
+
+const char* const kParamNames[] = {
+#define EBUG_PARAM_NAME(id, member, kind, value, lo, hi, unit) #member,
+    EBUG_CORE_PARAMS(EBUG_PARAM_NAME)
+#undef EBUG_PARAM_NAME
 };
 
 const ParamEntry* entry(ParamId id) {
@@ -75,7 +81,7 @@ ParamInfo param_info(ParamId id) {
   if (e == nullptr) {
     return ParamInfo{nullptr, 0.0f, 0.0f, false};
   }
-  return ParamInfo{e->name, e->min_value, e->max_value, e->field == Field::kB};
+  return ParamInfo{kParamNames[static_cast<uint8_t>(id)], e->min_value, e->max_value, e->field == Field::kB};
 }
 
 Status param_get(const Params& params, ParamId id, float* value) {
@@ -124,7 +130,7 @@ Status param_set(Params* params, ParamId id, float value) {
 
 Status param_find(const char* name, ParamId* id) {
   for (uint8_t i = 0; i < static_cast<uint8_t>(ParamId::kCount); ++i) {
-    if (strcmp(kParamTable[i].name, name) == 0) {
+    if (strcmp(kParamNames[i], name) == 0) {
       *id = static_cast<ParamId>(i);
       return Status::kOk;
     }
