@@ -6,14 +6,35 @@
 #include "ebug/core/angle.h"
 #include "ebug/core/capacity.h"
 
+#if defined(__AVR__)
+#include <avr/pgmspace.h>
+#define EBUG_CORE_FLASH PROGMEM
+#else
+#define EBUG_CORE_FLASH
+#endif
+
 namespace ebug {
 namespace core {
 
+namespace {
+
+// Table I as one constant, in program memory on the AVR: copying it is about 330 B of flash less than
+// the member-by-member stores of the constants (and it costs no RAM, unlike a plain const table there).
+const Params kDefaultParams EBUG_CORE_FLASH = {
+#define EBUG_PARAM_DEFAULT(id, member, kind, value, lo, hi, unit) static_cast<ParamType##kind>(value),
+    EBUG_CORE_PARAMS(EBUG_PARAM_DEFAULT)
+#undef EBUG_PARAM_DEFAULT
+};
+
+}  // namespace
+
 Params default_params() {
   Params p;
-#define EBUG_PARAM_DEFAULT(id, member, kind, value, lo, hi, unit) p.member = value;
-  EBUG_CORE_PARAMS(EBUG_PARAM_DEFAULT)
-#undef EBUG_PARAM_DEFAULT
+#if defined(__AVR__)
+  memcpy_P(&p, &kDefaultParams, sizeof(p));
+#else
+  p = kDefaultParams;
+#endif
   return p;
 }
 
