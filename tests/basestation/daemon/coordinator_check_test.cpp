@@ -184,7 +184,7 @@ std::vector<uint8_t> hello_frame(uint8_t robot_id, const protocol::Address64& ad
   rx.data_length = static_cast<uint16_t>(size);
   uint8_t out[protocol::kMaxEncodedFrameBytes];
   size_t out_size = 0;
-  EXPECT_EQ(protocol::frame_encode(rx, protocol::ApiMode::kEscaped, {false}, out, sizeof out, &out_size),
+  EXPECT_EQ(protocol::frame_encode(rx, protocol::ApiMode::kEscaped, out, sizeof out, &out_size),
             protocol::Error::kOk);
   return std::vector<uint8_t>(out, out + out_size);
 }

@@ -125,7 +125,9 @@ TEST(RobotLinksRetries, AFailedUnicastIsSentAgainAsItWasUpToTheRetriesThenGivenU
     const std::vector<TxRequest> sent = tx_requests(link.written);
     ASSERT_EQ(sent.size(), static_cast<size_t>(attempt + 1)) << "attempt " << attempt;
     EXPECT_EQ(sent.back().data, payload);
-    if (attempt > 0) EXPECT_NE(sent.back().frame_id, sent[attempt - 1].frame_id);  // a status of its own
+    if (attempt > 0) {
+      EXPECT_NE(sent.back().frame_id, sent[attempt - 1].frame_id);  // a status of its own
+    }
     link.incoming = tx_status(sent.back().frame_id, kNetworkAckFailure);
     links.receive(0, 0);
   }

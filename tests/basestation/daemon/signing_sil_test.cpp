@@ -97,7 +97,7 @@ class SignedWorld : public ::testing::Test {
     frame.data_length = static_cast<uint16_t>(payload.size());
     uint8_t out[protocol::kMaxEncodedFrameBytes];
     size_t size = 0;
-    ASSERT_EQ(protocol::frame_encode(frame, protocol::ApiMode::kEscaped, {false}, out, sizeof out, &size),
+    ASSERT_EQ(protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof out, &size),
               protocol::Error::kOk);
     world_.radio().write(std::span<const uint8_t>(out, size));
   }
