@@ -56,7 +56,7 @@ void dispatch(const PeerMessage& m, const ControllerInput& in, ControllerState* 
               Requests* requests) {
   switch (m.kind) {
     case PeerKind::kFpBid:
-      assignment_session_receive(&s->session, m);
+      assignment_session_receive(&s->session, m, &s->assignment);
       break;
     case PeerKind::kScaleTrigger:
       scaling_receive(&s->scaling, m);
@@ -436,6 +436,13 @@ Status controller_step(const Params& params, const ShapeTable& shapes, const Con
   handle_command(in, s, out);
   // (3) Morph decision, rebuild and join requests.
   apply_requests(requests, shapes, in.now_ms, s);
+  // A session started by this step's messages takes the bids that came with them (a robot that heard the
+  // rebuild a step after the others, onboard, would otherwise drop their first bids and decide alone).
+  if (requests.pick.present && in.inbox != nullptr) {
+    for (uint8_t i = 0; i < in.inbox->count; ++i) {
+      assignment_session_receive(&s->session, in.inbox->items[i], &s->assignment);
+    }
+  }
   // (4) The assignment round.
   const ShapeRef& shape = shapes.shapes[s->shape_index];
   if (s->session.active) {
