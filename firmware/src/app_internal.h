@@ -53,8 +53,9 @@ protocol::Error app_auth_sign(App* app, uint8_t* message, size_t* size, size_t c
 
 // The largest message a robot encodes: a frame's data, or the PARAM_BLOCK reply (an f32 per core
 // parameter), which app_send_payload() then sends in FRAGMENTs.
-constexpr size_t kParamBlockMessageBytes =
-    protocol::kMessageOverhead + 4u * static_cast<size_t>(core::ParamId::kCount) + 8u;  // + the signed trailer
+constexpr size_t kParamBlockMessageBytes = protocol::kMessageOverhead +
+                                           4u * static_cast<size_t>(core::ParamId::kCount) +
+                                           8u;  // + the signed trailer
 constexpr size_t kMaxSentMessageBytes =
     kParamBlockMessageBytes > protocol::kMaxFrameData ? kParamBlockMessageBytes : protocol::kMaxFrameData;
 
