@@ -26,12 +26,6 @@ void put_crc(uint8_t* bytes, uint16_t body) {
   bytes[body + 1] = static_cast<uint8_t>(crc >> 8);
 }
 
-bool write_checked(const Hal& hal, uint16_t address, const uint8_t* bytes, uint16_t length) {
-  uint8_t check[kAuthKeyImageSize];
-  return hal.eeprom_write(hal.context, address, bytes, length) &&
-         hal.eeprom_read(hal.context, address, check, length) && memcmp(check, bytes, length) == 0;
-}
-
 }  // namespace
 
 void auth_key_image_encode(const AuthSettings& settings, uint8_t* out) {
@@ -98,7 +92,7 @@ bool auth_counters_save(const Hal& hal, const AuthCounters& counters, uint8_t* n
   const uint16_t address =
       static_cast<uint16_t>(kAuthCounterAddress + (*next_slot & 1u) * kAuthCounterSlotSize);
   *next_slot = static_cast<uint8_t>((*next_slot + 1u) & 1u);
-  return write_checked(hal, address, slot, sizeof slot);
+  return eeprom_write_verified(hal, address, slot, sizeof slot);
 }
 
 }  // namespace firmware

@@ -93,6 +93,21 @@ SettingsLoad settings_image_decode(const uint8_t* image, uint16_t length, Settin
   return SettingsLoad::kLoaded;
 }
 
+bool eeprom_write_verified(const Hal& hal, uint16_t address, const uint8_t* bytes, uint16_t length) {
+  if (!hal.eeprom_write(hal.context, address, bytes, length)) return false;
+  uint8_t check[16];  // read back in pieces: no second image-sized buffer on the stack
+  for (uint16_t done = 0; done < length;) {
+    const uint16_t left = static_cast<uint16_t>(length - done);
+    const uint16_t piece = left < sizeof check ? left : static_cast<uint16_t>(sizeof check);
+    if (!hal.eeprom_read(hal.context, static_cast<uint16_t>(address + done), check, piece)) return false;
+    for (uint16_t i = 0; i < piece; ++i) {
+      if (check[i] != bytes[done + i]) return false;
+    }
+    done = static_cast<uint16_t>(done + piece);
+  }
+  return true;
+}
+
 SettingsLoad settings_load(const Hal& hal, Settings* settings) {
   uint8_t image[kSettingsImageMax];
   const uint16_t length = hal.eeprom_size < kSettingsImageMax ? hal.eeprom_size : kSettingsImageMax;
@@ -106,13 +121,7 @@ SettingsLoad settings_load(const Hal& hal, Settings* settings) {
 bool settings_save(const Hal& hal, const Settings& settings) {
   uint8_t image[kSettingsImageMax];
   const uint16_t length = settings_image_encode(settings, image);
-  if (!hal.eeprom_write(hal.context, 0, image, length)) return false;
-  uint8_t check[kSettingsImageMax];
-  if (!hal.eeprom_read(hal.context, 0, check, length)) return false;
-  for (uint16_t i = 0; i < length; ++i) {
-    if (check[i] != image[i]) return false;
-  }
-  return true;
+  return eeprom_write_verified(hal, 0, image, length);
 }
 
 }  // namespace firmware

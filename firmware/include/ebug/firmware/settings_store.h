@@ -37,6 +37,10 @@ SettingsLoad settings_load(const Hal& hal, Settings* settings);
 
 // True when every byte reads 0xFF (erased EEPROM); the settings image and the auth blocks use it.
 bool eeprom_erased(const uint8_t* bytes, uint16_t length);
+
+// Writes `length` bytes at `address`, then reads them back: false when the write or a read fails or
+// the EEPROM holds other bytes. The settings image and the key and counter blocks are all written so.
+bool eeprom_write_verified(const Hal& hal, uint16_t address, const uint8_t* bytes, uint16_t length);
 // False if the EEPROM refused the write or reads back differently.
 bool settings_save(const Hal& hal, const Settings& settings);
 
