@@ -59,7 +59,11 @@ void RobotLinks::send_frame(const uint8_t* payload, size_t size, const RobotLink
     pending.robot = static_cast<uint16_t>(index + 1);
     pending.serial = unicasts_sent_[index];  // the message it belongs to (send_payload)
     pending.retries_left = retries_left;
-    pending.payload.assign(payload, payload + size);
+    if (retries_left > 0) {
+      pending.payload.assign(payload, payload + size);  // kept only while it may be sent again
+    } else {
+      pending.payload.clear();
+    }
     tx_frame_id_ = static_cast<uint8_t>(tx_frame_id_ == 0xFF ? 1 : tx_frame_id_ + 1);
   }
   frame.data = payload;
