@@ -253,7 +253,9 @@ TEST(LinkSigning, CounterFileJumpsForwardAtEveryStartAndRefusesGarbage) {
 class SignedFunnel : public ::testing::TestWithParam<ControlMode> {};
 
 TEST_P(SignedFunnel, CompletesAsWithoutSigning) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "signed_funnel";
+  // One folder per mode: ctest runs the two instances at once, and each removes its counter file.
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) /
+                                    ("signed_funnel_" + std::to_string(static_cast<int>(GetParam())));
   std::filesystem::create_directories(dir);
   const std::filesystem::path key = dir / "network.key";
   std::ofstream(key) << "# test key\n2b7e151628aed2a6abf7158809cf4f3c\n";
