@@ -14,9 +14,21 @@ bool better_bid(float value_mm, uint8_t robot_id, float best_value_mm, uint8_t b
   return value_mm < best_value_mm || (value_mm == best_value_mm && robot_id < best_id);
 }
 
+// Keeps the lower of the bid so far (*best_id, *best_value_mm) and `message`; true when it was `message`.
+bool offer(uint8_t* best_id, float* best_value_mm, const PeerMessage& message) {
+  if (!better_bid(message.value, message.sender_id, *best_value_mm, *best_id)) {
+    return false;
+  }
+  *best_id = message.sender_id;
+  *best_value_mm = message.value;
+  return true;
+}
+
 void reset_round(AssignmentSession* session) {
   session->best_id = kNoRobot;
   session->best_value_mm = 0.0f;
+  session->next_id = kNoRobot;
+  session->next_value_mm = 0.0f;
 }
 
 }  // namespace
@@ -72,6 +84,7 @@ void assignment_session_init(AssignmentSession* session) {
   session->awaiting = false;
   session->epoch = 0;
   session->fp = 0;
+  session->won_value_mm = 0.0f;
   reset_round(session);
 }
 
@@ -86,6 +99,7 @@ void assignment_session_start(AssignmentSession* session, Assignment* assignment
   session->awaiting = false;
   session->epoch = epoch;
   session->fp = keep;
+  session->won_value_mm = 0.0f;
   if (keep == 0 && chosen_leader != kNoRobot) {
     assignment->robot_at[0] = chosen_leader;  // §2.1: the user's choice of FL
     assignment->fp_count = 1;
@@ -94,14 +108,26 @@ void assignment_session_start(AssignmentSession* session, Assignment* assignment
   reset_round(session);
 }
 
-void assignment_session_receive(AssignmentSession* session, const PeerMessage& message) {
-  if (message.kind != PeerKind::kFpBid || !session->active || message.round != session->epoch ||
-      message.fp_index != session->fp) {
+void assignment_session_receive(AssignmentSession* session, const PeerMessage& message,
+                                Assignment* assignment) {
+  if (message.kind != PeerKind::kFpBid || !session->active || message.round != session->epoch) {
     return;
   }
-  if (better_bid(message.value, message.sender_id, session->best_value_mm, session->best_id)) {
-    session->best_id = message.sender_id;
-    session->best_value_mm = message.value;
+  if (message.fp_index == session->fp) {
+    offer(&session->best_id, &session->best_value_mm, message);
+  } else if (message.fp_index == session->fp + 1u) {
+    // Early: its sender decided the current round before this robot (onboard the robots are not in
+    // lockstep); it counts once this robot opens that round.
+    offer(&session->next_id, &session->next_value_mm, message);
+  } else if (assignment != nullptr && message.fp_index + 1u == session->fp &&
+             assignment_fp_of(*assignment, message.sender_id) == kNoFp &&
+             offer(&assignment->robot_at[message.fp_index], &session->won_value_mm, message)) {
+    // Late, and better than the winner of the FP decided last: its sender, which had not heard the
+    // round in time, decided that FP with more bids than this robot. It takes the FP and the current
+    // round starts again, so that the displaced winner can bid for it; every robot that hears the bid
+    // does the same.
+    session->awaiting = false;
+    reset_round(session);
   }
 }
 
@@ -122,8 +148,11 @@ AssignmentRound assignment_session_step(AssignmentSession* session, Assignment* 
     }
     assignment->robot_at[session->fp] = session->best_id;
     assignment->fp_count = static_cast<uint8_t>(session->fp + 1);
+    session->won_value_mm = session->best_value_mm;
     ++session->fp;
-    reset_round(session);
+    session->best_id = session->next_id;  // the early bids for the new round
+    session->best_value_mm = session->next_value_mm;
+    session->next_id = kNoRobot;
   }
   if (session->fp >= shape.fp_count || session->fp >= kMaxFps) {
     session->active = false;

@@ -56,7 +56,7 @@ void dispatch(const PeerMessage& m, const ControllerInput& in, ControllerState* 
               Requests* requests) {
   switch (m.kind) {
     case PeerKind::kFpBid:
-      assignment_session_receive(&s->session, m);
+      assignment_session_receive(&s->session, m, &s->assignment);
       break;
     case PeerKind::kScaleTrigger:
       scaling_receive(&s->scaling, m);
@@ -85,6 +85,12 @@ void dispatch(const PeerMessage& m, const ControllerInput& in, ControllerState* 
     case PeerKind::kJoinReply:
       join_receive_reply(&s->join, m, &s->assignment);
       break;
+    case PeerKind::kLeaderSpeed:
+      if (m.sender_id == s->assignment.robot_at[0]) {  // kNoRobot without an assignment
+        s->leader_speed.heard_mm_s = m.value;
+        s->leader_speed.heard_ms = in.now_ms;
+      }
+      break;
     case PeerKind::kCount:
       break;
   }
@@ -93,7 +99,8 @@ void dispatch(const PeerMessage& m, const ControllerInput& in, ControllerState* 
   }
 }
 
-void start_session(ControllerState* s, uint16_t epoch, uint8_t from_fp, uint8_t chosen_leader) {
+__attribute__((noinline)) void start_session(ControllerState* s, uint16_t epoch, uint8_t from_fp,
+                                             uint8_t chosen_leader) {
   assignment_session_start(&s->session, &s->assignment, epoch, from_fp, chosen_leader);
   s->morph.evaluating = false;
   s->join.collecting = false;
@@ -103,6 +110,7 @@ void start_session(ControllerState* s, uint16_t epoch, uint8_t from_fp, uint8_t 
 void apply_requests(const Requests& requests, const ShapeTable& shapes, uint32_t now_ms, ControllerState* s) {
   if (requests.decision_seen && requests.decided_shape < shapes.count) {
     s->shape_index = requests.decided_shape;
+    s->fp_blocked = false;  // found on the way to the old shape's FP
     morph_record_switch(&s->morph, now_ms);
   }
   if (requests.pick.present) {
@@ -228,8 +236,33 @@ ControlMode control_mode_of(MotionMode mode) {
   return ControlMode::kStopped;
 }
 
-void follower_motion(const ControllerInput& in, const Params& params, ControllerState* s,
-                     ControllerOutput* out) {
+// Improved (leader_speed_feed_forward): the FL sends its commanded speed every kLeaderSpeedPeriodMs (a
+// lost message is replaced soon; a change reaches the followers within that period), but not during an
+// assignment round, whose bids may fill the air.
+constexpr uint32_t kLeaderSpeedPeriodMs = 250;
+
+void send_leader_speed(const ControllerInput& in, const Params& params, ControllerState* s,
+                       ControllerOutput* out) {
+  if (params.leader_speed_feed_forward == 0u || s->session.active ||
+      in.now_ms - s->leader_speed.sent_ms < kLeaderSpeedPeriodMs) {
+    return;
+  }
+  send(s, out, PeerMessage{PeerKind::kLeaderSpeed, in.self_id, kNoRobot, 0, 0, 0, out->v_mm_s});
+  s->leader_speed.sent_ms = in.now_ms;
+}
+
+// The FL's speed for eq. 5 (motion_step adds it only with the option on): 0 when nothing was heard
+// (heard_mm_s starts at 0), or nothing from the FL for t_lost_ms (the FL then counts as lost anyway).
+float heard_leader_speed_mm_s(const ControllerInput& in, const Params& params, const ControllerState& s) {
+  const LeaderSpeed& speed = s.leader_speed;
+  if (in.now_ms - speed.heard_ms > params.t_lost_ms) {
+    return 0.0f;
+  }
+  return speed.heard_mm_s;
+}
+
+__attribute__((noinline)) void follower_motion(const ControllerInput& in, const Params& params,
+                                               ControllerState* s, ControllerOutput* out) {
   FormationError errors[kMaxLocalLeaders];
   uint8_t seen = 0;
   for (uint8_t i = 0; i < s->links.count; ++i) {
@@ -238,19 +271,28 @@ void follower_motion(const ControllerInput& in, const Params& params, Controller
       errors[seen++] = error_components_to_leader(s->links.target[i], s->scaling.l_mm, *leader, params);
     }
   }
-  if (seen == 0) {
+  if (seen == 0) {        // (fp_blocked may stay set: without an LL in view no shape is eligible anyway)
     out->ll_lost = true;  // nothing to measure against: stand and let the watch decide on a rebuild
     out->mode = ControlMode::kStopped;
     return;
   }
   out->error = seen == 2 ? combine_leader_errors(errors[0], errors[1]) : errors[0];
-  const MotionInput motion_in{in.now_ms, out->error.e_forward_mm, out->error.e_normal_mm,
-                              formation_frame_heading_rad(out->error.heading_bearing_rad), in.obs};
+  const MotionInput motion_in{in.now_ms,
+                              out->error.e_forward_mm,
+                              out->error.e_normal_mm,
+                              formation_frame_heading_rad(out->error.heading_bearing_rad),
+                              in.obs,
+                              heard_leader_speed_mm_s(in, params, *s),
+                              in.motion_measured,
+                              in.measured_v_mm_s};
   const MotionCommand command = motion_step(motion_in, &s->motion, params);
   out->error.d_error_mm = command.d_error_mm;  // eq. 4, computed once, by the motion step
   out->v_mm_s = command.v_mm_s;
   out->omega_rad_s = command.omega_rad_s;
   out->mode = control_mode_of(command.mode);
+  // Blocked: held up (slower than V_trap) by an obstacle on the way to the FP, not passing a corner.
+  s->fp_blocked =
+      params.morph_when_blocked != 0u && command.fp_blocked && fabsf(command.v_mm_s) < params.v_trap_mm_s;
 }
 
 bool object_within_avoid(const Observation& obs, const Params& params) {
@@ -279,6 +321,12 @@ void run_morph_round(const ControllerInput& in, const Params& params, const Shap
                    &d_error_mm)) {
       d_error_mm = -1.0f;
     }
+    // Improved (morph_when_blocked): an FP behind an obstacle (a wedge's FP beyond a funnel's wall) makes
+    // the current shape not eligible, so the FL picks another one instead of waiting until the error of
+    // the stuck follower has grown k_morph times past the others'.
+    if (step.shape_index == s->shape_index && s->fp_blocked) {  // only set with the option
+      d_error_mm = -1.0f;
+    }
     send(s, out,
          PeerMessage{PeerKind::kMorphError, in.self_id, kNoRobot, step.shape_index, s->fp, s->morph.round,
                      d_error_mm});
@@ -299,7 +347,7 @@ void run_morph_round(const ControllerInput& in, const Params& params, const Shap
   }
 }
 
-void clear_output(const ControllerState& s, ControllerOutput* out) {
+__attribute__((noinline)) void clear_output(const ControllerState& s, ControllerOutput* out) {
   out->v_mm_s = 0.0f;
   out->omega_rad_s = 0.0f;
   out->mode = ControlMode::kUnassigned;
@@ -353,6 +401,8 @@ void controller_init(ControllerState* state, const Params& params) {
   state->links.for_shape = 0;
   state->links.for_epoch = 0;
   motion_init(&state->motion);
+  state->leader_speed = LeaderSpeed{0.0f, 0, 0};
+  state->fp_blocked = false;
   state->echo_count = 0;
 }
 
@@ -386,6 +436,13 @@ Status controller_step(const Params& params, const ShapeTable& shapes, const Con
   handle_command(in, s, out);
   // (3) Morph decision, rebuild and join requests.
   apply_requests(requests, shapes, in.now_ms, s);
+  // A session started by this step's messages takes the bids that came with them (a robot that heard the
+  // rebuild a step after the others, onboard, would otherwise drop their first bids and decide alone).
+  if (requests.pick.present && in.inbox != nullptr) {
+    for (uint8_t i = 0; i < in.inbox->count; ++i) {
+      assignment_session_receive(&s->session, in.inbox->items[i], &s->assignment);
+    }
+  }
   // (4) The assignment round.
   const ShapeRef& shape = shapes.shapes[s->shape_index];
   if (s->session.active) {
@@ -416,6 +473,7 @@ Status controller_step(const Params& params, const ShapeTable& shapes, const Con
   refresh_links(shape, in.now_ms, s);
   if (s->fp == 0) {
     leader_motion(in.leader, obs, params, out);
+    send_leader_speed(in, params, s, out);
   } else if (s->fp != kNoFp) {
     follower_motion(in, params, s, out);
     // (8) A robot on an LL FP unseen for t_lost_ms has failed (§4).

@@ -168,8 +168,32 @@ float escape_speed_mm_s(float v_vc_mm_s, const Observation& obs, const Params& p
   return avoid_obstacles(fabsf(v_vc_mm_s), obs, params).v_final_mm_s;
 }
 
+// Improved (escape_at_v_lock): an object within R_wf beside the front (beyond Theta_side, within 90
+// degrees) is not in the way the search cleared, but a robot driving at V_lock on a heading that
+// converges with a long wall slides along it in contact (the triangle along the funnel's taper). The
+// remaining turn is bent so that such an object ends up kEscapeSideMarginRad behind abeam.
+constexpr float kEscapeSideMarginRad = 0.1745f;  // 10 degrees
+constexpr float kHalfPi = 0.5f * kPi;
+
+void keep_off_the_side(const Observation& obs, const Params& params, EscapeState* state) {
+  for (uint8_t i = 0; i < obs.object_count; ++i) {
+    const float bearing_rad = wrap_rad(obs.objects[i].bearing_rad);
+    if (!(obs.objects[i].range_mm < params.r_wf_mm) || fabsf(bearing_rad) > kHalfPi) {
+      continue;
+    }
+    if (bearing_rad > 0.0f) {  // on the left: turn no further left than puts it behind abeam
+      state->turn_left_rad = fminf(state->turn_left_rad, bearing_rad - kHalfPi - kEscapeSideMarginRad);
+    } else {
+      state->turn_left_rad = fmaxf(state->turn_left_rad, bearing_rad + kHalfPi + kEscapeSideMarginRad);
+    }
+  }
+}
+
 void escape_command(EscapeState* state, float v_vc_mm_s, const Observation& obs, const Params& params,
                     EscapeStep* step) {
+  if (params.escape_at_v_lock != 0u) {
+    keep_off_the_side(obs, params, state);
+  }
   const float heading_factor = cosf(state->turn_left_rad);
   step->active = true;
   step->v_mm_s = heading_factor > 0.0f ? escape_speed_mm_s(v_vc_mm_s, obs, params) * heading_factor : 0.0f;

@@ -13,32 +13,57 @@ namespace core {
 
 namespace {
 
+// The VC output of a held reverse that eq. 5 wants forwards (vc_sign_hold): no motion, but negative.
+constexpr float kHeldReverseMmS = 0.001f;
+
 // Improved (avc_when_clear): no object within R_avoid lies within Theta_side of the FP's bearing
 // alpha, so turning towards the FP turns away from everything near. The paper hands the steering to
 // eq. 15 whenever anything is within R_avoid; a follower whose FP is abeam then gets v ~ 0 from eq. 5's
-// cosine and parks where two objects' turn demands cancel.
-bool way_to_fp_clear(float alpha_rad, const Observation& obs, const Params& params) {
+// cosine and parks where two objects' turn demands cancel. The objects within R_avoid and within
+// Theta_side of alpha: kSomethingInTheWay if any, plus kObstacleInTheWay if one is an obstacle (the
+// robot is then held up on the way to its FP, morph_when_blocked).
+constexpr uint8_t kSomethingInTheWay = 1u;
+constexpr uint8_t kObstacleInTheWay = 2u;
+
+uint8_t in_the_way_to_fp(float alpha_rad, const Observation& obs, const Params& params) {
+  uint8_t found = 0;
   for (uint8_t i = 0; i < obs.object_count; ++i) {
     const SensedObject& object = obs.objects[i];
     if (object.range_mm < params.r_avoid_mm &&
         !(fabsf(wrap_rad(object.bearing_rad - alpha_rad)) > params.theta_side_rad)) {
-      return false;
+      found |= object.kind == ObjectKind::kObstacle ? (kSomethingInTheWay | kObstacleInTheWay)
+                                                    : kSomethingInTheWay;
     }
   }
-  return true;
+  return found;
 }
 
 // The direction wall following forces (+1 forwards, -1 backwards): the sign of the VC output (0 counts
 // as forwards). Improved (wf_hold_direction): once following, the direction flips only when the FP lies
 // within Theta_side of the other direction, not each time eq. 5's cosine changes sign around a FP abeam
 // (which made V_lock chatter between +70 and -70 mm/s).
-int8_t wall_direction(float v_vc_mm_s, float alpha_rad, int8_t held, const Params& params) {
+__attribute__((noinline)) int8_t held_direction(bool hold, float v_vc_mm_s, float alpha_rad, int8_t held,
+                                                const Params& params) {
   const int8_t wanted = v_vc_mm_s < 0.0f ? static_cast<int8_t>(-1) : static_cast<int8_t>(1);
-  if (params.wf_hold_direction == 0u || held == 0 || held == wanted) {
+  if (!hold || held == 0 || held == wanted) {
     return wanted;
   }
-  const float towards_fp = wanted > 0 ? cos_rad(alpha_rad) : -cos_rad(alpha_rad);
-  return towards_fp > cos_rad(params.theta_side_rad) ? wanted : held;
+  // The FP's angle from the wanted direction (alpha is wrapped): within Theta_side, the flip is taken.
+  const float off_rad = wanted > 0 ? fabsf(alpha_rad) : kPi - fabsf(alpha_rad);
+  return off_rad < params.theta_side_rad ? wanted : held;
+}
+
+int8_t wall_direction(float v_vc_mm_s, float alpha_rad, int8_t held, const Params& params) {
+  return held_direction(params.wf_hold_direction != 0u, v_vc_mm_s, alpha_rad, held, params);
+}
+
+// Improved (leader_speed_feed_forward): the FL's speed along the formation heading (beta, eq. 8, is its
+// bearing from the robot's heading), so a follower on its FP moves with the formation and eq. 5 only
+// closes the error. A follower that has overtaken its FP (e_forward < 0) gets less of it, none at
+// R_dzone or more ahead, so a follower whose LL is slower than the FL does not press on into it.
+float feed_forward_mm_s(float v_leader_mm_s, float e_forward_mm, float beta_rad, const Params& params) {
+  const float ahead_factor = clamp_magnitude(1.0f + e_forward_mm / params.r_dzone_mm, 1.0f);
+  return ahead_factor > 0.0f ? v_leader_mm_s * ahead_factor * cos_rad(beta_rad) : 0.0f;
 }
 
 }  // namespace
@@ -46,6 +71,7 @@ int8_t wall_direction(float v_vc_mm_s, float alpha_rad, int8_t held, const Param
 void motion_init(MotionState* state) {
   escape_init(&state->escape);
   state->wall_direction = 0;
+  state->vc_direction = 0;
 }
 
 MotionCommand motion_step(const MotionInput& input, MotionState* state, const Params& params) {
@@ -60,15 +86,33 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
   command.mode = MotionMode::kFormation;
   command.d_error_mm = d_error_mm;
   command.v_vc_mm_s = vc_velocity_mm_s(input.e_forward_mm, alpha_rad, params);
+  if (params.leader_speed_feed_forward != 0u) {
+    command.v_vc_mm_s += feed_forward_mm_s(input.v_feed_forward_mm_s, input.e_forward_mm, beta_rad, params);
+  }
+  // Improved (vc_sign_hold): with the FP near abeam eq. 5's cosine changes sign with every small change
+  // of the error, and with it the direction of travel and the arc avoidance blocks. The sign now flips
+  // only once the FP lies within Theta_side of the other direction; until then the VC outputs 0 (the
+  // AVC turns the robot towards its FP). Wall following holds its own direction (wf_hold_direction).
+  if (params.vc_sign_hold != 0u) {
+    const int8_t direction = held_direction(true, command.v_vc_mm_s, alpha_rad, state->vc_direction, params);
+    if ((direction > 0) != (command.v_vc_mm_s >= 0.0f)) {
+      // 0 in the held direction: a held reverse stays (barely) negative, so eq. 9-15 keep measuring
+      // from the back (0 counts as forwards there).
+      command.v_vc_mm_s = direction > 0 ? 0.0f : -kHeldReverseMmS;
+    }
+    state->vc_direction = direction;
+  }
   float v_mm_s = command.v_vc_mm_s;
   float omega_rad_s = avc_omega_rad_s(alpha_rad, beta_rad, d_error_mm, params);
 
   // §3.1: within R_avoid the avoidance output replaces the AVC and scales the VC.
   const AvoidanceResult avoidance = avoid_obstacles(command.v_vc_mm_s, obs, params);
   command.object_in_avoid = avoidance.active;
+  const uint8_t in_the_way = avoidance.active ? in_the_way_to_fp(alpha_rad, obs, params) : 0u;
+  command.fp_blocked = (in_the_way & kObstacleInTheWay) != 0u;
   if (avoidance.active) {
     v_mm_s = avoidance.v_final_mm_s;
-    if (params.avc_when_clear == 0u || !way_to_fp_clear(alpha_rad, obs, params)) {
+    if (params.avc_when_clear == 0u || (in_the_way & kSomethingInTheWay) != 0u) {
       omega_rad_s = avoidance.omega_final_rad_s;
     }
     command.mode = avoidance.stopped ? MotionMode::kStopped : MotionMode::kAvoiding;
@@ -92,8 +136,12 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
     state->wall_direction = 0;
   }
   // §3.5: watches the speed actually commanded, and takes over while escaping.
+  // Improved (trap_from_motion): the speed measured, since a command the drive cannot do (between V_trap
+  // and the stepper's slowest step rate) moves nothing and would never count as trapped.
+  const float watched_v_mm_s =
+      params.trap_from_motion != 0u && input.motion_measured ? input.measured_v_mm_s : v_mm_s;
   const EscapeStep escape =
-      escape_update(&state->escape, input.now_ms, command.v_vc_mm_s, v_mm_s, d_error_mm, obs, params);
+      escape_update(&state->escape, input.now_ms, command.v_vc_mm_s, watched_v_mm_s, d_error_mm, obs, params);
   command.trapped_now = escape.trapped_now;
   command.no_clear_angle = escape.no_clear_angle;
   if (escape.active) {

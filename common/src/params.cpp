@@ -6,14 +6,35 @@
 #include "ebug/core/angle.h"
 #include "ebug/core/capacity.h"
 
+#if defined(__AVR__)
+#include <avr/pgmspace.h>
+#define EBUG_CORE_FLASH PROGMEM
+#else
+#define EBUG_CORE_FLASH
+#endif
+
 namespace ebug {
 namespace core {
 
+namespace {
+
+// Table I as one constant, in program memory on the AVR: copying it is about 330 B of flash less than
+// the member-by-member stores of the constants (and it costs no RAM, unlike a plain const table there).
+const Params kDefaultParams EBUG_CORE_FLASH = {
+#define EBUG_PARAM_DEFAULT(id, member, kind, value, lo, hi, unit) static_cast<ParamType##kind>(value),
+    EBUG_CORE_PARAMS(EBUG_PARAM_DEFAULT)
+#undef EBUG_PARAM_DEFAULT
+};
+
+}  // namespace
+
 Params default_params() {
   Params p;
-#define EBUG_PARAM_DEFAULT(id, member, kind, value, lo, hi, unit) p.member = value;
-  EBUG_CORE_PARAMS(EBUG_PARAM_DEFAULT)
-#undef EBUG_PARAM_DEFAULT
+#if defined(__AVR__)
+  memcpy_P(&p, &kDefaultParams, sizeof(p));
+#else
+  p = kDefaultParams;
+#endif
   return p;
 }
 
@@ -28,6 +49,9 @@ void params_set_variant(Params* params, ControllerVariant variant) {
 #undef EBUG_PARAM_OPTION_Ms
 #undef EBUG_PARAM_OPTION_F
 #undef EBUG_PARAM_OPTION_B
+  // Not (yet) in the improved set: on the default course it removes eq. 5's lag, but with it the
+  // triangles break or collide at narrower gaps and under noise (docs/algorithm.md).
+  params->leader_speed_feed_forward = 0u;
 }
 
 Params improved_params() {
@@ -40,18 +64,30 @@ namespace {
 
 enum class Field : uint8_t { kF, kMs, kB };
 
+// 10 bytes a row on the AVR (the table lives in the eBug's RAM): the option flag of ParamInfo is field == kB,
+// and the offset fits a byte (static_assert below). The names are a table of their own: only param_info and
+// param_find read them, which the firmware does not call, so the AVR link drops them (about 430 B of RAM).
 struct ParamEntry {
-  ParamInfo info;
+  float min_value;
+  float max_value;
   Field field;
-  size_t offset;
+  uint8_t offset;
 };
+
+static_assert(sizeof(Params) <= 255, "ParamEntry::offset is one byte");
 
 // Indexed by ParamId: the rows of EBUG_CORE_PARAMS in order.
 const ParamEntry kParamTable[] = {
 #define EBUG_PARAM_ENTRY(id, member, kind, value, lo, hi, unit) \
-  {{#member, lo, hi, Field::k##kind == Field::kB}, Field::k##kind, offsetof(Params, member)},
+  {lo, hi, Field::k##kind, static_cast<uint8_t>(offsetof(Params, member))},
     EBUG_CORE_PARAMS(EBUG_PARAM_ENTRY)
 #undef EBUG_PARAM_ENTRY
+};
+
+const char* const kParamNames[] = {
+#define EBUG_PARAM_NAME(id, member, kind, value, lo, hi, unit) #member,
+    EBUG_CORE_PARAMS(EBUG_PARAM_NAME)
+#undef EBUG_PARAM_NAME
 };
 
 const ParamEntry* entry(ParamId id) {
@@ -66,7 +102,7 @@ ParamInfo param_info(ParamId id) {
   if (e == nullptr) {
     return ParamInfo{nullptr, 0.0f, 0.0f, false};
   }
-  return e->info;
+  return ParamInfo{kParamNames[static_cast<uint8_t>(id)], e->min_value, e->max_value, e->field == Field::kB};
 }
 
 Status param_get(const Params& params, ParamId id, float* value) {
@@ -93,7 +129,7 @@ Status param_set(Params* params, ParamId id, float value) {
     return Status::kNotFound;
   }
   // The negated comparison also rejects NaN.
-  if (!(value >= e->info.min_value && value <= e->info.max_value)) {
+  if (!(value >= e->min_value && value <= e->max_value)) {
     return Status::kInvalidArgument;
   }
   unsigned char* base = reinterpret_cast<unsigned char*>(params) + e->offset;
@@ -115,7 +151,7 @@ Status param_set(Params* params, ParamId id, float value) {
 
 Status param_find(const char* name, ParamId* id) {
   for (uint8_t i = 0; i < static_cast<uint8_t>(ParamId::kCount); ++i) {
-    if (strcmp(kParamTable[i].info.name, name) == 0) {
+    if (strcmp(kParamNames[i], name) == 0) {
       *id = static_cast<ParamId>(i);
       return Status::kOk;
     }
@@ -127,7 +163,7 @@ Status params_validate(const Params& p) {
   for (uint8_t i = 0; i < static_cast<uint8_t>(ParamId::kCount); ++i) {
     float value = 0.0f;
     param_get(p, static_cast<ParamId>(i), &value);
-    if (!(value >= kParamTable[i].info.min_value && value <= kParamTable[i].info.max_value)) {
+    if (!(value >= kParamTable[i].min_value && value <= kParamTable[i].max_value)) {
       return Status::kInvalidArgument;
     }
   }

@@ -51,11 +51,19 @@ bool app_auth_admit(App* app, const uint8_t* bytes, size_t length, const protoco
 // Signs an encoded message in place when signing is on (capacity must hold 8 more bytes).
 protocol::Error app_auth_sign(App* app, uint8_t* message, size_t* size, size_t capacity);
 
+// The largest message a robot encodes: a frame's data, or the PARAM_BLOCK reply (an f32 per core
+// parameter), which app_send_payload() then sends in FRAGMENTs.
+constexpr size_t kParamBlockMessageBytes = protocol::kMessageOverhead +
+                                           4u * static_cast<size_t>(core::ParamId::kCount) +
+                                           8u;  // + the signed trailer
+constexpr size_t kMaxSentMessageBytes =
+    kParamBlockMessageBytes > protocol::kMaxFrameData ? kParamBlockMessageBytes : protocol::kMaxFrameData;
+
 // Encodes any message body with this robot's id and the next sequence number (signed when signing
 // is on).
 template <class Record>
 bool app_send(App* app, const Record& body, Destination destination) {
-  uint8_t payload[protocol::kMaxFrameData];
+  uint8_t payload[kMaxSentMessageBytes];
   size_t size = 0;
   protocol::Error error = protocol::message_encode(app->settings.firmware.robot_id, app->tx_sequence, body,
                                                    payload, sizeof(payload), &size);

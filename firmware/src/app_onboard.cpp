@@ -110,6 +110,16 @@ void app_onboard_step(App* app) {
   input.inbox = &app->inbox;
   input.leader = app->leader;
   input.command = app->pending_formation;
+  // The measured motion: the rates the steppers are running at (after the minimum step rate and the
+  // ramp), which an open-loop stepper turns into the wheels' motion.
+  const core::DriveGeometry geometry = settings_drive_geometry(app->settings.firmware);
+  float omega_rad_s = 0.0f;
+  input.measured_v_mm_s = 0.0f;
+  input.motion_measured =
+      core::diff_drive_twist(
+          core::diff_drive_step_rate_to_mm_s(stepper_rate_hz(app->drive, Wheel::kLeft), geometry),
+          core::diff_drive_step_rate_to_mm_s(stepper_rate_hz(app->drive, Wheel::kRight), geometry), geometry,
+          &input.measured_v_mm_s, &omega_rad_s) == core::Status::kOk;
   const core::Status status =
       core::controller_step(app->settings.core, app->shapes, input, &app->controller, &app->control_out);
   ++app->counters.control_steps;

@@ -9,8 +9,11 @@ namespace firmware {
 
 namespace {
 
+// The names are a table of their own (kFirmwareParamNames): only firmware_param_info and
+// firmware_param_find read them, which the firmware does not call, so the AVR link drops them.
 struct FirmwareParamEntry {
-  core::ParamInfo info;
+  float min_value;
+  float max_value;
   bool whole;  // an integer setting: fractions are rejected
 };
 
@@ -43,10 +46,15 @@ void store(float* field, float value, int32_t) {
 
 // Indexed by FirmwareParamId: the rows of EBUG_FIRMWARE_SETTINGS in order.
 const FirmwareParamEntry kFirmwareParamTable[] = {
-#define EBUG_FIRMWARE_SETTING_ENTRY(id, member, type, initial, lo, hi) \
-  {{#member, lo, hi, false}, IsWhole<type>::value},
+#define EBUG_FIRMWARE_SETTING_ENTRY(id, member, type, initial, lo, hi) {lo, hi, IsWhole<type>::value},
     EBUG_FIRMWARE_SETTINGS(EBUG_FIRMWARE_SETTING_ENTRY)
 #undef EBUG_FIRMWARE_SETTING_ENTRY
+};
+
+const char* const kFirmwareParamNames[] = {
+#define EBUG_FIRMWARE_SETTING_NAME(id, member, type, initial, lo, hi) #member,
+    EBUG_FIRMWARE_SETTINGS(EBUG_FIRMWARE_SETTING_NAME)
+#undef EBUG_FIRMWARE_SETTING_NAME
 };
 
 const FirmwareParamEntry* entry(FirmwareParamId id) {
@@ -68,7 +76,9 @@ Settings default_settings() {
 
 core::ParamInfo firmware_param_info(FirmwareParamId id) {
   const FirmwareParamEntry* e = entry(id);
-  return e == nullptr ? core::ParamInfo{nullptr, 0.0f, 0.0f, false} : e->info;
+  return e == nullptr ? core::ParamInfo{nullptr, 0.0f, 0.0f, false}
+                      : core::ParamInfo{kFirmwareParamNames[static_cast<uint8_t>(id)], e->min_value,
+                                        e->max_value, false};
 }
 
 core::Status firmware_param_get(const FirmwareSettings& s, FirmwareParamId id, float* value) {
@@ -89,7 +99,7 @@ core::Status firmware_param_set(FirmwareSettings* s, FirmwareParamId id, float v
   const FirmwareParamEntry* e = entry(id);
   if (e == nullptr) return core::Status::kNotFound;
   // The negated comparison also rejects NaN.
-  if (!(value >= e->info.min_value && value <= e->info.max_value)) return core::Status::kInvalidArgument;
+  if (!(value >= e->min_value && value <= e->max_value)) return core::Status::kInvalidArgument;
   const int32_t whole = static_cast<int32_t>(value);  // in range, so it fits
   if (e->whole && static_cast<float>(whole) != value) return core::Status::kInvalidArgument;
   switch (id) {
@@ -107,7 +117,7 @@ core::Status firmware_param_set(FirmwareSettings* s, FirmwareParamId id, float v
 
 core::Status firmware_param_find(const char* name, FirmwareParamId* id) {
   for (uint8_t i = 0; i < static_cast<uint8_t>(FirmwareParamId::kCount); ++i) {
-    if (strcmp(kFirmwareParamTable[i].info.name, name) == 0) {
+    if (strcmp(kFirmwareParamNames[i], name) == 0) {
       *id = static_cast<FirmwareParamId>(i);
       return core::Status::kOk;
     }

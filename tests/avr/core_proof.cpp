@@ -45,6 +45,8 @@ int main() {
     in.now_ms = now_ms;
     in.obs = &g_obs;
     in.inbox = &g_inbox;
+    in.motion_measured = true;
+    in.measured_v_mm_s = g_out.v_mm_s;
     in.leader = LeaderCommand{LeaderCommandKind::kVelocity, 70.0f, 0.0f, 0.0f, -1.0f, 0.0f};
     in.command =
         FormationCommand{g_command == 1 ? FormationCommandKind::kAssign : FormationCommandKind::kNone, 0, 1};

@@ -192,7 +192,7 @@ TEST(AssignmentSession, DecidesFromReceivedBidsAndIgnoresStaleOnes) {
   assignment_session_receive(&session, PeerMessage{PeerKind::kFpBid, 11, kNoRobot, 0, 1, 7, 30.0f});  // tie
   assignment_session_receive(&session, PeerMessage{PeerKind::kFpBid, 13, kNoRobot, 0, 1, 6, 1.0f});   // stale
   assignment_session_receive(&session,
-                             PeerMessage{PeerKind::kFpBid, 14, kNoRobot, 0, 2, 7, 1.0f});  // other FP
+                             PeerMessage{PeerKind::kFpBid, 14, kNoRobot, 0, 3, 7, 1.0f});  // 2 rounds ahead
   round = assignment_session_step(&session, &assignment, 1, shape_line3(), obs, 360.0f, -1.0f, p, &bid);
   EXPECT_FALSE(round.ended);
   EXPECT_EQ(assignment.robot_at[1], 11);

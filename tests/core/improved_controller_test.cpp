@@ -33,7 +33,8 @@ class Follower {
       seen.bearing_rad = wrap_rad(seen.bearing_rad - turned_rad_);
       observation_add(&obs, seen);
     }
-    const MotionInput in{now_ms_, e_forward_mm, e_normal_mm, formation_frame_heading_rad(-turned_rad_), &obs};
+    const MotionInput in{now_ms_, e_forward_mm, e_normal_mm, formation_frame_heading_rad(-turned_rad_),
+                         &obs,    0.0f,         false,       0.0f};
     const MotionCommand command = motion_step(in, &state_, params_);
     turned_rad_ = wrap_rad(turned_rad_ + command.omega_rad_s * 0.05f);
     now_ms_ += 50;
@@ -155,23 +156,122 @@ TEST(ImprovedController, EscapeAtVLockStillStopsForAnObjectAheadInsideRStop) {
   EXPECT_NE(step.omega_rad_s, 0.0f);
 }
 
+// Default run with the leader-speed feed-forward: a follower escaping along the funnel's taper on a
+// heading 4 degrees into the wall slid along it in contact (the search had cleared +-Theta_side only and
+// the wall's nearest point was at 86 degrees). The escape now turns such an object behind abeam.
+EscapeStep escape_beside_a_wall(const Params& p) {
+  EscapeState state;
+  escape_init(&state);
+  const Observation obs = testing::observe({obstacle(10.0f, 80.0f)});  // within R_wf, ahead-left
+  EscapeStep step{};
+  for (uint32_t t = 0; t <= p.t_trap_ms + 50u; t += 50u) {
+    step = escape_update(&state, t, 0.0f, 0.0f, 400.0f, obs, p);
+  }
+  return step;
+}
+
+TEST(ImprovedController, PaperEscapeHeadsOnAlongAWallBesideIt) {
+  Params p = default_params();
+  const EscapeStep step = escape_beside_a_wall(p);
+  ASSERT_TRUE(step.active);
+  EXPECT_FLOAT_EQ(step.omega_rad_s, 0.0f);  // theta_escape = 0 is clear: straight on
+}
+
+TEST(ImprovedController, EscapeAtVLockTurnsAWallBesideItBehindAbeam) {
+  Params p = default_params();
+  p.escape_at_v_lock = 1u;
+  const EscapeStep step = escape_beside_a_wall(p);
+  ASSERT_TRUE(step.active);
+  EXPECT_NEAR(step.omega_rad_s, p.k_omega_per_s * deg_to_rad(80.0f - 90.0f - 10.0f), 1e-3f);  // right
+  EXPECT_GT(step.v_mm_s, 0.5f * p.v_lock_mm_s);  // and on at V_lock * cos(remaining turn)
+}
+
+// Three robots standing on the triangle's FPs, assigned the triangle, with the line as the other shape.
+void assign_triangle_of_two_shapes(const Params& params, testing::Swarm* swarm) {
+  swarm->params = params;
+  swarm->shapes.count = 2;
+  swarm->shapes.shapes[0] = shape_line3();
+  swarm->shapes.shapes[1] = shape_equilateral_triangle();
+  swarm->move = false;
+  for (uint8_t id = 1; id <= 3; ++id) {
+    swarm->add(id, PlanarPose{0.0, 0.0, 0.0});
+  }
+  swarm->place_on_shape(swarm->shapes.shapes[1], PlanarPose{0.0, 0.0, 0.0});
+  swarm->pending[0] = FormationCommand{FormationCommandKind::kAssign, 1, 1};  // the triangle, FL robot 1
+  swarm->run(6);
+  EXPECT_EQ(swarm->outputs[0].shape_index, 1);
+}
+
+// The line of robots 1, 2, 3 formed standing (testing::form_still) with `params`.
+void form_line(const Params& params, testing::Swarm* swarm) {
+  swarm->params = params;
+  swarm->shapes.count = 1;
+  swarm->shapes.shapes[0] = shape_line3();
+  const uint8_t ids[] = {1, 2, 3};
+  testing::form_still(swarm, swarm->shapes.shapes[0], ids, 3, 3);
+}
+
+// Default run with the leader-speed feed-forward: the triangle reached the funnel's taper at full size
+// (no lag to squeeze it), its followers stood at the walls with their FPs beyond them, and the morph to
+// the line waited for the stuck follower's error to exceed k_morph times the line's, which it never did
+// (both grow at the leader's speed). Robot 2 on its FP 2, robot 1 held up 200 mm behind FP 1 by an
+// obstacle ahead-left (within R_stop, 30 degrees off: in the way to FP 1 of the triangle, not of the line).
+// Returns whether the FL morphed into the line. (Back in the triangle, by the lower error, the scene
+// repeats: in the funnel the robots then move into the line and its error becomes the lower.)
+bool left_shape_when_blocked(const Params& params) {
+  testing::Swarm swarm;
+  assign_triangle_of_two_shapes(params, &swarm);
+  const int first = swarm.index_of_fp(1);
+  EXPECT_GE(first, 0);
+  swarm.poses[first].x_mm -= 200.0;
+  swarm.obstacles[0] = testing::PointObstacle{static_cast<float>(swarm.poses[first].x_mm) + 54.6f,
+                                              static_cast<float>(swarm.poses[first].y_mm) + 31.5f};
+  swarm.obstacle_count = 1;
+  bool left = false;
+  for (int i = 0; i < 25; ++i) {  // 1.25 s, less than T_trap: morph rounds (T_morph 0.5 s)
+    swarm.step();
+    left = left || swarm.outputs[0].shape_index == 0;
+  }
+  EXPECT_EQ(swarm.outputs[first].mode, ControlMode::kStopped);
+  return left;
+}
+
+TEST(ImprovedController, PaperKeepsTheShapeWhoseFpIsBehindAnObstacle) {
+  EXPECT_FALSE(left_shape_when_blocked(default_params()));
+}
+
+TEST(ImprovedController, MorphWhenBlockedLeavesTheShapeWhoseFpIsBehindAnObstacle) {
+  Params p = default_params();
+  p.morph_when_blocked = 1u;
+  EXPECT_TRUE(left_shape_when_blocked(p));
+}
+
 // Default run: a follower beside the neck's wall with its FP abeam; e_forward wavering around 0 flips
 // eq. 5's cosine every step, and wall following forced +70, -70, +70 mm/s.
-int wall_direction_flips(const Params& p) {
-  const SensedObject wall[] = {obstacle(15.0f, -90.0f)};
+// 40 steps with the FP 300 mm to the left and e_forward alternating +-amplitude_mm: how often the sign of
+// v (or, with vc_output, of the VC's output) changed, zeros skipped; every step must (or, with
+// wall_following false, must not) be wall following.
+int sign_flips(const Params& p, const SensedObject& wall, float amplitude_mm, bool vc_output,
+               bool wall_following) {
   Follower robot(p);
   int flips = 0;
   float last_v = 0.0f;
   for (int i = 0; i < 40; ++i) {
-    const float e_forward_mm = (i % 2 == 0) ? 15.0f : -15.0f;
-    const MotionCommand c = robot.step(e_forward_mm, 300.0f, wall, 1);
-    EXPECT_EQ(c.mode, MotionMode::kWallFollowing) << i;
-    if (last_v != 0.0f && (c.v_mm_s > 0.0f) != (last_v > 0.0f)) {
+    const MotionCommand c = robot.step((i % 2 == 0) ? amplitude_mm : -amplitude_mm, 300.0f, &wall, 1);
+    EXPECT_EQ(c.mode == MotionMode::kWallFollowing, wall_following) << i;
+    const float v = vc_output ? c.v_vc_mm_s : c.v_mm_s;
+    if (last_v != 0.0f && v != 0.0f && (v > 0.0f) != (last_v > 0.0f)) {
       ++flips;
     }
-    last_v = c.v_mm_s;
+    if (v != 0.0f) {
+      last_v = v;
+    }
   }
   return flips;
+}
+
+int wall_direction_flips(const Params& p) {
+  return sign_flips(p, obstacle(15.0f, -90.0f), 15.0f, false, true);
 }
 
 TEST(ImprovedController, PaperWallFollowingChattersWithTheVcSign) {
@@ -197,10 +297,10 @@ TEST(ImprovedController, WfHoldDirectionTurnsBackWhenTheFpIsClearlyBehind) {
   MotionState state;
   motion_init(&state);
   const Observation wall = testing::observe({obstacle(15.0f, -90.0f)});
-  const MotionInput ahead{0, 100.0f, 300.0f, formation_frame_heading_rad(0.0f), &wall};
+  const MotionInput ahead{0, 100.0f, 300.0f, formation_frame_heading_rad(0.0f), &wall, 0.0f, false, 0.0f};
   EXPECT_GT(motion_step(ahead, &state, p).v_mm_s, 0.0f);
   // FP 300 mm behind and a little left: within Theta_side of the robot's back.
-  const MotionInput behind{50, -300.0f, 50.0f, formation_frame_heading_rad(0.0f), &wall};
+  const MotionInput behind{50, -300.0f, 50.0f, formation_frame_heading_rad(0.0f), &wall, 0.0f, false, 0.0f};
   EXPECT_LT(motion_step(behind, &state, p).v_mm_s, 0.0f);
 }
 
@@ -208,11 +308,7 @@ TEST(ImprovedController, WfHoldDirectionTurnsBackWhenTheFpIsClearlyBehind) {
 // R_scan, so l_constraint never grew back to l(0).
 float l_after_passing_walls(const Params& params) {
   testing::Swarm swarm;
-  swarm.params = params;
-  swarm.shapes.count = 1;
-  swarm.shapes.shapes[0] = shape_line3();
-  const uint8_t ids[] = {1, 2, 3};
-  testing::form_still(&swarm, swarm.shapes.shapes[0], ids, 3, 3);
+  form_line(params, &swarm);
   // Wall ends 200 mm behind the last robot (at x = -720), on both sides.
   swarm.obstacles[0] = testing::PointObstacle{-920.0f, 300.0f};
   swarm.obstacles[1] = testing::PointObstacle{-920.0f, -300.0f};
@@ -240,19 +336,7 @@ TEST(ImprovedController, ScaleAheadOnlyLetsTheFormationGrowBack) {
 // is triggered only by an object within R_avoid), so it never rebuilt its starting shape.
 uint8_t shape_after_open_ground(const Params& params) {
   testing::Swarm swarm;
-  swarm.params = params;
-  swarm.shapes.count = 2;
-  swarm.shapes.shapes[0] = shape_line3();
-  swarm.shapes.shapes[1] = shape_equilateral_triangle();
-  const uint8_t ids[] = {1, 2, 3};
-  swarm.move = false;
-  for (int r = 0; r < 3; ++r) {
-    swarm.add(ids[r], PlanarPose{0.0, 0.0, 0.0});
-  }
-  swarm.place_on_shape(swarm.shapes.shapes[1], PlanarPose{0.0, 0.0, 0.0});
-  swarm.pending[0] = FormationCommand{FormationCommandKind::kAssign, 1, ids[0]};  // the triangle
-  swarm.run(6);
-  EXPECT_EQ(swarm.outputs[0].shape_index, 1);
+  assign_triangle_of_two_shapes(params, &swarm);
   // The neck morphed it into the line (as the FL's decision does: every robot switches).
   for (int r = 0; r < 3; ++r) {
     swarm.states[r].shape_index = 0;
@@ -275,6 +359,187 @@ TEST(ImprovedController, MorphBackToStartRebuildsTheStartingShape) {
   EXPECT_EQ(shape_after_open_ground(p), 1);
 }
 
+// Default run at 70 mm/s (docs/experiments.md): eq. 5 moves a follower at the leader's speed only with
+// V_leader * log10(e_forward + 1) = v, a steady lag of 10^(70/30) - 1 = 214 mm behind its FP (the whole
+// of the 205-233 mm mean deviation of the default runs); at 150 mm/s the lag would be 10^5 mm and the
+// formation breaks. The line behind a leader driving straight at `speed_mm_s`; returns the worst true
+// distance of a follower from its FP over the last 10 s of 40.
+float steady_fp_error_mm(const Params& params, float speed_mm_s, bool* any_lost) {
+  testing::Swarm swarm;
+  form_line(params, &swarm);
+  swarm.move = true;
+  swarm.leader = LeaderCommand{LeaderCommandKind::kVelocity, speed_mm_s, 0.0f, 0.0f, -1.0f, 0.0f};
+  *any_lost = false;
+  float worst_mm = 0.0f;
+  for (int i = 0; i < 800; ++i) {
+    swarm.step();
+    for (int r = 0; r < 3; ++r) {
+      *any_lost = *any_lost || swarm.outputs[r].ll_lost;
+    }
+    if (*any_lost || swarm.index_of_fp(1) < 0 || swarm.index_of_fp(2) < 0) {
+      *any_lost = true;
+      return 1e9f;  // broken: a rebuild is under way
+    }
+    if (i >= 600) {
+      worst_mm = std::fmax(worst_mm, std::fmax(swarm.true_fp_error_mm(1), swarm.true_fp_error_mm(2)));
+    }
+  }
+  return worst_mm;
+}
+
+TEST(ImprovedController, PaperFollowersLagTheirFpsByEq5sSteadyError) {
+  bool lost = false;
+  const float lag_mm = std::pow(10.0f, 70.0f / 30.0f) - 1.0f;
+  // FP 1 lags the FL by lag_mm, FP 2 lags FP 1 by as much again (less the part along the line of sight).
+  EXPECT_GT(steady_fp_error_mm(default_params(), 70.0f, &lost), lag_mm);
+  EXPECT_FALSE(lost);
+  steady_fp_error_mm(default_params(), 150.0f, &lost);
+  EXPECT_TRUE(lost);  // the paper's equations cannot keep up at 150 mm/s
+}
+
+TEST(ImprovedController, LeaderSpeedFeedForwardRemovesTheSteadyLag) {
+  Params p = default_params();
+  p.leader_speed_feed_forward = 1u;
+  bool lost = true;
+  EXPECT_LT(steady_fp_error_mm(p, 70.0f, &lost), 30.0f);
+  EXPECT_FALSE(lost);
+  EXPECT_LT(steady_fp_error_mm(p, 150.0f, &lost), 40.0f);
+  EXPECT_FALSE(lost);
+}
+
+TEST(ImprovedController, LeaderSpeedIsTakenFromTheFlOnlyAndAgesOut) {
+  Params p = default_params();
+  p.leader_speed_feed_forward = 1u;
+  testing::Swarm swarm;
+  form_line(p, &swarm);
+  swarm.move = false;
+  // The robot on FP 2 claims 100 mm/s: FP 1's follower, on its FP, must not take it.
+  const int first = swarm.index_of_fp(1);
+  ASSERT_GE(first, 0);
+  swarm.air.count = 0;
+  peer_list_push(&swarm.air, PeerMessage{PeerKind::kLeaderSpeed, swarm.ids[swarm.index_of_fp(2)], kNoRobot, 0,
+                                         0, swarm.states[first].session.epoch, 100.0f});
+  swarm.step();
+  EXPECT_NEAR(swarm.outputs[first].v_mm_s, 0.0f, 5.0f);
+  // The FL's own claim is taken ...
+  swarm.air.count = 0;
+  peer_list_push(&swarm.air, PeerMessage{PeerKind::kLeaderSpeed, swarm.ids[swarm.index_of_fp(0)], kNoRobot, 0,
+                                         0, swarm.states[first].session.epoch, 100.0f});
+  swarm.step();
+  EXPECT_NEAR(swarm.outputs[first].v_mm_s, 100.0f, 5.0f);
+  // ... until nothing more is heard from the FL for t_lost_ms (it stands: it sends 0 every 250 ms, so
+  // drop what it sends).
+  for (int i = 0; i < 30; ++i) {
+    swarm.air.count = 0;
+    swarm.step();
+  }
+  EXPECT_NEAR(swarm.outputs[first].v_mm_s, 0.0f, 5.0f);
+}
+
+TEST(ImprovedController, TheFlSendsItsSpeedEvery250Ms) {
+  Params p = default_params();
+  p.leader_speed_feed_forward = 1u;
+  testing::Swarm swarm;
+  form_line(p, &swarm);
+  swarm.leader = LeaderCommand{LeaderCommandKind::kVelocity, 70.0f, 0.0f, 0.0f, -1.0f, 0.0f};
+  int sent = 0;
+  for (int i = 0; i < 40; ++i) {  // 2 s at a constant speed
+    swarm.step();
+    const ControllerOutput& fl = swarm.outputs[swarm.index_of_fp(0)];
+    for (uint8_t m = 0; m < fl.outbox.count; ++m) {
+      if (fl.outbox.items[m].kind == PeerKind::kLeaderSpeed) {
+        ++sent;
+        EXPECT_FLOAT_EQ(fl.outbox.items[m].value, fl.v_mm_s);
+      }
+    }
+  }
+  EXPECT_GE(sent, 7);  // every 250 ms
+  EXPECT_LE(sent, 9);
+  // Off: never sent.
+  testing::Swarm plain;
+  form_line(default_params(), &plain);
+  plain.leader = swarm.leader;
+  for (int i = 0; i < 40; ++i) {
+    plain.step();
+    const ControllerOutput& fl = plain.outputs[plain.index_of_fp(0)];
+    for (uint8_t m = 0; m < fl.outbox.count; ++m) {
+      EXPECT_NE(fl.outbox.items[m].kind, PeerKind::kLeaderSpeed);
+    }
+  }
+}
+
+// Default run, neck: a follower with its FP near abeam and a wall ahead. e_forward wavering around 0
+// flips eq. 5's cosine every step; the VC output changed sign with it, and with it the arc eqs. 9-15
+// call blocking (front or back), outside wall following too.
+int vc_sign_flips(const Params& p) {
+  return sign_flips(p, obstacle(60.0f, 10.0f), 40.0f, true, false);  // ahead, within R_avoid, beyond R_wf
+}
+
+Params held_abeam(Params p) {
+  p.k_omega_per_s = 0.0f;  // hold the FP abeam: the scene, not the turn, is under test
+  p.omega_min_rad_s = 0.0f;
+  p.omega_max_rad_s = 0.0f;
+  return p;
+}
+
+TEST(ImprovedController, PaperVcSignChattersWithTheFpAbeam) {
+  EXPECT_GT(vc_sign_flips(held_abeam(default_params())), 30);
+}
+
+TEST(ImprovedController, VcSignHoldKeepsOneDirectionUntilTheFpIsClearlyBehind) {
+  Params p = held_abeam(default_params());
+  p.vc_sign_hold = 1u;
+  EXPECT_EQ(vc_sign_flips(p), 0);
+  MotionState state;
+  motion_init(&state);
+  const Observation none = testing::observe({});
+  const MotionInput ahead{0, 100.0f, 300.0f, formation_frame_heading_rad(0.0f), &none, 0.0f, false, 0.0f};
+  EXPECT_GT(motion_step(ahead, &state, p).v_mm_s, 0.0f);
+  const MotionInput abeam_behind{50,    -40.0f, 300.0f, formation_frame_heading_rad(0.0f),
+                                 &none, 0.0f,   false,  0.0f};
+  EXPECT_EQ(motion_step(abeam_behind, &state, p).v_mm_s, 0.0f);  // held: no reverse yet
+  const MotionInput behind{100, -300.0f, 50.0f, formation_frame_heading_rad(0.0f), &none, 0.0f, false, 0.0f};
+  EXPECT_LT(motion_step(behind, &state, p).v_mm_s, 0.0f);  // within Theta_side of the back
+}
+
+// Default run: the stepper's slowest step rate (500 Hz, 9.8 mm/s with the default wheel) is above
+// V_trap (5 mm/s): a follower commanded 7 mm/s into a corner did not move and, its command above V_trap,
+// was never declared trapped.
+bool trapped_within(const Params& p, float commanded_v_mm_s, bool measured, uint32_t ms) {
+  EscapeState state;
+  escape_init(&state);
+  const Observation obs = testing::observe({obstacle(40.0f, 20.0f), obstacle(40.0f, -60.0f)});
+  for (uint32_t t = 0; t <= ms; t += 50u) {
+    // What motion_step hands to the trap detection: the command, or with trap_from_motion the motion.
+    const float watched = p.trap_from_motion != 0u && measured ? 0.0f : commanded_v_mm_s;
+    if (escape_update(&state, t, commanded_v_mm_s, watched, 400.0f, obs, p).trapped_now) {
+      return true;
+    }
+  }
+  return false;
+}
+
+TEST(ImprovedController, PaperNeverSeesATrapBetweenVTrapAndTheSlowestStepRate) {
+  EXPECT_FALSE(trapped_within(default_params(), 7.0f, true, 10000));
+}
+
+TEST(ImprovedController, TrapFromMotionDeclaresTheStandingRobotTrapped) {
+  Params p = default_params();
+  p.trap_from_motion = 1u;
+  EXPECT_TRUE(trapped_within(p, 7.0f, true, p.t_trap_ms + 100u));
+  EXPECT_FALSE(trapped_within(p, 7.0f, false, 10000));  // nothing measured: the command, as the paper
+  // Through motion_step: a measured speed of 0 under a 7 mm/s command for T_trap declares the trap.
+  MotionState state;
+  motion_init(&state);
+  const Observation obs = testing::observe({obstacle(40.0f, 20.0f), obstacle(40.0f, -60.0f)});
+  bool trapped = false;
+  for (uint32_t t = 0; t <= p.t_trap_ms + 100u && !trapped; t += 50u) {
+    const MotionInput in{t, 400.0f, 0.0f, formation_frame_heading_rad(0.0f), &obs, 0.0f, true, 0.0f};
+    trapped = motion_step(in, &state, p).trapped_now;
+  }
+  EXPECT_TRUE(trapped);
+}
+
 TEST(ImprovedController, VariantsSetEveryOptionAndNothingElse) {
   Params p = default_params();
   p.r_avoid_mm = 123.0f;
@@ -285,9 +550,14 @@ TEST(ImprovedController, VariantsSetEveryOptionAndNothingElse) {
   EXPECT_EQ(p.wf_hold_direction, 1u);
   EXPECT_EQ(p.scale_ahead_only, 1u);
   EXPECT_EQ(p.morph_back_to_start, 1u);
+  EXPECT_EQ(p.leader_speed_feed_forward, 0u);  // not in the improved set yet (docs/algorithm.md)
+  EXPECT_EQ(p.vc_sign_hold, 1u);
+  EXPECT_EQ(p.trap_from_motion, 1u);
+  EXPECT_EQ(p.morph_when_blocked, 1u);
   params_set_variant(&p, ControllerVariant::kPaper);
   EXPECT_EQ(p.avc_when_clear + p.escape_at_v_lock + p.wf_hold_direction + p.scale_ahead_only +
-                p.morph_back_to_start,
+                p.morph_back_to_start + p.leader_speed_feed_forward + p.vc_sign_hold + p.trap_from_motion +
+                p.morph_when_blocked,
             0);
   EXPECT_EQ(params_validate(improved_params()), Status::kOk);
 }

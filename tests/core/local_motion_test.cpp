@@ -22,8 +22,9 @@ class LocalMotion : public ::testing::Test {
   }
 
   MotionCommand run(uint32_t t_ms, float e_forward, float e_normal, float formation_bearing_deg = 0.0f) {
-    const MotionInput in{t_ms, e_forward, e_normal,
-                         formation_frame_heading_rad(deg_to_rad(formation_bearing_deg)), &obs_};
+    const MotionInput in{
+        t_ms,  e_forward, e_normal, formation_frame_heading_rad(deg_to_rad(formation_bearing_deg)),
+        &obs_, 0.0f,      false,    0.0f};
     return motion_step(in, &state_, p_);
   }
 

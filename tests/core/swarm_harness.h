@@ -1,11 +1,15 @@
 // Test support: several robots running controller_step against the Observations their true poses
-// give, with a perfect broadcast (every message reaches every other robot one step later).
+// give, with a perfect broadcast (every message reaches every other robot one step later), or, with
+// `phased`, robots stepping out of phase as the eBugs' own timers make them: robot r steps at
+// phase_ms[r] into each period, and a message reaches the others latency_ms[r] after its sender's step
+// (heard at each robot's first step after that).
 #ifndef EBUG_TESTS_CORE_SWARM_HARNESS_H
 #define EBUG_TESTS_CORE_SWARM_HARNESS_H
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <vector>
 
 #include "ebug/core/controller.h"
 #include "formation_world.h"
@@ -36,6 +40,16 @@ struct Swarm {
   uint32_t now_ms = 0;
   uint32_t step_ms = 50;
   bool move = true;  // integrate the commanded motion
+  bool phased = false;
+  uint32_t phase_ms[kMaxSwarm] = {};
+  uint32_t latency_ms[kMaxSwarm] = {};
+  struct InFlight {
+    PeerMessage message;
+    int sender;
+    uint32_t arrives_ms;
+    uint32_t heard_by;  // bit r: robot r has it in an inbox
+  };
+  std::vector<InFlight> in_flight;
 
   Swarm() { peer_list_clear(&air); }
 
@@ -71,7 +85,11 @@ struct Swarm {
       observe(r, &obs);
       PeerMessageList inbox;
       peer_list_clear(&inbox);
-      peer_list_hear(air, ids[r], &inbox);
+      if (phased) {
+        hear_in_flight(r, &inbox);
+      } else {
+        peer_list_hear(air, ids[r], &inbox);
+      }
       ControllerInput in{};
       in.self_id = ids[r];
       in.now_ms = now_ms;
@@ -82,6 +100,10 @@ struct Swarm {
       pending[r] = FormationCommand{FormationCommandKind::kNone, 0, kNoRobot};
       ASSERT_EQ(controller_step(params, shapes, in, &states[r], &outputs[r]), Status::kOk);
       peer_list_hear(outputs[r].outbox, kNoRobot, &sent);
+      for (uint8_t m = 0; phased && m < outputs[r].outbox.count; ++m) {
+        in_flight.push_back(
+            InFlight{outputs[r].outbox.items[m], r, now_ms + phase_ms[r] + latency_ms[r], 1u << r});
+      }
     }
     air = sent;
     if (move) {
@@ -93,6 +115,17 @@ struct Swarm {
       }
     }
     now_ms += step_ms;
+  }
+
+  // Phased: the messages that reached robot r by its step in this period, each once.
+  void hear_in_flight(int r, PeerMessageList* inbox) {
+    const uint32_t at_ms = now_ms + phase_ms[r];
+    for (InFlight& f : in_flight) {
+      if (f.sender != r && (f.heard_by & (1u << r)) == 0 && f.arrives_ms <= at_ms) {
+        ASSERT_EQ(peer_list_push(inbox, f.message), Status::kOk);
+        f.heard_by |= 1u << r;
+      }
+    }
   }
 
   void run(int steps) {

@@ -115,7 +115,7 @@ TEST(AppParams, BlockSetsEveryCoreParameter) {
   block.params = core::default_params();
   block.params.k_omega_per_s = 2.0f;
   block.params.v_max_mm_s = 150.0f;
-  h.send_fragmented(block);  // 104 bytes: more than one unicast frame carries
+  h.send_fragmented(block);  // more than one unicast frame carries
   h.run_ms(2);
   EXPECT_FLOAT_EQ(h.app().settings.core.k_omega_per_s, 2.0f);
   const auto replies = h.sent_of(MessageType::kParamBlock);

@@ -170,6 +170,7 @@ int BaseStation::tick(uint32_t now_ms) {
   ControlInputs inputs;
   inputs.observations.resize(robots.size());
   inputs.leader.resize(robots.size());
+  inputs.measured_v_mm_s.resize(robots.size());
   for (size_t i = 0; i < robots.size(); ++i) {
     const int seen = tracked_.robot_index(robots[i].robot_id);
     if (seen < 0) {
@@ -181,7 +182,10 @@ int BaseStation::tick(uint32_t now_ms) {
       ++observation_overflows_;
     }
     inputs.observations[i] = observation;
-    inputs.leader[i] = leader_command(tracked_.robots[static_cast<size_t>(seen)].pose);
+    const tracking::RobotBody& body = tracked_.robots[static_cast<size_t>(seen)];
+    inputs.leader[i] = leader_command(body.pose);
+    inputs.measured_v_mm_s[i] = static_cast<float>(body.velocity_mm_s.x() * std::cos(body.pose.theta_rad) +
+                                                   body.velocity_mm_s.y() * std::sin(body.pose.theta_rad));
   }
   observations_ = inputs.observations;
   update_leader_arrival();

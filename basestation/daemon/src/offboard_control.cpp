@@ -31,6 +31,10 @@ int OffboardControl::step(uint32_t now_ms, const ControlInputs& inputs) {
     input.obs = &*inputs.observations[i];
     input.inbox = &inbox;
     input.leader = inputs.leader[i];
+    if (i < inputs.measured_v_mm_s.size() && inputs.measured_v_mm_s[i].has_value()) {
+      input.motion_measured = true;
+      input.measured_v_mm_s = *inputs.measured_v_mm_s[i];
+    }
     input.command = inputs.command.leader_id == robot.robot_id
                         ? inputs.command
                         : core::FormationCommand{core::FormationCommandKind::kNone, 0, core::kNoRobot};

@@ -314,8 +314,9 @@ int main(int argc, char** argv) {
                  "per robot for the stock firmware v1.18); default offboard or the config's [run] mode")
       ->check(CLI::IsMember({"offboard", "onboard", "stock"}));
   app.add_option("--controller", options.controller,
-                 "the formation controller: paper (the equations as published, Table I) or improved (every "
-                 "option of docs/algorithm.md on; sets them over the config's [params]); default improved "
+                 "the formation controller: paper (the equations as published, Table I) or improved (the "
+                 "options of docs/algorithm.md on but leader_speed_feed_forward; sets them over the config's "
+                 "[params]); default improved "
                  "or the config's [run] controller")
       ->check(CLI::IsMember({"paper", "improved"}));
   ebug::tools::add_number(&app, "--robots", options.robots,

@@ -34,7 +34,7 @@ World world_from_config_poses(const TrackingConfig& config) {
   World world;
   for (const RobotSpec& robot : config.robots) {
     if (robot.true_pose) {
-      world.robots.push_back({robot.robot_id, *robot.true_pose});
+      world.robots.push_back({robot.robot_id, *robot.true_pose, Vec2{0.0, 0.0}});
     }
   }
   add_obstacles(config, &world, [](const ObstacleSpec& obstacle) { return obstacle.pose; });
@@ -46,7 +46,7 @@ World world_from_tracks(const TrackingConfig& config, const Tracker& tracker) {
   for (const RobotSpec& robot : config.robots) {
     const Track* track = tracker.track(robot.marker_id);
     if (in_view(track)) {
-      world.robots.push_back({robot.robot_id, track->pose});
+      world.robots.push_back({robot.robot_id, track->pose, track->velocity_mm_s});
     }
   }
   add_obstacles(config, &world, [&tracker](const ObstacleSpec& obstacle) -> std::optional<core::PlanarPose> {

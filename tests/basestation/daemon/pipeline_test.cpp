@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "arena_runs.h"
 #include "ebug/firmware/app.h"
@@ -288,6 +289,33 @@ TEST(PipelineOnboard, TheRobotsRunTheirOwnControllersOnTheBaseStationsSense) {
   EXPECT_LT(busy, 0.8) << "SENSE at 10 Hz keeps three robots within the radio's capacity";
   EXPECT_GT(sim->base_station().links().totals().frames_out, 3u * 190u) << "a SENSE per robot per 100 ms";
 }
+
+// Issue 10 (docs/experiments.md): on the course with the funnel 300 mm further on (exit at 1600 mm, the
+// leader from x = 800 mm to (2700, 500)) the onboard line's last robot once missed its round of the FP
+// assignment and never got an FP. Not reproduced on this version; the scene is kept: every robot of
+// every shape holds its FP, formed within 1 s, the assignment over.
+class OnboardMovedCourse : public ::testing::TestWithParam<core::ShapeKind> {};
+
+TEST_P(OnboardMovedCourse, EveryRobotGetsItsFp) {
+  DaemonConfig config = funnel(GetParam(), 4.0, ControlMode::kOnboard);
+  config.course.exit_x_mm = 1600.0;
+  config.course.destination_mm = tracking::Vec2{2700.0, 500.0};
+  config.course.leader_start = core::PlanarPose{800.0, 500.0, 0.0};
+  auto sim = start_run(config);
+  run_to_end(sim.get());
+  ASSERT_TRUE(sim->formation().formed_s.has_value());
+  EXPECT_LT(*sim->formation().formed_s, 1.0);
+  std::vector<bool> held(sim->robots().size(), false);
+  for (size_t i = 0; i < sim->robots().size(); ++i) {
+    const core::ControllerOutput& out = sim->sil().firmware(i)->app().control_out;
+    ASSERT_LT(out.fp_index, sim->robots().size()) << "robot " << i << " has no FP";
+    EXPECT_FALSE(out.assigning) << "robot " << i;
+    EXPECT_FALSE(held[out.fp_index]) << "FP " << int(out.fp_index) << " held twice";
+    held[out.fp_index] = true;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Shapes, OnboardMovedCourse, testing::all_shapes(), testing::shape_test_name);
 
 }  // namespace
 }  // namespace ebug::basestation::daemon

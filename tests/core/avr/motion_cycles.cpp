@@ -47,7 +47,7 @@ void fill(uint8_t count, uint8_t within_avoid, float spread_deg) {
 }
 
 MotionInput input(uint32_t now_ms) {
-  return MotionInput{now_ms, 150.0f, 40.0f, 2.5f, &g_obs};
+  return MotionInput{now_ms, 150.0f, 40.0f, 2.5f, &g_obs, 0.0f, false, 0.0f};
 }
 
 }  // namespace

@@ -93,6 +93,8 @@ inline core::ControllerInput scenario_input(Scenario* s, uint8_t self, core::For
   in.inbox = &s->inbox;
   in.leader = core::LeaderCommand{core::LeaderCommandKind::kVelocity, 70.0f, 0.0f, 0.0f, -1.0f, 0.0f};
   in.command = command;
+  in.motion_measured = false;
+  in.measured_v_mm_s = 0.0f;
   return in;
 }
 

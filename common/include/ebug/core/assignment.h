@@ -9,8 +9,12 @@
 // robot has the same bids (its own comes back through the controller's echo) and takes the same
 // decision: the lowest bid wins, ties go to the lower robot id. A round without bids ends the session
 // (FPs behind an FP nobody can reach stay empty), as does running out of FPs.
-// Assumption: every robot hears every bid of a round before its next step (a lockstep radio cycle, as
-// on the paper's base station); a missed bid can split the decision, which the next rebuild repairs.
+// The robots need not be in lockstep (onboard each eBug steps on its own timer): the bids that arrive
+// in the same inbox as the rebuild count for the new session (controller.cpp), a bid for the next round
+// that arrives before this robot decided the current one is kept for that round, and a late bid for the
+// FP decided last that beats its winner takes that FP on every robot that hears it and restarts the
+// current round, so that two robots never keep one FP. A bid more than one round early or late is
+// dropped; a missed bid can split the decision, which the next rebuild repairs.
 #ifndef EBUG_CORE_ASSIGNMENT_H
 #define EBUG_CORE_ASSIGNMENT_H
 
@@ -56,6 +60,9 @@ struct AssignmentSession {
   uint8_t fp;       // the FP of the current round
   uint8_t best_id;  // lowest bid so far for `fp` in `epoch`
   float best_value_mm;
+  uint8_t next_id;  // lowest early bid for fp + 1 (from robots a step ahead)
+  float next_value_mm;
+  float won_value_mm;  // the winning bid of FP fp - 1 (a late better bid for it replaces the winner)
 };
 
 void assignment_session_init(AssignmentSession* session);
@@ -66,7 +73,11 @@ void assignment_session_start(AssignmentSession* session, Assignment* assignment
                               uint8_t from_fp, uint8_t chosen_leader);
 
 // Feeds one received message (others' bids and this robot's own, echoed); other kinds are ignored.
-void assignment_session_receive(AssignmentSession* session, const PeerMessage& message);
+// Bids for the current round and early ones for the next count; with `assignment`, a late bid for the FP
+// decided in the previous round that beats its winner takes that FP in *assignment and restarts the
+// current round (robots out of lockstep, see the top of this file).
+void assignment_session_receive(AssignmentSession* session, const PeerMessage& message,
+                                Assignment* assignment = nullptr);
 
 struct AssignmentRound {
   bool ended;     // the session finished in this step

@@ -73,6 +73,10 @@ struct ControllerInput {
   const PeerMessageList* inbox;  // messages received since the last step; may be null
   LeaderCommand leader;
   FormationCommand command;
+  // The robot's forward speed as measured (the eBug: its stepper odometry; offboard: the tracked
+  // displacement), valid when motion_measured. Used by trap detection with trap_from_motion.
+  bool motion_measured;
+  float measured_v_mm_s;
 };
 
 enum class ControlMode : uint8_t {
@@ -102,8 +106,8 @@ struct ControllerOutput {
   PeerMessageList outbox;  // broadcast these to every other robot
 };
 
-// Own broadcasts fed back to the next step; a step sends at most a bid, a scale trigger, a morph
-// message, a rebuild request and a join reply.
+// Own broadcasts fed back to the next step; a step sends at most a bid (or, never in the same step,
+// the FL's speed), a scale trigger, a morph message, a rebuild request and a join reply.
 constexpr uint8_t kMaxEchoMessages = 5;
 
 // The FP links of this robot, with their trigonometry done (refreshed on an FP or shape change).
@@ -115,6 +119,14 @@ struct FpLinks {
   uint8_t for_fp;  // FP and shape (and assignment epoch) the links were built for
   uint8_t for_shape;
   uint16_t for_epoch;
+};
+
+// Improved (leader_speed_feed_forward): the FL's speed, as the FL last sent it and as a follower last
+// heard it (PeerKind::kLeaderSpeed).
+struct LeaderSpeed {
+  float heard_mm_s;  // a follower: the FL's speed (0 until heard), received at heard_ms
+  uint32_t heard_ms;
+  uint32_t sent_ms;  // the FL: when it last sent its speed
 };
 
 struct ControllerState {
@@ -130,6 +142,9 @@ struct ControllerState {
   LeaderWatch watch;
   FpLinks links;
   MotionState motion;
+  LeaderSpeed leader_speed;
+  bool
+      fp_blocked;  // morph_when_blocked: the last motion step was held up by an obstacle on the way to the FP
   uint8_t echo_count;
   PeerMessage echo[kMaxEchoMessages];
 };

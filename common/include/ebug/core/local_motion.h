@@ -20,6 +20,13 @@ struct MotionInput {
   float e_normal_mm;        // eq. 3
   float theta_heading_rad;  // the robot's heading in the formation frame (angular_controller.h)
   const Observation* obs;   // this step's sensed objects (must not be null)
+  // Improved (leader_speed_feed_forward): the FL's speed as last heard, 0 when unknown or the option is
+  // off. Added to eq. 5 along the formation heading, so a follower needs no steady lag to keep up.
+  float v_feed_forward_mm_s;
+  // Improved (trap_from_motion): the robot's measured forward speed (odometry or tracked displacement),
+  // valid when motion_measured; trap detection then watches it instead of the speed commanded.
+  bool motion_measured;
+  float measured_v_mm_s;
 };
 
 enum class MotionMode : uint8_t {
@@ -33,6 +40,7 @@ enum class MotionMode : uint8_t {
 struct MotionState {
   EscapeState escape;
   int8_t wall_direction;  // +1 / -1 while wall following (the direction forced), 0 otherwise
+  int8_t vc_direction;    // improved (vc_sign_hold): the sign the VC output holds, 0 before the first step
 };
 
 void motion_init(MotionState* state);
@@ -46,6 +54,7 @@ struct MotionCommand {
   bool no_clear_angle;   // ... and the theta_escape search found no clear angle
   float v_vc_mm_s;       // eq. 5 output, for logs
   float d_error_mm;      // eq. 4
+  bool fp_blocked;       // an obstacle (not a robot) within R_avoid lies within Theta_side of the FP bearing
 };
 
 MotionCommand motion_step(const MotionInput& input, MotionState* state, const Params& params);

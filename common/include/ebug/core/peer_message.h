@@ -25,8 +25,10 @@ enum class PeerKind : uint8_t {
                        //           destination), shape_index = starting shape, round = new epoch
   //   kLost:  from fp_index (the lost robot's FP), subject_id = lost robot, round = new epoch
   //   kAdded: subject_id = the new robot asking to join, fp_index = kNoFp, round unused
-  kJoinReply = 7,  // answer to kAdded: fp_index = sender's FP, shape_index = current shape,
-                   // round = sender's epoch, value = sender's range to subject_id (mm, < 0 unseen)
+  kJoinReply = 7,    // answer to kAdded: fp_index = sender's FP, shape_index = current shape,
+                     // round = sender's epoch, value = sender's range to subject_id (mm, < 0 unseen)
+  kLeaderSpeed = 8,  // improved (leader_speed_feed_forward): value = the FL's commanded speed (mm/s),
+                     // sent every 250 ms; subject, shape, FP and round unused (kNoRobot, 0, 0, 0)
   kCount
 };
 

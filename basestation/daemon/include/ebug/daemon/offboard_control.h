@@ -25,6 +25,9 @@ struct RobotControl {
 struct ControlInputs {
   std::vector<std::optional<core::Observation>> observations;  // none: the robot was not seen
   std::vector<core::LeaderCommand> leader;                     // used by whichever robot holds FP 0
+  // Each robot's forward speed from its track (the filtered velocity along its heading), for trap
+  // detection from the measured motion (core option trap_from_motion); none: not seen.
+  std::vector<std::optional<float>> measured_v_mm_s;
   core::FormationCommand command{core::FormationCommandKind::kNone, 0, core::kNoRobot};  // to its leader_id
 };
 

@@ -16,6 +16,8 @@ namespace ebug::basestation::tracking {
 struct RobotBody {
   uint8_t robot_id = 0;
   core::PlanarPose pose;  // centre of the body disc
+  // The track's filtered velocity (arena frame); 0 for poses from the configuration.
+  Vec2 velocity_mm_s{0.0, 0.0};
 };
 
 struct ObstacleBody {
