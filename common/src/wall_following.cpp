@@ -2,10 +2,17 @@
 
 #include <math.h>
 
+#include "ebug/core/angle.h"
 #include "ebug/core/avoidance.h"
 
 namespace ebug {
 namespace core {
+
+namespace {
+
+constexpr float kAbeamRad = 0.5f * kPi;  // 90 degrees off the direction of travel
+
+}  // namespace
 
 WallFollowResult wall_follow(float v_vc_mm_s, float d_error_mm, const Observation& obs,
                              const Params& params) {
@@ -24,7 +31,16 @@ WallFollowResult wall_follow(float v_vc_mm_s, float d_error_mm, const Observatio
     if (object.range_mm < params.r_stop_mm) {
       return result;  // inside the safety margin: no forced motion
     }
-    if (!(fabsf(motion_frame_bearing_rad(object.bearing_rad, reversing)) > params.theta_side_rad)) {
+    const float theta_rad = fabsf(motion_frame_bearing_rad(object.bearing_rad, reversing));
+    // Improved (wf_walls_only): a robot is no wall. One ahead of abeam keeps the avoidance speed (eq. 12,
+    // which slows the robot closing on it); one behind abeam is moved away from and does not count.
+    if (params.wf_walls_only != 0u && object.kind == ObjectKind::kRobot) {
+      if (theta_rad < kAbeamRad) {
+        return result;
+      }
+      continue;
+    }
+    if (!(theta_rad > params.theta_side_rad)) {
       return result;  // something within R_wf lies ahead: the opening is not wide enough
     }
     wall_beside = true;

@@ -554,10 +554,11 @@ TEST(ImprovedController, VariantsSetEveryOptionAndNothingElse) {
   EXPECT_EQ(p.vc_sign_hold, 1u);
   EXPECT_EQ(p.trap_from_motion, 1u);
   EXPECT_EQ(p.morph_when_blocked, 1u);
+  EXPECT_EQ(p.wf_walls_only, 1u);
   params_set_variant(&p, ControllerVariant::kPaper);
   EXPECT_EQ(p.avc_when_clear + p.escape_at_v_lock + p.wf_hold_direction + p.scale_ahead_only +
                 p.morph_back_to_start + p.leader_speed_feed_forward + p.vc_sign_hold + p.trap_from_motion +
-                p.morph_when_blocked,
+                p.morph_when_blocked + p.wf_walls_only,
             0);
   EXPECT_EQ(params_validate(improved_params()), Status::kOk);
 }

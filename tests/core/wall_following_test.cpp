@@ -67,5 +67,41 @@ TEST(WallFollowing, VLockIsAParameter) {
   EXPECT_FLOAT_EQ(wall_follow(0.0f, kFarFromFp, observe({obstacle(15.0f, -90.0f)}), p).v_mm_s, 40.0f);
 }
 
+SensedObject robot(float range_mm, float bearing_deg) {
+  return SensedObject{ObjectKind::kRobot, 2, range_mm, deg_to_rad(bearing_deg), 0.0f};
+}
+
+TEST(WallFollowing, PaperFollowsARobotBesideItAsAWall) {
+  const Params p = default_params();
+  const WallFollowResult r = wall_follow(8.0f, kFarFromFp, observe({robot(10.0f, 65.0f)}), p);
+  EXPECT_TRUE(r.engaged);
+  EXPECT_FLOAT_EQ(r.v_mm_s, p.v_lock_mm_s);
+}
+
+TEST(WallFollowing, WfWallsOnlyLeavesTheSpeedBesideARobotAheadOfAbeam) {
+  Params p = default_params();
+  p.wf_walls_only = 1u;
+  EXPECT_FALSE(wall_follow(8.0f, kFarFromFp, observe({robot(10.0f, 65.0f)}), p).engaged);
+  // beside a wall too: the robot ahead of abeam still keeps the avoidance speed
+  EXPECT_FALSE(
+      wall_follow(8.0f, kFarFromFp, observe({obstacle(15.0f, -90.0f), robot(10.0f, 80.0f)}), p).engaged);
+  // reversing, "ahead" is the back
+  EXPECT_FALSE(
+      wall_follow(-8.0f, kFarFromFp, observe({obstacle(15.0f, 90.0f), robot(10.0f, -120.0f)}), p).engaged);
+}
+
+TEST(WallFollowing, WfWallsOnlyIgnoresARobotBehindAbeamAndFollowsTheWall) {
+  Params p = default_params();
+  p.wf_walls_only = 1u;
+  EXPECT_FALSE(wall_follow(8.0f, kFarFromFp, observe({robot(10.0f, 120.0f)}), p).engaged);  // no wall
+  const WallFollowResult r =
+      wall_follow(8.0f, kFarFromFp, observe({obstacle(15.0f, -90.0f), robot(10.0f, 120.0f)}), p);
+  EXPECT_TRUE(r.engaged);
+  EXPECT_FLOAT_EQ(r.v_mm_s, p.v_lock_mm_s);
+  // inside R_stop it still prevents wall following, robot or not
+  EXPECT_FALSE(
+      wall_follow(8.0f, kFarFromFp, observe({obstacle(15.0f, -90.0f), robot(4.0f, 120.0f)}), p).engaged);
+}
+
 }  // namespace
 }  // namespace ebug::core

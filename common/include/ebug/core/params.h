@@ -21,7 +21,7 @@ namespace core {
 // the EEPROM, so rows are only ever appended. Kind F is a float, Ms a uint32_t of milliseconds
 // (read and set as a float, exact up to 2^24), B an on/off option (a uint8_t, read and set as 0 or 1;
 // any other value is refused). The B rows are the options of the improved controller: default_params()
-// has them all off (the paper's equations, Table I), improved_params() all on (docs/algorithm.md,
+// has them all off (the paper's equations, Table I), improved_params() all but one on (docs/algorithm.md,
 // "The improved controller"). The range rejects values that make an equation
 // meaningless (division by zero, a negative radius), not values that are merely unusual; defaults
 // are Table I of the paper and the documented choices for what it leaves open (docs/algorithm.md).
@@ -66,7 +66,18 @@ namespace core {
   /* improved: only obstacles in the forward arc trigger scaling, so a formation past them grows back */   \
   P(kScaleAheadOnly, scale_ahead_only, B, 0, 0.0f, 1.0f, "")                                               \
   /* improved: with no obstacle in sight the FL morphs back to the shape the formation was assigned */     \
-  P(kMorphBackToStart, morph_back_to_start, B, 0, 0.0f, 1.0f, "")
+  P(kMorphBackToStart, morph_back_to_start, B, 0, 0.0f, 1.0f, "")                                          \
+  /* improved: the FL broadcasts its speed and followers add it to eq. 5 (no steady lag)                */ \
+  P(kLeaderSpeedFeedForward, leader_speed_feed_forward, B, 0, 0.0f, 1.0f, "")                              \
+  /* improved: outside wall following the VC's sign flips only once the FP is within Theta_side of it   */ \
+  P(kVcSignHold, vc_sign_hold, B, 0, 0.0f, 1.0f, "")                                                       \
+  /* improved: a trap is declared from the measured motion (ControllerInput), not the speed commanded   */ \
+  P(kTrapFromMotion, trap_from_motion, B, 0, 0.0f, 1.0f, "")                                               \
+  /* improved: a follower with an object on the way to its FP reports the current shape not eligible   */  \
+  P(kMorphWhenBlocked, morph_when_blocked, B, 0, 0.0f, 1.0f, "")                                           \
+  /* improved: wall following forces V_lock beside obstacles only; a robot ahead of abeam within R_wf  */  \
+  /* leaves the avoidance speed (two robots each following the other converge at V_lock)               */  \
+  P(kWfWallsOnly, wf_walls_only, B, 0, 0.0f, 1.0f, "")
 
 // The C++ type of a parameter of kind F or Ms.
 typedef float ParamTypeF;
@@ -83,13 +94,14 @@ struct Params {
 Params default_params();
 
 // The two controllers of one core (docs/algorithm.md): `kPaper` is the equations as published, `kImproved`
-// (the default of the tools) turns on every option of the table (the B rows).
+// (the default of the tools) turns on the options of the table (the B rows) but leader_speed_feed_forward.
 enum class ControllerVariant : uint8_t { kPaper = 0, kImproved = 1 };
 
-// Sets every option (B row) of `params` on for kImproved, off for kPaper; the other rows are untouched.
+// Sets every option (B row) of `params` on for kImproved, except leader_speed_feed_forward (not robust
+// yet: docs/algorithm.md), off for kPaper; the other rows are untouched.
 void params_set_variant(Params* params, ControllerVariant variant);
 
-// default_params() with every option on.
+// default_params() with the options of kImproved on.
 Params improved_params();
 
 // Stable numeric ids: PARAM get/set on the radio and EEPROM storage use these (rows of the table).
