@@ -174,6 +174,7 @@ float escape_speed_mm_s(float v_vc_mm_s, const Observation& obs, const Params& p
 // remaining turn is bent so that such an object ends up kEscapeSideMarginRad behind abeam.
 constexpr float kEscapeSideMarginRad = 0.1745f;  // 10 degrees
 constexpr float kHalfPi = 0.5f * kPi;
+constexpr float kBehindAbeamRad = kHalfPi + kEscapeSideMarginRad;  // one constant: one float subtraction
 
 void keep_off_the_side(const Observation& obs, const Params& params, EscapeState* state) {
   for (uint8_t i = 0; i < obs.object_count; ++i) {
@@ -182,9 +183,9 @@ void keep_off_the_side(const Observation& obs, const Params& params, EscapeState
       continue;
     }
     if (bearing_rad > 0.0f) {  // on the left: turn no further left than puts it behind abeam
-      state->turn_left_rad = fminf(state->turn_left_rad, bearing_rad - kHalfPi - kEscapeSideMarginRad);
+      state->turn_left_rad = fminf(state->turn_left_rad, bearing_rad - kBehindAbeamRad);
     } else {
-      state->turn_left_rad = fmaxf(state->turn_left_rad, bearing_rad + kHalfPi + kEscapeSideMarginRad);
+      state->turn_left_rad = fmaxf(state->turn_left_rad, bearing_rad + kBehindAbeamRad);
     }
   }
 }

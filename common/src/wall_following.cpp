@@ -2,17 +2,10 @@
 
 #include <math.h>
 
-#include "ebug/core/angle.h"
 #include "ebug/core/avoidance.h"
 
 namespace ebug {
 namespace core {
-
-namespace {
-
-constexpr float kAbeamRad = 0.5f * kPi;  // 90 degrees off the direction of travel
-
-}  // namespace
 
 WallFollowResult wall_follow(float v_vc_mm_s, float d_error_mm, const Observation& obs,
                              const Params& params) {
@@ -31,17 +24,12 @@ WallFollowResult wall_follow(float v_vc_mm_s, float d_error_mm, const Observatio
     if (object.range_mm < params.r_stop_mm) {
       return result;  // inside the safety margin: no forced motion
     }
-    const float theta_rad = fabsf(motion_frame_bearing_rad(object.bearing_rad, reversing));
-    // Improved (wf_walls_only): a robot is no wall. One ahead of abeam keeps the avoidance speed (eq. 12,
-    // which slows the robot closing on it); one behind abeam is moved away from and does not count.
-    if (params.wf_walls_only != 0u && object.kind == ObjectKind::kRobot) {
-      if (theta_rad < kAbeamRad) {
-        return result;
-      }
-      continue;
-    }
-    if (!(theta_rad > params.theta_side_rad)) {
-      return result;  // something within R_wf lies ahead: the opening is not wide enough
+    // Improved (wf_walls_only): a robot is no wall. Two robots each following the other at V_lock on
+    // converging headings close in faster than eq. 12 would let them; within R_wf of a robot, eqs. 9-15
+    // keep the speed.
+    if (!(fabsf(motion_frame_bearing_rad(object.bearing_rad, reversing)) > params.theta_side_rad) ||
+        (params.wf_walls_only != 0u && object.kind == ObjectKind::kRobot)) {
+      return result;  // something within R_wf lies ahead (the opening is not wide enough), or a robot
     }
     wall_beside = true;
   }

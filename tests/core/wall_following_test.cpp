@@ -78,29 +78,29 @@ TEST(WallFollowing, PaperFollowsARobotBesideItAsAWall) {
   EXPECT_FLOAT_EQ(r.v_mm_s, p.v_lock_mm_s);
 }
 
-TEST(WallFollowing, WfWallsOnlyLeavesTheSpeedBesideARobotAheadOfAbeam) {
+TEST(WallFollowing, WfWallsOnlyLeavesTheSpeedToAvoidanceWithinRWfOfARobot) {
   Params p = default_params();
   p.wf_walls_only = 1u;
   EXPECT_FALSE(wall_follow(8.0f, kFarFromFp, observe({robot(10.0f, 65.0f)}), p).engaged);
-  // beside a wall too: the robot ahead of abeam still keeps the avoidance speed
+  // beside a wall too, on either side of abeam, forwards or reversing
   EXPECT_FALSE(
       wall_follow(8.0f, kFarFromFp, observe({obstacle(15.0f, -90.0f), robot(10.0f, 80.0f)}), p).engaged);
-  // reversing, "ahead" is the back
+  EXPECT_FALSE(
+      wall_follow(8.0f, kFarFromFp, observe({obstacle(15.0f, -90.0f), robot(10.0f, 120.0f)}), p).engaged);
   EXPECT_FALSE(
       wall_follow(-8.0f, kFarFromFp, observe({obstacle(15.0f, 90.0f), robot(10.0f, -120.0f)}), p).engaged);
 }
 
-TEST(WallFollowing, WfWallsOnlyIgnoresARobotBehindAbeamAndFollowsTheWall) {
+TEST(WallFollowing, WfWallsOnlyStillFollowsAWallWithARobotBeyondRWf) {
   Params p = default_params();
   p.wf_walls_only = 1u;
-  EXPECT_FALSE(wall_follow(8.0f, kFarFromFp, observe({robot(10.0f, 120.0f)}), p).engaged);  // no wall
   const WallFollowResult r =
-      wall_follow(8.0f, kFarFromFp, observe({obstacle(15.0f, -90.0f), robot(10.0f, 120.0f)}), p);
+      wall_follow(8.0f, kFarFromFp, observe({obstacle(15.0f, -90.0f), robot(25.0f, 70.0f)}), p);
   EXPECT_TRUE(r.engaged);
   EXPECT_FLOAT_EQ(r.v_mm_s, p.v_lock_mm_s);
-  // inside R_stop it still prevents wall following, robot or not
-  EXPECT_FALSE(
-      wall_follow(8.0f, kFarFromFp, observe({obstacle(15.0f, -90.0f), robot(4.0f, 120.0f)}), p).engaged);
+  const WallFollowResult back = wall_follow(-8.0f, kFarFromFp, observe({obstacle(15.0f, 90.0f)}), p);
+  EXPECT_TRUE(back.engaged);
+  EXPECT_FLOAT_EQ(back.v_mm_s, -p.v_lock_mm_s);
 }
 
 }  // namespace
