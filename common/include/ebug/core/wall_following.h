@@ -6,8 +6,10 @@
 //   - the robot is outside its dead zone (d_error > R_dzone: it has somewhere to go),
 //   - at least one object is within R_wf,
 //   - every object within R_wf lies beyond Theta_side from the centre of the forward arc (motion
-//     frame, see avoidance.h), i.e. the way ahead is open, and
-//   - no object at all is within R_stop (the safety margin).
+//     frame, see avoidance.h), i.e. the way ahead is open,
+//   - no object at all is within R_stop (the safety margin), and
+//   - improved (wf_walls_only): no robot is within R_wf (a robot is no wall: two robots each following
+//     the other at V_lock on converging headings touched; eqs. 9-15 keep the speed near a robot).
 // Otherwise avoidance (eqs. 9-15) governs, which stops the robot for a blocking object inside R_stop.
 #ifndef EBUG_CORE_WALL_FOLLOWING_H
 #define EBUG_CORE_WALL_FOLLOWING_H
