@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ebug/core/angular_controller.h"
 #include "ebug/core/local_motion.h"
 #include "formation_world.h"
 
