@@ -94,7 +94,9 @@ MarkerDetector::MarkerDetector(DetectorOptions options) : options_(std::move(opt
   if (options_.kinds.empty()) throw std::invalid_argument("marker detector needs at least one marker kind");
 }
 
-std::vector<MarkerDetection> MarkerDetector::detect(const cv::Mat& image) const {
+namespace {
+
+cv::Mat gray_of(const cv::Mat& image) {
   if (image.empty()) throw std::invalid_argument("marker detector: empty image");
   cv::Mat gray;
   if (image.channels() == 1) {
@@ -103,9 +105,46 @@ std::vector<MarkerDetection> MarkerDetector::detect(const cv::Mat& image) const 
     cv::cvtColor(image, gray, image.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
   }
   if (gray.depth() != CV_8U) throw std::invalid_argument("marker detector: expected an 8-bit image");
+  return gray;
+}
 
+bool corners_less(const Corners& a, const Corners& b) {
+  for (int i = 0; i < 4; ++i) {
+    if (a[i].x != b[i].x) return a[i].x < b[i].x;
+    if (a[i].y != b[i].y) return a[i].y < b[i].y;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<MarkerDetection> MarkerDetector::detect(const cv::Mat& image) const {
+  const cv::Mat gray = gray_of(image);
+  return decode_quads(gray, find_quads(gray, options_.quads));
+}
+
+std::vector<MarkerDetection> MarkerDetector::detect(const cv::Mat& image,
+                                                    const std::vector<cv::Rect>& windows) const {
+  const cv::Mat gray = gray_of(image);
+  std::vector<Corners> quads;
+  for (const cv::Rect& window : windows) {
+    const std::vector<Corners> found = find_quads(gray, options_.quads, window);
+    quads.insert(quads.end(), found.begin(), found.end());
+  }
+  // Overlapping windows find the same outline, to the bit: once is enough.
+  std::sort(quads.begin(), quads.end(), corners_less);
+  quads.erase(std::unique(quads.begin(), quads.end(),
+                          [](const Corners& a, const Corners& b) {
+                            return !corners_less(a, b) && !corners_less(b, a);
+                          }),
+              quads.end());
+  return decode_quads(gray, quads);
+}
+
+std::vector<MarkerDetection> MarkerDetector::decode_quads(const cv::Mat& gray,
+                                                          const std::vector<Corners>& quads) const {
   std::vector<MarkerDetection> detections;
-  for (const Corners& quad : find_quads(gray, options_.quads)) {
+  for (const Corners& quad : quads) {
     auto detection = decode_candidate(gray, quad, options_);
     if (!detection) continue;
     if (options_.refine_corners) {

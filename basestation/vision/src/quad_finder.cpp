@@ -9,13 +9,12 @@ namespace ebug::basestation::vision {
 
 namespace {
 
-int block_size_for(const cv::Mat& gray, const QuadFinderOptions& options) {
-  if (options.threshold_block_px > 0) return options.threshold_block_px | 1;
-  return std::max(7, (std::min(gray.cols, gray.rows) / 30) | 1);
-}
-
 float side_length(const cv::Point2f& a, const cv::Point2f& b) {
   return static_cast<float>(cv::norm(a - b));
+}
+
+bool inside(const std::vector<cv::Point>& contour, const cv::Rect& window) {
+  return std::all_of(contour.begin(), contour.end(), [&](const cv::Point& p) { return window.contains(p); });
 }
 
 bool touches_image_edge(const std::vector<cv::Point>& polygon, const cv::Size& size) {
@@ -26,13 +25,33 @@ bool touches_image_edge(const std::vector<cv::Point>& polygon, const cv::Size& s
 
 }  // namespace
 
+int threshold_block_px(const cv::Size& image_size, const QuadFinderOptions& options) {
+  if (options.threshold_block_px > 0) return options.threshold_block_px | 1;
+  return std::max(7, (std::min(image_size.width, image_size.height) / 30) | 1);
+}
+
 std::vector<Corners> find_quads(const cv::Mat& gray, const QuadFinderOptions& options) {
+  return find_quads(gray, options, cv::Rect({0, 0}, gray.size()));
+}
+
+std::vector<Corners> find_quads(const cv::Mat& gray, const QuadFinderOptions& options,
+                                const cv::Rect& window) {
+  const cv::Rect image({0, 0}, gray.size());
+  const cv::Rect inner = window & image;
+  if (inner.empty()) return {};
+  const int block_px = threshold_block_px(gray.size(), options);
+  // The box filter of the threshold reads half a block around a pixel; the contour tracer looks one
+  // pixel further and treats the sub-image's outermost pixels as background.
+  const int reach_px = block_px / 2 + 2;
+  const cv::Rect searched = cv::Rect(inner.x - reach_px, inner.y - reach_px, inner.width + 2 * reach_px,
+                                     inner.height + 2 * reach_px) &
+                            image;
   cv::Mat dark;
-  cv::adaptiveThreshold(gray, dark, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV,
-                        block_size_for(gray, options), options.threshold_offset);
+  cv::adaptiveThreshold(gray(searched), dark, 255, cv::ADAPTIVE_THRESH_MEAN_C, cv::THRESH_BINARY_INV,
+                        block_px, options.threshold_offset);
   std::vector<std::vector<cv::Point>> contours;
   // Every level: a marker on a dark robot lies inside the hole of the robot's outline.
-  cv::findContours(dark, contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE);
+  cv::findContours(dark, contours, cv::RETR_LIST, cv::CHAIN_APPROX_NONE, searched.tl());
 
   const float max_side_px = options.max_side_fraction * static_cast<float>(std::min(gray.cols, gray.rows));
   const auto min_perimeter = static_cast<std::size_t>(4.0f * options.min_side_px);
@@ -41,6 +60,7 @@ std::vector<Corners> find_quads(const cv::Mat& gray, const QuadFinderOptions& op
   std::vector<cv::Point> polygon;
   for (const auto& contour : contours) {
     if (contour.size() < min_perimeter || contour.size() > max_perimeter) continue;
+    if (inner != image && !inside(contour, inner)) continue;
     cv::approxPolyDP(contour, polygon, options.polygon_accuracy * static_cast<double>(contour.size()), true);
     if (polygon.size() != 4 || !cv::isContourConvex(polygon) || touches_image_edge(polygon, gray.size()))
       continue;

@@ -6,7 +6,7 @@ add_library(ebug_vision_test_fixtures STATIC sim_fixtures.cpp)
 target_link_libraries(ebug_vision_test_fixtures PUBLIC ebug_vision)
 ebug_host_warnings(ebug_vision_test_fixtures)
 
-ebug_gtest(test_vision_detection SOURCES detection_test.cpp LIBS ebug_vision_test_fixtures)
+ebug_gtest(test_vision_detection SOURCES detection_test.cpp window_detection_test.cpp LIBS ebug_vision_test_fixtures)
 ebug_gtest(test_vision_pose SOURCES pose_test.cpp LIBS ebug_vision_test_fixtures)
 
 # Benchmark, not a test: detection + pose of 20 markers per 1280x720 frame (docs/performance.md).

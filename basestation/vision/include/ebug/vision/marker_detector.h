@@ -30,10 +30,17 @@ class MarkerDetector {
 
   // One entry per marker, in no particular order. Throws std::invalid_argument for an empty image.
   std::vector<MarkerDetection> detect(const cv::Mat& image) const;
+  // The same search in parts of the image: the markers whose outline (the black square's traced edge)
+  // lies wholly inside one of `windows` (image pixels; they may overlap and reach past the image), each
+  // as detect(image) reports it, to the bit (find_quads with a window, quad_finder.h; decoding and
+  // refinement read the whole image). A colour image is converted to grey whole.
+  std::vector<MarkerDetection> detect(const cv::Mat& image, const std::vector<cv::Rect>& windows) const;
 
   const DetectorOptions& options() const { return options_; }
 
  private:
+  std::vector<MarkerDetection> decode_quads(const cv::Mat& gray, const std::vector<Corners>& quads) const;
+
   DetectorOptions options_;
 };
 
