@@ -30,10 +30,10 @@ std::string size_text(const cv::Size& size) {
 
 CameraPoseSource::CameraPoseSource(std::unique_ptr<vision::FrameSource> frames,
                                    vision::CameraIntrinsics intrinsics, const tracking::TrackingConfig& arena,
-                                   Pacing pacing, double fps)
+                                   MarkerSearchSettings search, Pacing pacing, double fps)
     : frames_(std::move(frames)),
       image_size_(intrinsics.image_size),
-      reader_(std::move(intrinsics), arena),
+      reader_(std::move(intrinsics), arena, search),
       pacing_(pacing),
       silence_us_(std::max(kSilenceUs, static_cast<int64_t>(3e6 / fps))),
       description_(frames_->describe()),
@@ -119,18 +119,18 @@ void CameraPoseSource::run() {
     Captured captured;
     captured.source_us = frame.timestamp_us;
     try {
-      captured.markers = reader_.read(frame.image);
+      captured.markers = reader_.read(frame.image, frame.timestamp_us);
     } catch (const std::exception& error) {
       note_unreadable("image " + std::to_string(frame.sequence) + ": " + error.what());
       continue;
     }
-    if (!reader_.camera()) {
-      const std::lock_guard<std::mutex> lock(mutex_);
-      ++stats_.before_arena_frame;
-      continue;
-    }
     {
       const std::lock_guard<std::mutex> lock(mutex_);
+      stats_.search = reader_.search_stats();
+      if (!reader_.camera()) {
+        ++stats_.before_arena_frame;
+        continue;
+      }
       stats_.refits = reader_.refits();
     }
     push(std::move(captured));

@@ -1,6 +1,7 @@
 #include "ebug/daemon/image_pose_reader.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <utility>
 
@@ -59,22 +60,157 @@ vision::ArenaFrameTracker arena_frame_tracker(vision::CameraIntrinsics intrinsic
 
 }  // namespace
 
-ImagePoseReader::ImagePoseReader(vision::CameraModel camera, const tracking::TrackingConfig& arena)
-    : detector_(detector_options(arena.camera)),
-      height_mm_(marker_heights_mm(arena)),
-      known_camera_(std::move(camera)) {}
+MarkerSearchSettings marker_search_settings(const DaemonConfig& config) {
+  MarkerSearchSettings search;
+  search.max_speed_mm_s = config.params.v_max_mm_s;
+  return search;
+}
 
-ImagePoseReader::ImagePoseReader(vision::CameraIntrinsics intrinsics, const tracking::TrackingConfig& arena)
+ImagePoseReader::ImagePoseReader(const tracking::TrackingConfig& arena, MarkerSearchSettings search)
     : detector_(detector_options(arena.camera)),
       height_mm_(marker_heights_mm(arena)),
-      arena_frame_(arena_frame_tracker(std::move(intrinsics), arena)) {}
+      search_(search),
+      tracker_(arena) {
+  if (!(search_.max_speed_mm_s >= 0.0 && std::isfinite(search_.max_speed_mm_s)) ||
+      search_.whole_every_images < 1)
+    throw std::invalid_argument(
+        "marker search: max_speed_mm_s must be finite and >= 0, whole_every_images >= 1");
+  for (const tracking::RobotSpec& robot : arena.robots) {
+    Target target;
+    target.marker_id = robot.marker_id;
+    target.side_mm = robot.marker_size_mm;
+    target.height_mm = robot.marker_height_mm;
+    target.offset_mm = robot.marker_offset_mm;
+    target.theta_rad = robot.marker_theta_rad;
+    targets_.push_back(target);
+  }
+  for (const tracking::ObstacleSpec& obstacle : arena.obstacles) {
+    if (!obstacle.marker_id) continue;
+    Target target;
+    target.marker_id = *obstacle.marker_id;
+    target.side_mm = obstacle.marker_size_mm;
+    target.height_mm = obstacle.marker_height_mm;
+    targets_.push_back(target);
+  }
+}
+
+ImagePoseReader::ImagePoseReader(vision::CameraModel camera, const tracking::TrackingConfig& arena,
+                                 MarkerSearchSettings search)
+    : ImagePoseReader(arena, search) {
+  known_camera_ = std::move(camera);
+}
+
+ImagePoseReader::ImagePoseReader(vision::CameraIntrinsics intrinsics, const tracking::TrackingConfig& arena,
+                                 MarkerSearchSettings search)
+    : ImagePoseReader(arena, search) {
+  arena_frame_ = arena_frame_tracker(std::move(intrinsics), arena);
+  for (const tracking::ReferenceMarker& reference : arena.references) {
+    Target target;
+    target.marker_id = reference.marker_id;
+    target.side_mm = reference.size_mm;
+    target.height_mm = reference.height_mm;
+    target.fixed = reference.pose;
+    targets_.push_back(target);
+  }
+}
 
 const std::optional<vision::CameraModel>& ImagePoseReader::camera() const {
   return arena_frame_ ? arena_frame_->camera() : known_camera_;
 }
 
-std::vector<tracking::MarkerDetection> ImagePoseReader::read(const cv::Mat& image) {
-  const std::vector<vision::MarkerDetection> found = detector_.detect(image);
+std::vector<cv::Rect> ImagePoseReader::windows(const vision::CameraModel& model,
+                                               int64_t capture_time_us) const {
+  const double dt_s = static_cast<double>(capture_time_us - *previous_us_) / 1e6;
+  std::vector<cv::Rect> out;
+  for (const Target& target : targets_) {
+    core::PlanarPose centre;
+    double motion_mm = 0.0;
+    if (target.fixed) {
+      centre = *target.fixed;
+    } else {
+      const tracking::Track* track = tracker_.track(target.marker_id);
+      if (track != nullptr && track->state == tracking::TrackState::kTracking) {
+        const double ahead_s = static_cast<double>(capture_time_us - tracker_.latest_frame_us()) / 1e6;
+        const core::PlanarPose body{track->pose.x_mm + track->velocity_mm_s.x() * ahead_s,
+                                    track->pose.y_mm + track->velocity_mm_s.y() * ahead_s,
+                                    track->pose.theta_rad + track->omega_rad_s * ahead_s};
+        centre = tracking::marker_from_body(body, target.offset_mm, target.theta_rad);
+      } else {
+        centre = target.last_pose;  // a jump the gate rejected (a kidnapped robot): where it was seen
+      }
+      motion_mm = search_.max_speed_mm_s * dt_s;
+    }
+    // Half the black square's diagonal, one cell (of the thin border) for blur and the edge's reach,
+    // and the motion allowance.
+    const double reach_mm = 0.5 * std::sqrt(2.0) * target.side_mm + target.side_mm / 8.0 + motion_mm;
+    std::vector<cv::Point3d> square;
+    for (const double sx : {-1.0, 1.0}) {
+      for (const double sy : {-1.0, 1.0})
+        square.emplace_back(centre.x_mm + sx * reach_mm, centre.y_mm + sy * reach_mm, target.height_mm);
+    }
+    const std::vector<cv::Point2f> pixels = model.project(square);
+    float x0 = pixels[0].x, x1 = x0, y0 = pixels[0].y, y1 = y0;
+    for (const cv::Point2f& p : pixels) {
+      x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+    }
+    constexpr float kSlackPx = 2.0f;  // projection and rounding
+    out.emplace_back(
+        cv::Point(static_cast<int>(std::floor(x0 - kSlackPx)), static_cast<int>(std::floor(y0 - kSlackPx))),
+        cv::Point(static_cast<int>(std::ceil(x1 + kSlackPx)) + 1,
+                  static_cast<int>(std::ceil(y1 + kSlackPx)) + 1));
+  }
+  return out;
+}
+
+std::vector<vision::MarkerDetection> ImagePoseReader::search(const cv::Mat& image, int64_t capture_time_us) {
+  ++stats_.images;
+  const std::optional<vision::CameraModel>& model = camera();
+  const bool all_seen = std::all_of(targets_.begin(), targets_.end(), [](const Target& t) { return t.seen; });
+  std::optional<std::vector<cv::Rect>> planned;  // none: a whole search
+  if (search_.windows && model && all_seen && previous_us_ && capture_time_us >= *previous_us_ &&
+      images_since_whole_ + 1 < search_.whole_every_images) {
+    planned = windows(*model, capture_time_us);
+  }
+  std::vector<vision::MarkerDetection> found;
+  bool whole = !planned;
+  if (planned) {
+    found = detector_.detect(image, *planned);
+    const bool every_target = std::all_of(targets_.begin(), targets_.end(), [&](const Target& t) {
+      return std::any_of(found.begin(), found.end(),
+                         [&](const vision::MarkerDetection& d) { return d.id == t.marker_id; });
+    });
+    ++stats_.windowed;
+    if (!every_target) {
+      ++stats_.window_misses;
+      whole = true;
+    }
+  }
+  if (whole) {
+    found = detector_.detect(image);
+    ++stats_.whole;
+    images_since_whole_ = 0;
+  } else {
+    ++images_since_whole_;
+  }
+  for (Target& target : targets_) {
+    target.seen = std::any_of(found.begin(), found.end(),
+                              [&](const vision::MarkerDetection& d) { return d.id == target.marker_id; });
+  }
+  previous_us_ = capture_time_us;
+  return found;
+}
+
+void ImagePoseReader::note_seen(const std::vector<tracking::MarkerDetection>& markers) {
+  for (Target& target : targets_) {
+    const auto it = std::find_if(markers.begin(), markers.end(), [&](const tracking::MarkerDetection& m) {
+      return m.marker_id == target.marker_id;
+    });
+    if (it != markers.end()) target.last_pose = it->pose;
+  }
+}
+
+std::vector<tracking::MarkerDetection> ImagePoseReader::read(const cv::Mat& image, int64_t capture_time_us) {
+  const std::vector<vision::MarkerDetection> found = search(image, capture_time_us);
   if (arena_frame_) arena_frame_->update(found);
   std::vector<tracking::MarkerDetection> markers;
   const std::optional<vision::CameraModel>& model = camera();
@@ -88,6 +224,8 @@ std::vector<tracking::MarkerDetection> ImagePoseReader::read(const cv::Mat& imag
     marker.pose = core::PlanarPose{pose.x_mm, pose.y_mm, pose.theta_rad};
     markers.push_back(marker);
   }
+  note_seen(markers);
+  tracker_.update(tracking::DetectionFrame{capture_time_us, markers});
   return markers;
 }
 

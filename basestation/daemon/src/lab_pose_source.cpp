@@ -33,18 +33,19 @@ std::unique_ptr<PoseSource> make_camera(const DaemonConfig& config) {
       settings.width = camera.width_px;
       settings.height = camera.height_px;
       settings.fps = camera.fps;
-      return std::make_unique<CameraPoseSource>(std::make_unique<vision::CameraSource>(settings),
-                                                std::move(intrinsics), config.arena,
-                                                CameraPoseSource::Pacing::kLive, camera.fps);
+      return std::make_unique<CameraPoseSource>(
+          std::make_unique<vision::CameraSource>(settings), std::move(intrinsics), config.arena,
+          marker_search_settings(config), CameraPoseSource::Pacing::kLive, camera.fps);
     }
     case tracking::CameraSource::kVideoFile:
       return std::make_unique<CameraPoseSource>(
           std::make_unique<vision::VideoFileSource>(config.poses.media_path), std::move(intrinsics),
-          config.arena, CameraPoseSource::Pacing::kFileRate, camera.fps);
+          config.arena, marker_search_settings(config), CameraPoseSource::Pacing::kFileRate, camera.fps);
     case tracking::CameraSource::kImageFolder:
       return std::make_unique<CameraPoseSource>(
           std::make_unique<vision::ImageFolderSource>(config.poses.media_path, camera.fps),
-          std::move(intrinsics), config.arena, CameraPoseSource::Pacing::kFileRate, camera.fps);
+          std::move(intrinsics), config.arena, marker_search_settings(config),
+          CameraPoseSource::Pacing::kFileRate, camera.fps);
     case tracking::CameraSource::kSimulated:
       break;
   }

@@ -55,7 +55,7 @@ RenderedCamera::RenderedCamera(const DaemonConfig& config, const hil::SilWorld& 
       body_radius_mm_(0.5 * config.arena.scan.body_diameter_mm),
       renderer_(overhead_camera(config.course), rendered_camera_options(),
                 1000.0 / config.sil.camera.frame_period_ms),
-      reader_(renderer_.camera(), config.arena) {}
+      reader_(renderer_.camera(), config.arena, marker_search_settings(config)) {}
 
 vision::SimScene robots_scene(const std::vector<tracking::RobotSpec>& robots,
                               const std::vector<core::PlanarPose>& bodies, const vision::MarkerKind& kind,
@@ -89,7 +89,7 @@ tracking::DetectionFrame RenderedCamera::capture() {
   vision::Frame image;
   renderer_.read(image);
   tracking::DetectionFrame frame;
-  frame.markers = reader_.read(image.image);
+  frame.markers = reader_.read(image.image, image.timestamp_us);
   return frame;
 }
 

@@ -270,7 +270,8 @@ std::string run(Source source, int robots, double seconds) {
   if (camera_run) {
     camera = std::make_unique<CameraPoseSource>(
         std::make_unique<Forward>(renderer), renderer.camera().intrinsics, config.arena,
-        CameraPoseSource::Pacing::kLive, 1000.0 / config.sil.camera.frame_period_ms);
+        marker_search_settings(config), CameraPoseSource::Pacing::kLive,
+        1000.0 / config.sil.camera.frame_period_ms);
   }
   PoseSource& poses = camera_run ? static_cast<PoseSource&>(*camera) : feed;
   std::atomic<int64_t>& newest_ns = camera_run ? renderer.delivered_ns : newest_sent_ns;

@@ -53,6 +53,7 @@ struct CameraPoseStats {
   uint64_t frames = 0;              // detection frames handed over by take_frames
   uint64_t silent_frames = 0;       // empty frames handed over while none came (source_clock.h)
   int refits = 0;                   // camera pose fitted again (bumped camera)
+  MarkerSearchStats search;         // images searched whole or in windows (image_pose_reader.h)
 };
 
 class CameraPoseSource : public PoseSource {
@@ -63,10 +64,11 @@ class CameraPoseSource : public PoseSource {
   };
 
   // Starts the capture thread. `intrinsics`: the calibration file's (its image size must be the
-  // source's); `fps`: the nominal frame rate. Throws std::invalid_argument when the arena has no
-  // reference marker.
+  // source's); `search`: where the markers are searched (marker_search_settings(config));
+  // `fps`: the nominal frame rate. Throws std::invalid_argument when the arena has no reference marker.
   CameraPoseSource(std::unique_ptr<vision::FrameSource> frames, vision::CameraIntrinsics intrinsics,
-                   const tracking::TrackingConfig& arena, Pacing pacing, double fps);
+                   const tracking::TrackingConfig& arena, MarkerSearchSettings search, Pacing pacing,
+                   double fps);
   ~CameraPoseSource() override;  // stops the thread (it finishes the image it is reading)
   CameraPoseSource(const CameraPoseSource&) = delete;
   CameraPoseSource& operator=(const CameraPoseSource&) = delete;
