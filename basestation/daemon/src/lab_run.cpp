@@ -1,5 +1,6 @@
 #include "ebug/daemon/lab_run.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -137,6 +138,7 @@ bool LabRun::poll() {
   if (now_ms_ < next_due_ms_ && !stop_pending && !pose_started) return true;
   last_period_ms_ = now_ms_;
   last_pose_started_ = pose_started;
+  plain_in_a_row_ = pose_started ? 0 : std::min<uint32_t>(plain_in_a_row_ + 1, 2);
   next_due_ms_ = now_ms_ + config_.run.control_period_ms;
   if (pose_started) {
     ++pose_started_periods_;

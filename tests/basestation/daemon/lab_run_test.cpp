@@ -456,19 +456,17 @@ TEST_F(LabRunTest, AWaitingPoseFrameStartsAPeriodAtOnceButNotTooSoonAfterTheLast
     clock_->sleep_until_ms(t_ms);
     lab_->poll();
   };
-  // A plain period, from which the spacing counts.
+  // Plain periods in a row (the loop follows no frames yet, as after start-up): a waiting frame starts
+  // a period at once, not held back while the loop takes the feed's phase.
   poll_at(lab_->next_due_ms());
   const uint32_t last_ms = manual_.now_ms();
   const size_t before = drives();
   signalled_->waiting = true;
-  poll_at(last_ms + after_plain - 1);
-  EXPECT_EQ(drives(), before) << "a frame waits, but the spacing has not passed";
-  EXPECT_EQ(lab_->pose_started_periods(), 0u);
-  poll_at(last_ms + after_plain);
-  EXPECT_EQ(drives(), before + 1) << "the frame starts the period at once";
+  poll_at(last_ms + 1);
+  EXPECT_EQ(drives(), before + 1) << "the first frame after two plain periods starts one at once";
   EXPECT_EQ(lab_->pose_started_periods(), 1u);
   // After a period a frame started, the next without one comes a period and a quarter later.
-  const uint32_t started_ms = last_ms + after_plain;
+  const uint32_t started_ms = last_ms + 1;
   EXPECT_EQ(lab_->next_due_ms(), started_ms + period + period / 4);
   poll_at(started_ms + spacing - 1);
   EXPECT_EQ(drives(), before + 1) << "a frame waits, but 3/4 of a period has not passed since the last";
@@ -480,20 +478,58 @@ TEST_F(LabRunTest, AWaitingPoseFrameStartsAPeriodAtOnceButNotTooSoonAfterTheLast
   EXPECT_EQ(drives(), before + 2);
   EXPECT_EQ(lab_->pose_started_periods(), 1u);
   EXPECT_EQ(lab_->next_due_ms(), due_ms + period) << "a plain period is followed by one a period later";
-  // A flood (a frame always waiting, looked at every millisecond for a second): the first period 1/4
-  // after the plain one, then one every 3/4 period, not more: the radio carries at most 4/3 of the
-  // control rate.
+  // After a plain period that followed one a frame started (a frame late or missing), a frame waits
+  // for 1/4 of a period.
   signalled_->waiting = true;
+  poll_at(due_ms + after_plain - 1);
+  EXPECT_EQ(drives(), before + 2) << "a frame waits, but the spacing after the plain period has not passed";
+  poll_at(due_ms + after_plain);
+  EXPECT_EQ(drives(), before + 3) << "the frame starts the period";
+  EXPECT_EQ(lab_->pose_started_periods(), 2u);
+  // A flood (a frame always waiting, looked at every millisecond for a second): one period every 3/4
+  // period, not more: the radio carries at most 4/3 of the control rate.
   const size_t flood_before = drives();
   const uint32_t flood_from = manual_.now_ms();
   for (uint32_t t = flood_from + 1; t <= flood_from + 1000; ++t) poll_at(t);
-  EXPECT_EQ(drives() - flood_before, size_t{1 + (1000 - after_plain) / spacing});
+  EXPECT_EQ(drives() - flood_before, size_t{1000 / spacing});
   // wait() on the stepped clock sleeps to the spacing's end first, then to the period (it cannot be
   // woken by a descriptor): it never returns with nothing to do before the spacing has passed.
   const uint32_t woke_from = manual_.now_ms();
   lab_->wait();
   EXPECT_GE(manual_.now_ms() - (lab_->next_due_ms() - period - period / 4), spacing);
   EXPECT_GT(manual_.now_ms(), woke_from);
+}
+
+// Frames timed to get the most periods out of the spacing rules: held back until n plain periods have
+// run (n = 0: a flood, 1: each frame late, 2 and 3: the feed pausing), then one at once. The periods
+// (each moves next_due_ms on) never average more than one per 3/4 control period (4/3 of the control
+// rate), and frames do start periods.
+TEST_F(LabRunTest, HoweverTheFramesAreTimedThePeriodsStayWithinFourThirdsOfTheControlRate) {
+  start(lab_config(MissingRobotPolicy::kStop), std::nullopt, 0, {}, true);
+  run_until([&] { return lab_->phase() == LabPhase::kRunning; }, 5000);
+  ASSERT_EQ(lab_->phase(), LabPhase::kRunning) << all_events();
+  const uint32_t spacing = config_.run.control_period_ms * 3 / 4;
+  for (uint32_t held_for = 0; held_for <= 3; ++held_for) {
+    const uint64_t started_before = lab_->pose_started_periods();
+    uint32_t plain_since = 0;
+    size_t periods = 0;
+    const uint32_t from = manual_.now_ms();
+    constexpr uint32_t kSpanMs = 1200;
+    for (uint32_t t = from + 1; t <= from + kSpanMs; ++t) {
+      signalled_->waiting = plain_since >= held_for;
+      const uint32_t due = lab_->next_due_ms();
+      const uint64_t started = lab_->pose_started_periods();
+      clock_->sleep_until_ms(t);
+      lab_->poll();
+      if (lab_->next_due_ms() == due) continue;
+      ++periods;
+      plain_since = lab_->pose_started_periods() != started ? 0 : plain_since + 1;
+    }
+    // + 2: a span may begin with a plain period and a frame's right after it.
+    EXPECT_LE(periods, size_t{kSpanMs / spacing + 2}) << "frames held for " << held_for << " plain periods";
+    EXPECT_GT(lab_->pose_started_periods(), started_before + 4) << "frames held for " << held_for;
+  }
+  signalled_->waiting = false;
 }
 
 TEST_F(LabRunTest, InStockModeAFrameStartsNoPeriodItsRampIsPerPeriod) {

@@ -112,9 +112,19 @@ class LabRun {
 
  private:
   bool pose_paced() const;
-  // After a period a frame started, 3/4 of a control period; after a plain one (no frame for a while),
-  // 1/4: a frame just after it is not held back long, and still at most 4/3 of the control rate.
-  uint32_t min_spacing_ms() const { return config_.run.control_period_ms * (last_pose_started_ ? 3 : 1) / 4; }
+  // The least time from the last period to one a frame starts. After a period a frame started, 3/4 of a
+  // control period; after a plain one that followed such a period (a frame late or missing), 1/4; after
+  // two plain periods in a row (no frame for a whole period: the first frame after start-up, or after
+  // the feed paused), none, so that the first frame is not held back while the loop takes the feed's
+  // phase. Whatever the frames' timing, the periods average at most 4/3 of the control rate: a plain
+  // period follows the one before by a period (5/4 after a frame's), so a run of n plain periods
+  // ended by a frame takes 5/4 + (n - 1) + spacing periods for n + 1 periods, 3/4 a period each at
+  // least (docs/basestation.md, "Running").
+  uint32_t min_spacing_ms() const {
+    const uint32_t period = config_.run.control_period_ms;
+    if (last_pose_started_) return period * 3 / 4;
+    return plain_in_a_row_ >= 2 ? 0 : period / 4;
+  }
   void startup_period();
   void start_running();
   void running_period();
@@ -139,6 +149,7 @@ class LabRun {
   uint32_t last_period_ms_ = 0;  // when the last control period ran
   uint64_t pose_started_periods_ = 0;
   bool last_pose_started_ = false;  // whether the last period was started by a frame
+  uint32_t plain_in_a_row_ = 0;     // periods no frame started since the last one a frame did (to 2)
   uint32_t phase_start_ms_ = 0;
   uint32_t next_hello_ms_ = 0;
   uint32_t next_startup_report_ms_ = 0;
