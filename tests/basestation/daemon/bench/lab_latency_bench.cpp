@@ -15,6 +15,8 @@
 //   ready_age_ms  camera: from the newest detection frame the capture thread queued (markers found) to
 //                 that write, the loop's part; feed: the same as pose_age_ms;
 //   period_ms     from the control period's start (LabRun::poll) to that write: the pipeline alone.
+// For the camera also how many images its marker search read whole and how many window searches missed
+// a marker (image_pose_reader.h: the others are searched in windows around the robots and references).
 // Prints one JSON object (median, 95th percentile, max per source and robot count) on stdout. Run the
 // release build: build/release/bin/lab_latency_bench [SECONDS_PER_RUN].
 #include <unistd.h>
@@ -117,7 +119,10 @@ std::string json_of(const Figures& f) {
 }
 
 // The funnel arena's size (2 m x 1 m, a 1320 x 720 image) for 3 robots; 16 robots in a triangle need
-// more floor, and the camera run gives them 3.6 m x 3.2 m (2280 x 2040 px).
+// more floor, and the camera run gives them 3.6 m x 3.2 m (2280 x 2040 px). Their leader starts 100 mm
+// below the middle: centred, the rearmost robot stood 100 mm from the top-left reference marker, and
+// its marker, 75 mm up and seen from the middle of the arena, overlapped the reference's white margin
+// in the image, so that it was never found (and the camera's search never left the whole image).
 DaemonConfig camera_course(int robots) {
   DaemonConfig config = default_daemon_config();
   config.course.funnel_gap_mm.reset();
@@ -125,8 +130,8 @@ DaemonConfig camera_course(int robots) {
   config.course.arena_length_mm = large ? 3600.0 : 2000.0;
   config.course.arena_width_mm = large ? 3200.0 : 1000.0;
   config.course.exit_x_mm = config.course.arena_length_mm - 200.0;
-  config.course.leader_start =
-      ebug::core::PlanarPose{large ? 2000.0 : 900.0, 0.5 * config.course.arena_width_mm, 0.0};
+  config.course.leader_start = ebug::core::PlanarPose{
+      large ? 2000.0 : 900.0, 0.5 * config.course.arena_width_mm - (large ? 100.0 : 0.0), 0.0};
   config.course.destination_mm = ebug::basestation::tracking::Vec2{config.course.arena_length_mm - 100.0,
                                                                    0.5 * config.course.arena_width_mm};
   config.run.robots = robots;
@@ -317,17 +322,27 @@ std::string run(Source source, int robots, double seconds) {
   const SerialLinkCounters& counters = radio.link->counters();
   const double line_bytes_s = 115200.0 / 10.0;
   const double busier_bytes = static_cast<double>(std::max(counters.bytes_written, counters.bytes_read));
-  char head[512];
+  // The camera's marker search: images searched whole (the first, a marker missing, every 20th) and in
+  // windows (image_pose_reader.h).
+  const MarkerSearchStats search = camera ? camera->stats().search : MarkerSearchStats{};
+  char head[640];
   std::snprintf(head, sizeof head,
                 "{\"source\": \"%s\", \"robots\": %d, \"control_period_ms\": %u, \"pose_period_ms\": %u, "
+                "\"images\": %llu, \"images_searched_whole\": %llu, \"window_misses\": %llu, "
                 "\"drive_batches\": %zu, \"after_new_pose\": %zu, \"pose_started_periods\": %llu, "
                 "\"to_coordinator_bytes_s\": %.0f, \"from_coordinator_bytes_s\": %.0f, "
                 "\"line_share_115200\": %.4f, ",
-                name, robots, config.run.control_period_ms, lab_settings.pose_period_ms, period_ms.size(),
-                pose_age_ms.size(), static_cast<unsigned long long>(lab.pose_started_periods()),
+                name, robots, config.run.control_period_ms, lab_settings.pose_period_ms,
+                static_cast<unsigned long long>(search.images), static_cast<unsigned long long>(search.whole),
+                static_cast<unsigned long long>(search.window_misses), period_ms.size(), pose_age_ms.size(),
+                static_cast<unsigned long long>(lab.pose_started_periods()),
                 static_cast<double>(counters.bytes_written) / run_s,
                 static_cast<double>(counters.bytes_read) / run_s, busier_bytes / run_s / line_bytes_s);
-  return std::string(head) + "\"pose_age\": " + json_of(figures_of(pose_age_ms)) +
+  // The first DRIVE_BATCH after a new pose: the lab run's first frame-paced period (lab_run.h).
+  char first[64];
+  std::snprintf(first, sizeof first, "\"first_pose_age_ms\": %.3f, ",
+                pose_age_ms.empty() ? 0.0 : pose_age_ms.front());
+  return std::string(head) + first + "\"pose_age\": " + json_of(figures_of(pose_age_ms)) +
          ", \"ready_age\": " + json_of(figures_of(ready_age_ms)) +
          ", \"period\": " + json_of(figures_of(period_ms)) + "}";
 }

@@ -116,10 +116,9 @@ class LabRun {
   // control period; after a plain one that followed such a period (a frame late or missing), 1/4; after
   // two plain periods in a row (no frame for a whole period: the first frame after start-up, or after
   // the feed paused), none, so that the first frame is not held back while the loop takes the feed's
-  // phase. Whatever the frames' timing, the periods average at most 4/3 of the control rate: a plain
-  // period follows the one before by a period (5/4 after a frame's), so a run of n plain periods
-  // ended by a frame takes 5/4 + (n - 1) + spacing periods for n + 1 periods, 3/4 a period each at
-  // least (docs/basestation.md, "Running").
+  // phase. Whatever the frames' timing, the periods average at most 4/3 of the control rate: from a
+  // period a frame started, n plain periods and the next frame's take at least 5/4 + 1/4 periods for
+  // n = 1 and 5/4 + (n - 1) for n >= 2, for n + 1 periods (docs/basestation.md, "Running").
   uint32_t min_spacing_ms() const {
     const uint32_t period = config_.run.control_period_ms;
     if (last_pose_started_) return period * 3 / 4;
