@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "ebug/vision/edge_refiner.h"
@@ -126,11 +127,13 @@ std::vector<MarkerDetection> MarkerDetector::detect(const cv::Mat& image) const 
 std::vector<MarkerDetection> MarkerDetector::detect(const cv::Mat& image,
                                                     const std::vector<cv::Rect>& windows) const {
   const cv::Mat gray = gray_of(image);
+  std::vector<std::vector<Corners>> per_window(windows.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(windows.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i)
+      per_window[i] = find_quads(gray, options_.quads, windows[i]);
+  });
   std::vector<Corners> quads;
-  for (const cv::Rect& window : windows) {
-    const std::vector<Corners> found = find_quads(gray, options_.quads, window);
-    quads.insert(quads.end(), found.begin(), found.end());
-  }
+  for (const std::vector<Corners>& found : per_window) quads.insert(quads.end(), found.begin(), found.end());
   // Overlapping windows find the same outline, to the bit: once is enough.
   std::sort(quads.begin(), quads.end(), corners_less);
   quads.erase(std::unique(quads.begin(), quads.end(),
@@ -143,18 +146,26 @@ std::vector<MarkerDetection> MarkerDetector::detect(const cv::Mat& image,
 
 std::vector<MarkerDetection> MarkerDetector::decode_quads(const cv::Mat& gray,
                                                           const std::vector<Corners>& quads) const {
-  std::vector<MarkerDetection> detections;
-  for (const Corners& quad : quads) {
-    auto detection = decode_candidate(gray, quad, options_);
-    if (!detection) continue;
-    if (options_.refine_corners) {
-      refine_corners(gray, detection->corners, options_.corner_smoothing_px);
-      const float cell_px =
-          perimeter_of(detection->corners) / 4.0f / static_cast<float>(cells_across(detection->kind.border));
-      if (options_.refine_edges) refine_outline_by_edges(gray, detection->corners, cell_px);
+  // Each candidate on its own (OpenCV's threads share them out), gathered in the candidates' order: the
+  // same detections whatever the number of threads.
+  std::vector<std::optional<MarkerDetection>> decoded(quads.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(quads.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      auto detection = decode_candidate(gray, quads[i], options_);
+      if (!detection) continue;
+      if (options_.refine_corners) {
+        refine_corners(gray, detection->corners, options_.corner_smoothing_px);
+        const float cell_px = perimeter_of(detection->corners) / 4.0f /
+                              static_cast<float>(cells_across(detection->kind.border));
+        if (options_.refine_edges) refine_outline_by_edges(gray, detection->corners, cell_px);
+      }
+      detection->center = diagonal_center(detection->corners);
+      decoded[i] = detection;
     }
-    detection->center = diagonal_center(detection->corners);
-    detections.push_back(*detection);
+  });
+  std::vector<MarkerDetection> detections;
+  for (const auto& detection : decoded) {
+    if (detection) detections.push_back(*detection);
   }
   drop_nested_duplicates(detections);
   return detections;

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <tuple>
 
+#include <opencv2/core/utility.hpp>
+
 #include "ebug/vision/marker_detector.h"
 #include "ebug/vision/quad_finder.h"
 #include "ebug/vision/sim_render.h"
@@ -176,4 +178,22 @@ TEST(WindowDetection, QuadsOfAWindowAreTheWholeImagesQuadsInsideIt) {
   }
   EXPECT_GT(inside, 4u);
   EXPECT_EQ(some.size(), inside) << "and the window finds nothing the whole image does not";
+}
+
+TEST(WindowDetection, TheDetectionsAreTheSameOnOneThreadAsOnSeveral) {
+  const Frame f = grid_frame(50, 260);
+  std::vector<cv::Rect> windows;
+  for (const auto& d : f.whole) windows.push_back(box_around(d, 6));
+  const int threads = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const auto whole_one = vision::MarkerDetector().detect(f.image);
+  const auto windows_one = vision::MarkerDetector().detect(f.image, windows);
+  cv::setNumThreads(4);
+  const auto whole_four = vision::MarkerDetector().detect(f.image);
+  const auto windows_four = vision::MarkerDetector().detect(f.image, windows);
+  cv::setNumThreads(threads);
+  ASSERT_EQ(whole_one.size(), f.scene.markers.size());
+  expect_same(whole_four, whole_one);
+  expect_same(windows_one, whole_one);
+  expect_same(windows_four, whole_one);
 }
