@@ -76,21 +76,13 @@ ImagePoseReader::ImagePoseReader(const tracking::TrackingConfig& arena, MarkerSe
     throw std::invalid_argument(
         "marker search: max_speed_mm_s must be finite and >= 0, whole_every_images >= 1");
   for (const tracking::RobotSpec& robot : arena.robots) {
-    Target target;
-    target.marker_id = robot.marker_id;
-    target.side_mm = robot.marker_size_mm;
-    target.height_mm = robot.marker_height_mm;
+    Target& target = targets_.emplace_back(robot.marker_id, robot.marker_size_mm, robot.marker_height_mm);
     target.offset_mm = robot.marker_offset_mm;
     target.theta_rad = robot.marker_theta_rad;
-    targets_.push_back(target);
   }
   for (const tracking::ObstacleSpec& obstacle : arena.obstacles) {
-    if (!obstacle.marker_id) continue;
-    Target target;
-    target.marker_id = *obstacle.marker_id;
-    target.side_mm = obstacle.marker_size_mm;
-    target.height_mm = obstacle.marker_height_mm;
-    targets_.push_back(target);
+    if (obstacle.marker_id)
+      targets_.emplace_back(*obstacle.marker_id, obstacle.marker_size_mm, obstacle.marker_height_mm);
   }
 }
 
@@ -105,12 +97,7 @@ ImagePoseReader::ImagePoseReader(vision::CameraIntrinsics intrinsics, const trac
     : ImagePoseReader(arena, search) {
   arena_frame_ = arena_frame_tracker(std::move(intrinsics), arena);
   for (const tracking::ReferenceMarker& reference : arena.references) {
-    Target target;
-    target.marker_id = reference.marker_id;
-    target.side_mm = reference.size_mm;
-    target.height_mm = reference.height_mm;
-    target.fixed = reference.pose;
-    targets_.push_back(target);
+    targets_.emplace_back(reference.marker_id, reference.size_mm, reference.height_mm).fixed = reference.pose;
   }
 }
 

@@ -84,6 +84,7 @@ class ImagePoseReader {
 
  private:
   struct Target {
+    Target(uint16_t id, double side, double height) : marker_id(id), side_mm(side), height_mm(height) {}
     uint16_t marker_id = 0;
     double side_mm = 0.0;
     double height_mm = 0.0;
