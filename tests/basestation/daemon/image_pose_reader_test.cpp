@@ -118,7 +118,11 @@ class WindowedReader : public ::testing::Test {
 
   // The funnel arena's camera: 2 m x 1 m and 100 mm around, 1320 x 720 px.
   vision::CameraModel camera_ = overhead_camera(default_daemon_config().course);
-  MarkerSearchSettings search_;  // windows, 300 mm/s, whole every 20 images
+  MarkerSearchSettings search_ = [] {
+    MarkerSearchSettings s;
+    s.whole_every_images = 20;  // windows, 300 mm/s
+    return s;
+  }();
   tracking::TrackingConfig arena_;
   std::optional<ImagePoseReader> windowed_, whole_;
 };

@@ -322,7 +322,7 @@ std::string run(Source source, int robots, double seconds) {
   const SerialLinkCounters& counters = radio.link->counters();
   const double line_bytes_s = 115200.0 / 10.0;
   const double busier_bytes = static_cast<double>(std::max(counters.bytes_written, counters.bytes_read));
-  // The camera's marker search: images searched whole (the first, a marker missing, every 20th) and in
+  // The camera's marker search: images searched whole (the first, a marker missing, every 50th) and in
   // windows (image_pose_reader.h).
   const MarkerSearchStats search = camera ? camera->stats().search : MarkerSearchStats{};
   char head[640];

@@ -45,7 +45,9 @@ vision::MarkerKind marker_kind(const tracking::CameraSettings& camera);
 struct MarkerSearchSettings {
   bool windows = true;            // false: every image is searched whole
   double max_speed_mm_s = 300.0;  // the fastest a target moves ([params] v_max_mm_s)
-  int whole_every_images = 20;    // 1..: an image is searched whole at least this often
+  // 1..: an image is searched whole at least this often. Only markers no target names (and a second
+  // copy of a target's ID) wait for it; 50 keeps its cost out of the 95th percentile of a run's images.
+  int whole_every_images = 50;
 };
 
 // A daemon's marker search: windows, the robots' v_max_mm_s.
