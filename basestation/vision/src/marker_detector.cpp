@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "ebug/vision/edge_refiner.h"
@@ -94,7 +95,9 @@ MarkerDetector::MarkerDetector(DetectorOptions options) : options_(std::move(opt
   if (options_.kinds.empty()) throw std::invalid_argument("marker detector needs at least one marker kind");
 }
 
-std::vector<MarkerDetection> MarkerDetector::detect(const cv::Mat& image) const {
+namespace {
+
+cv::Mat gray_of(const cv::Mat& image) {
   if (image.empty()) throw std::invalid_argument("marker detector: empty image");
   cv::Mat gray;
   if (image.channels() == 1) {
@@ -103,19 +106,66 @@ std::vector<MarkerDetection> MarkerDetector::detect(const cv::Mat& image) const 
     cv::cvtColor(image, gray, image.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
   }
   if (gray.depth() != CV_8U) throw std::invalid_argument("marker detector: expected an 8-bit image");
+  return gray;
+}
 
-  std::vector<MarkerDetection> detections;
-  for (const Corners& quad : find_quads(gray, options_.quads)) {
-    auto detection = decode_candidate(gray, quad, options_);
-    if (!detection) continue;
-    if (options_.refine_corners) {
-      refine_corners(gray, detection->corners, options_.corner_smoothing_px);
-      const float cell_px =
-          perimeter_of(detection->corners) / 4.0f / static_cast<float>(cells_across(detection->kind.border));
-      if (options_.refine_edges) refine_outline_by_edges(gray, detection->corners, cell_px);
+bool corners_less(const Corners& a, const Corners& b) {
+  for (int i = 0; i < 4; ++i) {
+    if (a[i].x != b[i].x) return a[i].x < b[i].x;
+    if (a[i].y != b[i].y) return a[i].y < b[i].y;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<MarkerDetection> MarkerDetector::detect(const cv::Mat& image) const {
+  const cv::Mat gray = gray_of(image);
+  return decode_quads(gray, find_quads(gray, options_.quads));
+}
+
+std::vector<MarkerDetection> MarkerDetector::detect(const cv::Mat& image,
+                                                    const std::vector<cv::Rect>& windows) const {
+  const cv::Mat gray = gray_of(image);
+  std::vector<std::vector<Corners>> per_window(windows.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(windows.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i)
+      per_window[i] = find_quads(gray, options_.quads, windows[i]);
+  });
+  std::vector<Corners> quads;
+  for (const std::vector<Corners>& found : per_window) quads.insert(quads.end(), found.begin(), found.end());
+  // Overlapping windows find the same outline, to the bit: once is enough.
+  std::sort(quads.begin(), quads.end(), corners_less);
+  quads.erase(std::unique(quads.begin(), quads.end(),
+                          [](const Corners& a, const Corners& b) {
+                            return !corners_less(a, b) && !corners_less(b, a);
+                          }),
+              quads.end());
+  return decode_quads(gray, quads);
+}
+
+std::vector<MarkerDetection> MarkerDetector::decode_quads(const cv::Mat& gray,
+                                                          const std::vector<Corners>& quads) const {
+  // Each candidate on its own (OpenCV's threads share them out), gathered in the candidates' order: the
+  // same detections whatever the number of threads.
+  std::vector<std::optional<MarkerDetection>> decoded(quads.size());
+  cv::parallel_for_(cv::Range(0, static_cast<int>(quads.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      auto detection = decode_candidate(gray, quads[i], options_);
+      if (!detection) continue;
+      if (options_.refine_corners) {
+        refine_corners(gray, detection->corners, options_.corner_smoothing_px);
+        const float cell_px = perimeter_of(detection->corners) / 4.0f /
+                              static_cast<float>(cells_across(detection->kind.border));
+        if (options_.refine_edges) refine_outline_by_edges(gray, detection->corners, cell_px);
+      }
+      detection->center = diagonal_center(detection->corners);
+      decoded[i] = detection;
     }
-    detection->center = diagonal_center(detection->corners);
-    detections.push_back(*detection);
+  });
+  std::vector<MarkerDetection> detections;
+  for (const auto& detection : decoded) {
+    if (detection) detections.push_back(*detection);
   }
   drop_nested_duplicates(detections);
   return detections;
