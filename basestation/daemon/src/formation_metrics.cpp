@@ -99,6 +99,9 @@ void FormationMetrics::record(uint32_t now_ms, const std::vector<RobotSample>& r
         robots[i].robot_id != leader_id_ && out.fp_index != core::kNoFp && out.fp_index != 0;
     if (out.ll_lost && !was_lost_[i]) {
       ++summary_.breaks;
+      if (!summary_.first_break_s) {
+        summary_.first_break_s = now_s;
+      }
       if (!ever_lost_[i]) {
         ever_lost_[i] = 1;
         ++summary_.robots_broken;

@@ -140,6 +140,7 @@ std::string summary_json(const ArenaSim& sim) {
       {"robots_left_arena", sim.robots_left_arena()},
       {"breaks", formation.breaks},
       {"robots_broken", formation.robots_broken},
+      {"first_break_s", optional_seconds(formation.first_break_s)},
       {"course_fp_deviation_mm",
        {{"mean", tenth(formation.mean_fp_deviation_mm)},
         {"max", tenth(formation.max_fp_deviation_mm)},

@@ -56,7 +56,8 @@ constexpr const char* kColumns[] = {"experiment",
                                     "breaks",
                                     "robots_broken",
                                     "robots_left_arena",
-                                    "simulated_s"};
+                                    "simulated_s",
+                                    "first_break_s"};
 constexpr size_t kColumnCount = sizeof kColumns / sizeof kColumns[0];
 
 std::string fixed(double value, int decimals) {
@@ -174,6 +175,10 @@ TrialResult parse_row(const CsvFields& row) {
   result.robots_broken = static_cast<int>(row.integer(19, 0, INT32_MAX));
   result.robots_left_arena = static_cast<int>(row.integer(20, 0, INT32_MAX));
   result.simulated_s = row.number(21);
+  result.first_break_s = row.optional_number(22);
+  if ((result.breaks > 0) != result.first_break_s.has_value()) {
+    row.fail(22, "must be given exactly when breaks is above 0");
+  }
   if (result.completed != result.completion_time_s.has_value()) {
     row.fail(8, "must be given exactly when completed is 1");
   }
@@ -504,6 +509,10 @@ bool trial_broke(const TrialResult& result) {
   return result.breaks > 0;
 }
 
+bool broke_past_exit(const TrialResult& result) {
+  return result.first_break_s && result.all_past_exit_s && *result.first_break_s >= *result.all_past_exit_s;
+}
+
 DaemonConfig trial_config(const SweepSpec& spec, const TrialKey& key) {
   DaemonConfig config = base_config(spec, key.series);
   const uint64_t seed = spec.first_seed + static_cast<uint64_t>(key.trial);
@@ -567,6 +576,7 @@ TrialResult run_trial(const SweepSpec& spec, const TrialKey& key) {
   result.robots_broken = formation.robots_broken;
   result.robots_left_arena = sim.robots_left_arena();
   result.simulated_s = sim.now_ms() / 1000.0;
+  result.first_break_s = formation.first_break_s;
   return result;
 }
 
@@ -655,7 +665,7 @@ std::string trial_csv_row(const TrialResult& r) {
       << optional_fixed(r.rebuilt_s) << ',' << fixed(r.deviation_mean_mm, 3) << ','
       << fixed(r.deviation_max_mm, 3) << ',' << r.deviation_samples << ',' << r.collisions_robot_obstacle
       << ',' << r.collisions_robot_robot << ',' << r.breaks << ',' << r.robots_broken << ','
-      << r.robots_left_arena << ',' << fixed(r.simulated_s, 3);
+      << r.robots_left_arena << ',' << fixed(r.simulated_s, 3) << ',' << optional_fixed(r.first_break_s);
   return row.str();
 }
 

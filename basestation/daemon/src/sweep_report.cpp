@@ -45,6 +45,7 @@ struct Point {
   int trials = 0;
   int completed = 0;
   int broken = 0;
+  int broken_past_exit = 0;  // of those, the first break began once every body was past the exit
   int failed = 0;
   int with_collision = 0;
   int collisions = 0;
@@ -124,6 +125,7 @@ std::vector<Series> aggregate(const SweepSpec& spec, const std::vector<TrialResu
         ++p.trials;
         p.completed += r->completed ? 1 : 0;
         p.broken += r->breaks > 0 ? 1 : 0;
+        p.broken_past_exit += broke_past_exit(*r) ? 1 : 0;
         p.failed += trial_failed(*r) ? 1 : 0;
         const int contacts = r->collisions_robot_obstacle + r->collisions_robot_robot;
         p.collisions += contacts;
@@ -210,6 +212,7 @@ std::string sweep_summary_json(const SweepSpec& spec, const std::vector<TrialRes
       j["trials"] = p.trials;
       j["completed"] = p.completed;
       j["broken"] = p.broken;
+      j["broken_past_exit"] = p.broken_past_exit;
       j["failed"] = p.failed;
       j["with_collision"] = p.with_collision;
       j["collisions"] = p.collisions;

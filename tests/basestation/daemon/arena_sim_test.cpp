@@ -64,6 +64,7 @@ TEST_P(ExperimentDefinition, ImprovedControllerCompletesTheFunnelInItsStartingSh
   EXPECT_LT(*f.deviation_window_end_s, *f.rebuilt_s);
   EXPECT_EQ(sim.collisions().robot_obstacle() + sim.collisions().robot_robot(), 0);
   EXPECT_EQ(f.breaks, 0);
+  EXPECT_FALSE(f.first_break_s.has_value());
   EXPECT_NEAR(sim.now_ms() / 1000.0, *f.rebuilt_s + kRebuiltHoldS, 1e-6);  // the run ends once rebuilt
 }
 
@@ -82,6 +83,29 @@ TEST(ExperimentDefinition, PaperControllerNeverRebuildsTheTriangle) {
   EXPECT_FALSE(f.completion_time_s.has_value());
   EXPECT_GT(f.breaks, 0);
   EXPECT_EQ(sim_run->robots_left_arena(), 0);
+  // The first break is in the course: robot 1 stalls just past the exit while robot 2 is still in the
+  // neck, and the leader drives out of its R_scan (docs/experiments.md).
+  ASSERT_TRUE(f.first_break_s.has_value());
+  EXPECT_GT(*f.first_break_s, 20.0);
+  EXPECT_LT(*f.first_break_s, 28.0);
+  EXPECT_FALSE(f.all_past_exit_s.has_value());
+}
+
+TEST(ExperimentDefinition, PaperControllerLineBreaksWhileRebuildingPastTheExit) {
+  // The paper's equations, line: every body gets past the exit, then the two followers circle each other
+  // at the leader's stop and robot 2 hides the leader from robot 1 (the pseudo-laser sees the nearest
+  // body): a break, counted although the course itself was passed (the completion includes the rebuild).
+  DaemonConfig config = testing::funnel(core::ShapeKind::kLine, 58.0);
+  config.run.controller = core::ControllerVariant::kPaper;
+  core::params_set_variant(&config.params, config.run.controller);
+  const auto sim_run = run_until_done(config);
+  const FormationSummary& f = sim_run->formation();
+  EXPECT_FALSE(f.rebuilt_s.has_value());
+  ASSERT_TRUE(f.all_past_exit_s.has_value());
+  EXPECT_LT(*f.all_past_exit_s, 25.0);
+  ASSERT_TRUE(f.first_break_s.has_value());
+  EXPECT_GT(*f.first_break_s, *f.all_past_exit_s + 20.0);
+  EXPECT_GT(f.breaks, 0);
 }
 
 TEST(ArenaSim, OpenArenaKeepsTheTriangleAtTheSteadyLag) {

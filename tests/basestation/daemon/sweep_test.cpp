@@ -221,6 +221,10 @@ TEST(Sweep, SeriesStopsAtTheFirstValueWhereEveryTrialBroke) {
     result.breaks = key.value_index >= 1 || key.trial == 0 ? 1 : 0;
     result.completed = result.breaks == 0;
     if (result.completed) result.completion_time_s = 20.0;
+    if (!result.completed) result.first_break_s = 5.0;
+    // Value 0's broken trial broke while rebuilding (every body past the exit at 4 s); value 1's in the
+    // course (past the exit only at 6 s, after the break).
+    result.all_past_exit_s = key.value_index == 0 ? 4.0 : 6.0;
     return result;
   };
   const fs::path dir = fresh_dir("stop");
@@ -233,7 +237,27 @@ TEST(Sweep, SeriesStopsAtTheFirstValueWhereEveryTrialBroke) {
   const nlohmann::json summary = nlohmann::json::parse(sweep_summary_json(spec, rows));
   EXPECT_DOUBLE_EQ(summary["series"][0]["stopped_at"].get<double>(), 0.1);
   EXPECT_DOUBLE_EQ(summary["series"][0]["break_point"].get<double>(), 0.1);
+  const nlohmann::json& points = summary["series"][0]["points"];
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0]["broken"].get<int>(), 1);
+  EXPECT_EQ(points[0]["broken_past_exit"].get<int>(), 1);
+  EXPECT_EQ(points[1]["broken"].get<int>(), 2);
+  EXPECT_EQ(points[1]["broken_past_exit"].get<int>(), 0);
   fs::remove_all(dir);
+}
+
+TEST(Sweep, ABreakCountsAsPastTheExitOnlyOnceEveryBodyWasPast) {
+  TrialResult row;
+  EXPECT_FALSE(broke_past_exit(row));  // no break
+  row.breaks = 1;
+  row.first_break_s = 30.0;
+  EXPECT_FALSE(broke_past_exit(row));  // nobody got past the exit: a break in the course
+  row.all_past_exit_s = 30.5;
+  EXPECT_FALSE(broke_past_exit(row));
+  row.all_past_exit_s = 30.0;
+  EXPECT_TRUE(broke_past_exit(row));
+  row.all_past_exit_s = 21.7;
+  EXPECT_TRUE(broke_past_exit(row));
 }
 
 TEST(Sweep, SeriesWithoutBreaksRunsToItsLimit) {
@@ -293,6 +317,22 @@ TEST(Sweep, BadTrialsCsvIsRefusedWithFileLineAndField) {
   EXPECT_THROW(read_trials_csv(csv), ConfigError);
   std::ofstream(csv) << trials_csv_header() << "\n" << trial_csv_row(row) << ",extra\n";
   EXPECT_THROW(read_trials_csv(csv), ConfigError);
+  // A break without its time (and a time without a break) is refused; with both the row reads back.
+  row.breaks = 1;
+  std::ofstream(csv) << trials_csv_header() << "\n" << trial_csv_row(row) << "\n";
+  try {
+    read_trials_csv(csv);
+    ADD_FAILURE() << "a break without first_break_s was read";
+  } catch (const ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("trials.csv:2: first_break_s"), std::string::npos)
+        << error.what();
+  }
+  row.first_break_s = 31.5;
+  std::ofstream(csv) << trials_csv_header() << "\n" << trial_csv_row(row) << "\n";
+  const std::vector<TrialResult> back = read_trials_csv(csv);
+  ASSERT_EQ(back.size(), 1u);
+  ASSERT_TRUE(back[0].first_break_s.has_value());
+  EXPECT_DOUBLE_EQ(*back[0].first_break_s, 31.5);
   fs::remove_all(dir);
 }
 

@@ -41,6 +41,7 @@ struct FormationSummary {
   double rebuilt_l_constraint_mm = 0.0;  // l_constraint(t) when the formation was rebuilt
   int breaks = 0;                        // times a follower lost all its LLs (ll_lost rising)
   int robots_broken = 0;                 // followers that lost their LLs at least once
+  std::optional<double> first_break_s;   // when the first break began (none: no break)
   // FP deviation over the window: from funnel_entry_s until the leader's centre passes
   // deviation_window_end_x_mm (or the end of the run).
   double mean_fp_deviation_mm = 0.0;

@@ -104,11 +104,15 @@ struct TrialResult {
   int robots_broken = 0;
   int robots_left_arena = 0;
   double simulated_s = 0.0;
+  std::optional<double> first_break_s;  // when the first break began
 };
 // Broke (the paper's break) or did not complete.
 bool trial_failed(const TrialResult& result);
 // Broke: a series stops after a value where every trial broke.
 bool trial_broke(const TrialResult& result);
+// Broke, and the first break began once every body was past the exit (while rebuilding, not in the
+// course; still a break: the completion includes the rebuild).
+bool broke_past_exit(const TrialResult& result);
 
 // The run's configuration for one trial (finalized, start poses jittered). Throws ConfigError.
 DaemonConfig trial_config(const SweepSpec& spec, const TrialKey& key);
