@@ -188,8 +188,10 @@ TEST_F(SweepTest, ShardsMergedEqualTheUnshardedRun) {
   other.trials = 3;
   EXPECT_THROW(check_same_settings(shards[0] / "sweep.json", other), ConfigError);
   std::string text = read_text(shards[1] / "trials.csv");
+  // The last row's simulated_s (the column before the last, first_break_s) becomes 1.000.
   const size_t last_comma = text.rfind(',', text.size() - 2);
-  text.replace(last_comma + 1, text.size() - last_comma - 2, "1.000");
+  const size_t simulated_comma = text.rfind(',', last_comma - 1);
+  text.replace(simulated_comma + 1, last_comma - simulated_comma - 1, "1.000");
   const fs::path copy = fresh_dir("shard-copy");
   fs::create_directories(copy);
   fs::copy_file(shards[1] / "sweep.json", copy / "sweep.json");
