@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 #include "arena_runs.h"
 #include "ebug/daemon/arena_sim.h"
@@ -70,14 +71,19 @@ TEST_P(ExperimentDefinition, ImprovedControllerCompletesTheFunnelInItsStartingSh
 
 INSTANTIATE_TEST_SUITE_P(Shapes, ExperimentDefinition, testing::all_shapes(), testing::shape_test_name);
 
+// The paper's equations (every option off) on the default course with `shape`, for `duration_s`.
+std::unique_ptr<ArenaSim> paper_funnel_run(core::ShapeKind shape, double duration_s) {
+  DaemonConfig config = testing::funnel(shape, duration_s);
+  config.run.controller = core::ControllerVariant::kPaper;
+  core::params_set_variant(&config.params, config.run.controller);
+  return run_until_done(config);
+}
+
 TEST(ExperimentDefinition, PaperControllerNeverRebuildsTheTriangle) {
   // The paper's equations on the default course: the triangle is squeezed into a line by the neck and
   // morphing (triggered only by an object within R_avoid) never brings it back; a follower left in the
   // neck loses the leader (a break). Completion is null, not a time.
-  DaemonConfig config = testing::funnel(core::ShapeKind::kWedge, 40.0);
-  config.run.controller = core::ControllerVariant::kPaper;
-  core::params_set_variant(&config.params, config.run.controller);
-  const auto sim_run = run_until_done(config);
+  const auto sim_run = paper_funnel_run(core::ShapeKind::kWedge, 40.0);
   const FormationSummary& f = sim_run->formation();
   EXPECT_FALSE(f.rebuilt_s.has_value());
   EXPECT_FALSE(f.completion_time_s.has_value());
@@ -95,10 +101,7 @@ TEST(ExperimentDefinition, PaperControllerLineBreaksWhileRebuildingPastTheExit) 
   // The paper's equations, line: every body gets past the exit, then the two followers circle each other
   // at the leader's stop and robot 2 hides the leader from robot 1 (the pseudo-laser sees the nearest
   // body): a break, counted although the course itself was passed (the completion includes the rebuild).
-  DaemonConfig config = testing::funnel(core::ShapeKind::kLine, 58.0);
-  config.run.controller = core::ControllerVariant::kPaper;
-  core::params_set_variant(&config.params, config.run.controller);
-  const auto sim_run = run_until_done(config);
+  const auto sim_run = paper_funnel_run(core::ShapeKind::kLine, 58.0);
   const FormationSummary& f = sim_run->formation();
   EXPECT_FALSE(f.rebuilt_s.has_value());
   ASSERT_TRUE(f.all_past_exit_s.has_value());
