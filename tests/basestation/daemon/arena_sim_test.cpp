@@ -89,8 +89,8 @@ TEST(ExperimentDefinition, PaperControllerNeverRebuildsTheTriangle) {
   EXPECT_FALSE(f.completion_time_s.has_value());
   EXPECT_GT(f.breaks, 0);
   EXPECT_EQ(sim_run->robots_left_arena(), 0);
-  // The first break is in the course: robot 1 stalls just past the exit while robot 2 is still in the
-  // neck, and the leader drives out of its R_scan (docs/experiments.md).
+  // The first break is in the course: robot 1 stalls just past the exit while robot 2 is still at the
+  // neck's entrance, and the leader drives out of its R_scan (docs/experiments.md).
   ASSERT_TRUE(f.first_break_s.has_value());
   EXPECT_GT(*f.first_break_s, 20.0);
   EXPECT_LT(*f.first_break_s, 28.0);
