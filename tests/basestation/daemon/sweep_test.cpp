@@ -188,8 +188,10 @@ TEST_F(SweepTest, ShardsMergedEqualTheUnshardedRun) {
   other.trials = 3;
   EXPECT_THROW(check_same_settings(shards[0] / "sweep.json", other), ConfigError);
   std::string text = read_text(shards[1] / "trials.csv");
+  // The last row's simulated_s (the column before the last, first_break_s) becomes 1.000.
   const size_t last_comma = text.rfind(',', text.size() - 2);
-  text.replace(last_comma + 1, text.size() - last_comma - 2, "1.000");
+  const size_t simulated_comma = text.rfind(',', last_comma - 1);
+  text.replace(simulated_comma + 1, last_comma - simulated_comma - 1, "1.000");
   const fs::path copy = fresh_dir("shard-copy");
   fs::create_directories(copy);
   fs::copy_file(shards[1] / "sweep.json", copy / "sweep.json");
@@ -221,6 +223,10 @@ TEST(Sweep, SeriesStopsAtTheFirstValueWhereEveryTrialBroke) {
     result.breaks = key.value_index >= 1 || key.trial == 0 ? 1 : 0;
     result.completed = result.breaks == 0;
     if (result.completed) result.completion_time_s = 20.0;
+    if (!result.completed) result.first_break_s = 5.0;
+    // Value 0's broken trial broke while rebuilding (every body past the exit at 4 s); value 1's in the
+    // course (past the exit only at 6 s, after the break).
+    result.all_past_exit_s = key.value_index == 0 ? 4.0 : 6.0;
     return result;
   };
   const fs::path dir = fresh_dir("stop");
@@ -233,7 +239,27 @@ TEST(Sweep, SeriesStopsAtTheFirstValueWhereEveryTrialBroke) {
   const nlohmann::json summary = nlohmann::json::parse(sweep_summary_json(spec, rows));
   EXPECT_DOUBLE_EQ(summary["series"][0]["stopped_at"].get<double>(), 0.1);
   EXPECT_DOUBLE_EQ(summary["series"][0]["break_point"].get<double>(), 0.1);
+  const nlohmann::json& points = summary["series"][0]["points"];
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0]["broken"].get<int>(), 1);
+  EXPECT_EQ(points[0]["broken_past_exit"].get<int>(), 1);
+  EXPECT_EQ(points[1]["broken"].get<int>(), 2);
+  EXPECT_EQ(points[1]["broken_past_exit"].get<int>(), 0);
   fs::remove_all(dir);
+}
+
+TEST(Sweep, ABreakCountsAsPastTheExitOnlyOnceEveryBodyWasPast) {
+  TrialResult row;
+  EXPECT_FALSE(broke_past_exit(row));  // no break
+  row.breaks = 1;
+  row.first_break_s = 30.0;
+  EXPECT_FALSE(broke_past_exit(row));  // nobody got past the exit: a break in the course
+  row.all_past_exit_s = 30.5;
+  EXPECT_FALSE(broke_past_exit(row));
+  row.all_past_exit_s = 30.0;
+  EXPECT_TRUE(broke_past_exit(row));
+  row.all_past_exit_s = 21.7;
+  EXPECT_TRUE(broke_past_exit(row));
 }
 
 TEST(Sweep, SeriesWithoutBreaksRunsToItsLimit) {
@@ -293,6 +319,22 @@ TEST(Sweep, BadTrialsCsvIsRefusedWithFileLineAndField) {
   EXPECT_THROW(read_trials_csv(csv), ConfigError);
   std::ofstream(csv) << trials_csv_header() << "\n" << trial_csv_row(row) << ",extra\n";
   EXPECT_THROW(read_trials_csv(csv), ConfigError);
+  // A break without its time (and a time without a break) is refused; with both the row reads back.
+  row.breaks = 1;
+  std::ofstream(csv) << trials_csv_header() << "\n" << trial_csv_row(row) << "\n";
+  try {
+    read_trials_csv(csv);
+    ADD_FAILURE() << "a break without first_break_s was read";
+  } catch (const ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("trials.csv:2: first_break_s"), std::string::npos)
+        << error.what();
+  }
+  row.first_break_s = 31.5;
+  std::ofstream(csv) << trials_csv_header() << "\n" << trial_csv_row(row) << "\n";
+  const std::vector<TrialResult> back = read_trials_csv(csv);
+  ASSERT_EQ(back.size(), 1u);
+  ASSERT_TRUE(back[0].first_break_s.has_value());
+  EXPECT_DOUBLE_EQ(*back[0].first_break_s, 31.5);
   fs::remove_all(dir);
 }
 
