@@ -241,7 +241,7 @@ void app_init(App* app, const Hal* hal) {
   app->last_command_ms = now;
   app->next_telemetry_ms = now + app->settings.firmware.telemetry_period_ms;
   app->next_fault_check_ms = now + kFaultCheckPeriodMs;
-  app_send_hello(app);
+  app_send_hello(app, 0);
   app_enter(app, AppState::kIdle);
 }
 

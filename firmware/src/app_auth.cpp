@@ -47,6 +47,35 @@ void store_counters(App* app) {
   }
 }
 
+// Marks a base-station counter accepted; stores the floor every kAuthCounterStep.
+void accept_base_station(App* app, uint32_t counter) {
+  AppAuth& a = app->auth;
+  auth::replay_accept(&a.base_station, counter);
+  if (counter - a.stored.rx_floor >= kAuthCounterStep && counter > a.stored.rx_floor) {
+    a.stored.rx_floor = counter;
+    store_counters(app);
+  }
+}
+
+// A signed HELLO from the base station is the handshake and is handled here: a fresh one moves the
+// window (it carries the whole counter); one that echoes this robot's outstanding challenge lets the
+// robot take the base station's commands again; one that asks is answered, even when stale (an
+// answer only costs air time, and the base station takes only the answer to its latest challenge).
+void on_base_station_hello(App* app, const uint8_t* bytes, size_t length, uint32_t counter) {
+  AppAuth& a = app->auth;
+  protocol::MessageHeader header;
+  protocol::Hello hello;
+  if (protocol::message_decode(bytes, length, &header, &hello) != protocol::Error::kOk) {
+    ++app->counters.rx_errors;
+    return;
+  }
+  if (auth::replay_fresh(a.base_station, counter)) {
+    accept_base_station(app, counter);
+    // An echo of this robot's first HELLO since boot, or of a later one: made after the boot.
+    if (a.challenge != 0 && hello.echo >= a.challenge && hello.echo <= a.tx_counter) a.challenge = 0;
+  }
+  if (hello.answer_wanted) app_send_hello(app, counter);
+}
 }  // namespace
 
 void app_auth_init(App* app) {
@@ -65,6 +94,7 @@ void app_auth_init(App* app) {
     return;
   }
   auth::cmac_init(&a.cmac, auth::BlockCipher{app, hal_encrypt});
+  a.challenge = kAuthUnsynced;  // the boot HELLO (app_send_hello) sets the real one
   // Jump forward: every counter up to tx_reserved may have gone out before the reboot, and the base
   // station's may have been accepted up to one step past the stored floor (none on the first boot
   // after provisioning: the EEPROM's counters are still erased).
@@ -84,12 +114,14 @@ bool app_auth_admit(App* app, const uint8_t* bytes, size_t length, const protoco
   if (!a.ready || auth::message_verify(bytes, length, a.cmac, &counter) != auth::Verdict::kOk)
     return refuse(app);
   if (header.sender_id == protocol::kBaseStationId) {
-    if (!auth::replay_fresh(a.base_station, counter)) return refuse(app);
-    auth::replay_accept(&a.base_station, counter);
-    if (counter - a.stored.rx_floor >= kAuthCounterStep && counter > a.stored.rx_floor) {
-      a.stored.rx_floor = counter;
-      store_counters(app);
+    if (header.type == protocol::MessageType::kHello) {
+      on_base_station_hello(app, bytes, length, counter);
+      return false;  // handled (not refused)
     }
+    // Until the base station has answered this robot's challenge, a recorded command newer than the
+    // stored floor (one sent to others while this robot was off) could pass: refuse them all.
+    if (a.challenge != 0 || !auth::replay_fresh(a.base_station, counter)) return refuse(app);
+    accept_base_station(app, counter);
     return true;
   }
   if (header.sender_id < core::kMaxRobots) {
@@ -100,6 +132,11 @@ bool app_auth_admit(App* app, const uint8_t* bytes, size_t length, const protoco
     return true;
   }
   return refuse(app);
+}
+
+void app_auth_sent_hello(App* app) {
+  AppAuth& a = app->auth;
+  if (a.ready && a.challenge == kAuthUnsynced) a.challenge = a.tx_counter;
 }
 
 protocol::Error app_auth_sign(App* app, uint8_t* message, size_t* size, size_t capacity) {

@@ -37,7 +37,9 @@ void app_on_parse_error(void* context, protocol::Error error);
 enum class Destination : uint8_t { kBaseStation, kBroadcast };
 // Wraps an encoded message in an XBee TX frame and queues it whole, or counts a failure.
 bool app_send_payload(App* app, const uint8_t* payload, size_t length, Destination destination);
-void app_send_hello(App* app);
+// HELLO to the base station: `echo` the counter of the signed HELLO it answers (0: none); it asks for
+// an answer while this robot waits for the base station to answer its challenge (app_auth.cpp).
+void app_send_hello(App* app, uint32_t echo);
 void app_send_pong(App* app, uint32_t token);
 void app_send_telemetry(App* app);
 void app_send_peer_messages(App* app, const core::PeerMessageList& outbox);
@@ -48,6 +50,8 @@ void app_auth_init(App* app);
 // False (and counted in rx_refused) when `bytes`, which passed message_check, must not be acted on:
 // signing is on and its tag is bad, its counter not newer, or it is unsigned and needs a signature.
 bool app_auth_admit(App* app, const uint8_t* bytes, size_t length, const protocol::MessageHeader& header);
+// After a HELLO went out signed: the first since boot is the challenge the base station must answer.
+void app_auth_sent_hello(App* app);
 // Signs an encoded message in place when signing is on (capacity must hold 8 more bytes).
 protocol::Error app_auth_sign(App* app, uint8_t* message, size_t* size, size_t capacity);
 

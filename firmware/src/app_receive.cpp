@@ -175,7 +175,8 @@ void handle_message(App* app, const uint8_t* bytes, size_t length, bool reassemb
     }
     case protocol::MessageType::kHello: {
       protocol::Hello& hello = scratch.hello;
-      if (decode(app, bytes, length, &hello) && hello.role != protocol::NodeRole::kRobot) app_send_hello(app);
+      if (decode(app, bytes, length, &hello) && hello.role != protocol::NodeRole::kRobot)
+        app_send_hello(app, 0);
       break;
     }
     case protocol::MessageType::kConfig: {

@@ -90,7 +90,7 @@ bool app_send_payload(App* app, const uint8_t* payload, size_t length, Destinati
   return all_sent;
 }
 
-void app_send_hello(App* app) {
+void app_send_hello(App* app, uint32_t echo) {
   protocol::Hello hello;
   hello.firmware_major = kFirmwareVersionMajor;
   hello.firmware_minor = kFirmwareVersionMinor;
@@ -99,7 +99,9 @@ void app_send_hello(App* app) {
   hello.schema_hash = protocol::kSchemaHash;
   hello.max_robots = core::kMaxRobots;
   hello.max_objects = core::kMaxObjects;
-  app_send(app, hello, Destination::kBaseStation);
+  hello.echo = echo;
+  hello.answer_wanted = app->auth.enabled && app->auth.challenge != 0;
+  if (app_send(app, hello, Destination::kBaseStation)) app_auth_sent_hello(app);
 }
 
 void app_send_pong(App* app, uint32_t token) {

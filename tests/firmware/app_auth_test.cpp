@@ -34,6 +34,27 @@ class SignedRobot : public ::testing::Test {
   SignedRobot() : cmac_(kKey) {
     provision(&h_.board(), kKey);
     h_.boot();
+    answer_boot_hello(1);
+  }
+
+  // The base station's signed HELLO echoing the counter of the robot's boot HELLO: the handshake
+  // after which the robot takes signed commands (docs/protocol.md, "Signed messages").
+  void answer_boot_hello(uint32_t counter) {
+    const auto hellos = h_.sent_of(MessageType::kHello);
+    ASSERT_FALSE(hellos.empty());
+    EXPECT_TRUE(hellos.back().message.body.hello.answer_wanted) << "a booted robot asks for an answer";
+    EXPECT_NE(h_.app().auth.challenge, 0u);
+    send_signed(base_hello(h_.app().auth.challenge, false), counter);
+    h_.run_ms(2);
+    EXPECT_EQ(h_.app().auth.challenge, 0u) << "answered";
+  }
+  static protocol::Hello base_hello(uint32_t echo, bool answer_wanted) {
+    protocol::Hello hello{};
+    hello.role = protocol::NodeRole::kBaseStation;
+    hello.schema_hash = protocol::kSchemaHash;
+    hello.echo = echo;
+    hello.answer_wanted = answer_wanted;
+    return hello;
   }
 
   template <class Record>
@@ -76,7 +97,7 @@ class SignedRobot : public ::testing::Test {
 TEST_F(SignedRobot, SignedDriveMovesTheRobotAndTelemetryIsSignedAndCountsNothingRefused) {
   EXPECT_TRUE(h_.app().auth.enabled);
   EXPECT_TRUE(h_.app().auth.ready);
-  EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 300), 1, cmac_.key())));
+  EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 300), 2, cmac_.key())));
   EXPECT_EQ(h_.state(), AppState::kOffboard);
   const auto telemetry = h_.last_telemetry();
   ASSERT_TRUE(telemetry);
@@ -119,7 +140,7 @@ TEST_F(SignedRobot, RobotSignsWhatItSendsWithIncreasingCounters) {
 }
 
 TEST_F(SignedRobot, UnsignedCommandsAreRefusedButStopIsTaken) {
-  EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 1000), 1, cmac_.key())));
+  EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 1000), 2, cmac_.key())));
   h_.send(drive(-100.0f, 0.0f, 1000));
   h_.send(config(protocol::RobotMode::kIdle));
   h_.run_ms(5);
@@ -137,19 +158,19 @@ TEST_F(SignedRobot, ForgedDrivesMoveNothing) {
   auth::Key other = kKey;
   other[3] ^= 0x40;
   auth::HostCmac wrong(other);
-  EXPECT_FALSE(moves_after(signed_message(drive(100.0f, 0.0f, 300), 1, wrong.key()))) << "wrong key";
-  auto flipped = signed_message(drive(100.0f, 0.0f, 300), 2, cmac_.key());
+  EXPECT_FALSE(moves_after(signed_message(drive(100.0f, 0.0f, 300), 2, wrong.key()))) << "wrong key";
+  auto flipped = signed_message(drive(100.0f, 0.0f, 300), 3, cmac_.key());
   flipped[7] ^= 0x01;  // the speed
   fix_crc(&flipped);
   EXPECT_FALSE(moves_after(flipped)) << "flipped bit";
-  auto truncated = signed_message(drive(100.0f, 0.0f, 300), 3, cmac_.key());
+  auto truncated = signed_message(drive(100.0f, 0.0f, 300), 4, cmac_.key());
   truncated.erase(truncated.end() - 4, truncated.end() - 2);  // half the tag
   fix_crc(&truncated);
   EXPECT_FALSE(moves_after(truncated)) << "truncated tag";
   EXPECT_EQ(refused(), 3);
   EXPECT_EQ(h_.state(), AppState::kIdle);
   // The genuine one with a counter the forgeries used still works: they consumed nothing.
-  EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 300), 2, cmac_.key())));
+  EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 300), 3, cmac_.key())));
 }
 
 TEST_F(SignedRobot, ReplayedAndOldCountersAreRefusedReorderedOnesTaken) {
@@ -179,14 +200,43 @@ TEST_F(SignedRobot, AReplayAfterARebootIsStillRefusedAndTheRobotsCountersJumpFor
   EXPECT_FALSE(moves_after(signed_message(drive(100.0f, 0.0f, 100), 5001, cmac_.key())))
       << "within a step of the stored floor: could have been accepted before the reboot";
   EXPECT_EQ(refused(), 2);
-  // The base station jumps its counter by a step on the robot's HELLO; that is taken.
+  // The base station jumps its counter by a step on the robot's HELLO: its answer and what follows
+  // are taken.
+  answer_boot_hello(5000 + kAuthCounterStep + 1);
   EXPECT_TRUE(
-      moves_after(signed_message(drive(100.0f, 0.0f, 100), 5000 + kAuthCounterStep + 1, cmac_.key())));
+      moves_after(signed_message(drive(100.0f, 0.0f, 100), 5000 + kAuthCounterStep + 2, cmac_.key())));
+}
+
+TEST_F(SignedRobot, AfterABootCommandsWaitForTheAnswerToItsChallenge) {
+  h_.boot();
+  const uint32_t challenge = h_.app().auth.challenge;
+  ASSERT_NE(challenge, 0u);
+  const uint32_t later = 100 + kAuthCounterStep + 1;  // past the stored floor plus a step
+  // A command recorded while the robot was off is newer than its floor: refused until the handshake.
+  EXPECT_FALSE(moves_after(signed_message(drive(100.0f, 0.0f, 100), later, cmac_.key())));
+  EXPECT_EQ(refused(), 1);
+  // A HELLO that echoes an older counter (an answer from before the boot, replayed) answers nothing.
+  h_.clear_sent();
+  send_signed(base_hello(challenge - 1, true), later + 1);
+  h_.run_ms(2);
+  EXPECT_EQ(h_.app().auth.challenge, challenge);
+  const auto answers = h_.sent_of(MessageType::kHello);
+  ASSERT_EQ(answers.size(), 1u) << "a HELLO that asks is answered";
+  EXPECT_EQ(answers[0].message.body.hello.echo, later + 1);
+  EXPECT_TRUE(answers[0].message.body.hello.answer_wanted) << "still waiting for its own answer";
+  EXPECT_FALSE(moves_after(signed_message(drive(100.0f, 0.0f, 100), later + 2, cmac_.key())));
+  EXPECT_EQ(refused(), 2);
+  // The answer (a fresh counter, the challenge echoed): commands are taken.
+  send_signed(base_hello(challenge, false), later + 3);
+  h_.run_ms(2);
+  EXPECT_EQ(h_.app().auth.challenge, 0u);
+  EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 100), later + 4, cmac_.key())));
+  EXPECT_EQ(refused(), 2) << "the HELLOs were not refusals";
 }
 
 TEST_F(SignedRobot, BaseStationFloorIsStoredInStepsNotOnEveryFrame) {
   const uint32_t writes = h_.board().eeprom_writes();
-  for (uint32_t c = 1; c <= 20; ++c) send_signed(drive(10.0f, 0.0f, 100), c);
+  for (uint32_t c = 2; c <= 20; ++c) send_signed(drive(10.0f, 0.0f, 100), c);
   h_.run_ms(5);
   EXPECT_EQ(h_.board().eeprom_writes(), writes);
   send_signed(drive(10.0f, 0.0f, 100), kAuthCounterStep + 7);

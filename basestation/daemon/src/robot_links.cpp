@@ -101,16 +101,26 @@ void RobotLinks::sign(uint8_t* message, size_t* size, size_t capacity) {
 }
 
 bool RobotLinks::admit(RobotLink* robot, const protocol::XbeeFrame& frame,
-                       const protocol::MessageHeader& header) {
+                       const protocol::AnyMessage& message, bool* booted) {
+  const protocol::MessageHeader& header = message.header;
+  *booted = header.type == protocol::MessageType::kHello;
   // A robot's FRAGMENTs are unsigned (its whole message is signed); the daemon does not take them in.
   if (signing_ == nullptr || header.type == protocol::MessageType::kFragment) return true;
   uint32_t counter = 0;
   const auth::Verdict verdict =
       auth::message_verify(frame.data, frame.data_length, signing_->key(), &counter);
+  if (verdict == auth::Verdict::kOk && header.type == protocol::MessageType::kHello) {
+    return on_signed_hello(robot, message.body.hello, counter, booted);
+  }
+  if (verdict == auth::Verdict::kOk && !robot->auth_synced) {
+    // Its counters are unknown to this daemon (it started after the robot): a recorded message of
+    // the robot's would pass any window. Refused until the robot answers a challenge (receive()).
+    ++robot->auth_awaiting;
+    ++totals_.auth_awaiting;
+    return false;
+  }
   if (verdict == auth::Verdict::kOk && auth::replay_fresh(robot->auth_window, counter)) {
     auth::replay_accept(&robot->auth_window, counter);
-    // A robot that booted refuses our counters up to its stored floor plus a step: jump over it.
-    if (header.type == protocol::MessageType::kHello) signing_->robot_booted();
     return true;
   }
   if (robot->auth_refused++ == 0) {  // said once per robot, then counted (summary.json)
@@ -122,6 +132,61 @@ bool RobotLinks::admit(RobotLink* robot, const protocol::XbeeFrame& frame,
   }
   ++totals_.auth_refused;
   return false;
+}
+
+bool RobotLinks::on_signed_hello(RobotLink* robot, const protocol::Hello& hello, uint32_t counter,
+                                 bool* booted) {
+  const bool was_synced = robot->auth_synced;
+  const bool fresh = was_synced && auth::replay_fresh(robot->auth_window, counter);
+  // An echo of any HELLO of ours since the first challenge: made after that went out.
+  const bool answers_challenge = robot->auth_challenge != 0 && hello.echo >= robot->auth_challenge;
+  if (answers_challenge && !was_synced) {
+    // Its counter now is newer than any it had when the challenge went out: the window's floor.
+    auth::replay_window_init(&robot->auth_window, counter);
+    robot->auth_synced = true;
+    robot->auth_challenge = 0;
+  } else if (fresh) {
+    auth::replay_accept(&robot->auth_window, counter);
+    if (answers_challenge) robot->auth_challenge = 0;
+  }
+  if (hello.answer_wanted && (fresh || !was_synced)) {
+    // A robot asks only after a boot: it refuses our counters up to its stored floor plus a step,
+    // so jump over that first. A stale request (replayed) is answered only while its counters are
+    // unknown here: the answer costs air time, and then it is this daemon's own challenge as well.
+    if (fresh) signing_->robot_booted();
+    send_hello(robot, counter, !robot->auth_synced);
+  }
+  const bool taken = fresh || (answers_challenge && !was_synced);
+  // Configure the robot on a boot HELLO, and on the one that opens this daemon's session with it.
+  *booted = taken && (hello.echo == 0 || !was_synced);
+  if (!taken && was_synced) {
+    ++robot->auth_refused;  // a HELLO seen before
+    ++totals_.auth_refused;
+  } else if (!taken) {
+    ++robot->auth_awaiting;
+    ++totals_.auth_awaiting;
+  }
+  return taken;
+}
+
+void RobotLinks::send_hello(RobotLink* robot, uint32_t echo, bool answer_wanted) {
+  protocol::Hello hello{};  // the base station has no firmware version: zeros
+  hello.role = protocol::NodeRole::kBaseStation;
+  hello.schema_hash = protocol::kSchemaHash;
+  hello.max_robots = core::kMaxRobots;
+  hello.max_objects = core::kMaxObjects;
+  hello.echo = echo;
+  hello.answer_wanted = answer_wanted;
+  send(hello, robot, now_us_);
+  if (!answer_wanted) return;
+  if (robot->auth_challenge == 0) robot->auth_challenge = signing_->last_counter();
+  robot->auth_challenged_ms = now_ms_;
+  ++totals_.challenges_out;
+}
+
+void RobotLinks::challenge(RobotLink* robot) {
+  if (robot->auth_challenged_ms && now_ms_ - *robot->auth_challenged_ms < kChallengePeriodMs) return;
+  send_hello(robot, 0, true);
 }
 
 void RobotLinks::send_payload(const uint8_t* message, size_t size, const RobotLink* to, uint64_t now_us) {
@@ -161,6 +226,10 @@ void RobotLinks::take_in(std::span<const uint8_t> bytes, uint32_t now_ms, uint64
   now_ms_ = now_ms;
   now_us_ = now_us;
   protocol::xbee_parser_feed_bytes(&parser_, bytes.data(), bytes.size());
+  if (signing_ == nullptr) return;
+  for (RobotLink& robot : robots_) {
+    if (!robot.auth_synced) challenge(&robot);
+  }
 }
 
 void RobotLinks::on_frame(const uint8_t* data, uint16_t length) {
@@ -210,7 +279,8 @@ void RobotLinks::on_frame(const uint8_t* data, uint16_t length) {
     ++totals_.rx_rejected;  // a robot speaking under another's id: its EEPROM and ours disagree
     return;
   }
-  if (!admit(robot, frame, message.header)) return;
+  bool booted = false;
+  if (!admit(robot, frame, message, &booted)) return;
   ++robot->frames_in;
   robot->bytes_in += frame.data_length;
   robot->last_heard_ms = now_ms_;
@@ -218,10 +288,16 @@ void RobotLinks::on_frame(const uint8_t* data, uint16_t length) {
   switch (message.header.type) {
     case protocol::MessageType::kTelemetry:
       robot->telemetry = message.body.telemetry;
+      // The robot refused some of ours: it may have lost track of our counter (or waits for our
+      // answer to its challenge). A fresh HELLO carries the whole counter and asks for an answer.
+      if (signing_ != nullptr && robot->auth_rx_refused &&
+          *robot->auth_rx_refused != robot->telemetry->rx_refused)
+        challenge(robot);
+      robot->auth_rx_refused = robot->telemetry->rx_refused;
       break;
     case protocol::MessageType::kHello:
       robot->hello = message.body.hello;
-      ++robot->hello_count;
+      if (booted) ++robot->hello_count;
       break;
     case protocol::MessageType::kPong:
       if (message.body.pong.token <= now_ms_) robot->round_trip_ms = now_ms_ - message.body.pong.token;

@@ -52,6 +52,7 @@ nlohmann::json link_json(const ArenaSim& sim) {
                       {"lost_to_robot", air.lost_to_node},
                       // Signing: the robot's messages refused here, ours it refused (its TELEMETRY).
                       {"auth_refused_from_robot", link.auth_refused},
+                      {"auth_awaiting_from_robot", link.auth_awaiting},  // before its handshake
                       {"auth_refused_by_robot",
                        link.telemetry ? nlohmann::json(link.telemetry->rx_refused) : nlohmann::json(nullptr)},
                       {"last_heard_s", link.last_heard_ms ? nlohmann::json(*link.last_heard_ms / 1000.0)
@@ -68,6 +69,7 @@ nlohmann::json link_json(const ArenaSim& sim) {
       {"rx_rejected", totals.rx_rejected},
       {"signed_out", totals.signed_out},
       {"auth_refused", totals.auth_refused},
+      {"auth_awaiting", totals.auth_awaiting},
       {"air_packets", air.packets},
       {"air_payload_bytes", air.payload_bytes},
       {"air_busy_fraction",

@@ -209,6 +209,80 @@ TEST_F(SignedWorld, FramesReplayedFromASessionLogMoveNoRobotAlsoAfterAReboot) {
   EXPECT_TRUE(genuine_batch_moves()) << "the base station's next counter is past the rebooted robots' floor";
 }
 
+// Robot -> base station: a new daemon session knows none of the robots' counters, so it takes their
+// signed messages only after each robot answered its challenge (a HELLO echoing the daemon's fresh
+// counter). What was recorded in the session before is refused, before and after the handshake.
+TEST(SignedDaemonRestart, RobotMessagesRecordedInOneSessionAreRefusedInTheNext) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "signed_daemon_restart";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path counter_file = dir / "network.key.counter";
+  const std::filesystem::path log_path = dir / "first_session.slog";
+  std::filesystem::remove(counter_file);
+  std::filesystem::remove(log_path);
+  hil::SilWorld world(signed_world());
+  uint64_t now_ms = 0;
+  const auto run_ms = [&](RobotLinks& links, uint32_t ms) {
+    for (uint32_t i = 0; i < ms; ++i) {
+      world.advance_to_ms(++now_ms);
+      links.receive(static_cast<uint32_t>(now_ms), now_ms * 1000);
+    }
+  };
+  {
+    LinkSigning signing(kKey, counter_file);
+    hil::SessionLogWriter log(log_path);
+    RobotLinks first(world.radio(), &log, links_for_world());
+    first.set_signing(&signing);
+    run_ms(first, 2000);
+    for (const RobotLink& robot : first.robots()) {
+      EXPECT_TRUE(robot.auth_synced) << "robot " << int(robot.robot_id);
+      EXPECT_GE(robot.frames_in, 3u) << "HELLO and telemetry taken";
+    }
+    EXPECT_EQ(first.totals().auth_refused, 0u);
+  }
+  const hil::SessionLogContents log = hil::read_session_log(log_path);
+  ASSERT_TRUE(log.clean()) << log.summary();
+  std::vector<std::vector<uint8_t>> recorded;  // the robots' frames as the coordinator received them
+  for (const hil::SessionRecord& r : log.records) {
+    if (r.direction == hil::Direction::kFromRobot && r.robot_id != hil::kAnyRobot)
+      recorded.push_back(r.frame);
+  }
+  ASSERT_GE(recorded.size(), 6u);
+  const auto replay = [&](RobotLinks& links) {
+    for (const std::vector<uint8_t>& frame : recorded) {
+      links.take_in(frame, static_cast<uint32_t>(now_ms), now_ms * 1000);
+    }
+  };
+
+  // The daemon restarts while the robots are off: only the recording speaks.
+  for (size_t i = 0; i < world.robot_count(); ++i) world.power_off(i);
+  LinkSigning signing(kKey, counter_file);
+  RobotLinks second(world.radio(), nullptr, links_for_world());
+  second.set_signing(&signing);
+  run_ms(second, 10);
+  replay(second);
+  for (const RobotLink& robot : second.robots()) {
+    EXPECT_FALSE(robot.auth_synced) << "no recorded HELLO answers a challenge of this session";
+    EXPECT_EQ(robot.frames_in, 0u) << "robot " << int(robot.robot_id);
+    EXPECT_FALSE(robot.telemetry.has_value());
+    EXPECT_EQ(robot.hello_count, 0u);
+  }
+  EXPECT_EQ(second.totals().auth_awaiting, recorded.size()) << "every recorded message refused and counted";
+  EXPECT_EQ(second.totals().auth_refused, 0u);
+
+  // The robots come back: the handshake, then their messages are taken; the recording still is not.
+  for (size_t i = 0; i < world.robot_count(); ++i) world.power_on(i);
+  run_ms(second, 1500);
+  std::vector<uint64_t> taken;
+  for (const RobotLink& robot : second.robots()) {
+    EXPECT_TRUE(robot.auth_synced) << "robot " << int(robot.robot_id);
+    EXPECT_GE(robot.frames_in, 2u);
+    taken.push_back(robot.frames_in);
+  }
+  replay(second);
+  for (size_t i = 0; i < second.robots().size(); ++i) EXPECT_EQ(second.robots()[i].frames_in, taken[i]);
+  EXPECT_EQ(second.totals().auth_refused, recorded.size()) << "replayed: counters older than the handshake's";
+}
+
 TEST(SignedLinks, UnsignedRobotsAreRefusedAndSaidOncePerRobot) {
   hil::SilWorldSettings settings = signed_world();
   settings.signing_key.reset();  // robots not provisioned
@@ -268,7 +342,8 @@ TEST_P(SignedFunnel, CompletesAsWithoutSigning) {
   // air was busy 0.73 of the time instead of 0.52 and the formation broke once. With a radio that
   // has headroom (50 kbit/s) both runs are the same; that is what this test checks
   // (docs/protocol.md, "Signed messages", radio budget).
-  if (GetParam() == ControlMode::kOnboard) plain.sil.radio.throughput_bit_s = 50000.0;
+  // (With the handshake's few HELLOs at the start, 50 kbit/s was at the edge too: one break.)
+  if (GetParam() == ControlMode::kOnboard) plain.sil.radio.throughput_bit_s = 60000.0;
   DaemonConfig with_signing = plain;
   with_signing.signing = SigningSettings{key.string(), (dir / "network.key.counter").string()};
   const auto unsigned_run = testing::run_until_done(plain);
@@ -282,10 +357,13 @@ TEST_P(SignedFunnel, CompletesAsWithoutSigning) {
   for (size_t i = 0; i < signed_run->robots().size(); ++i) {
     const firmware::App& app = signed_run->sil().firmware(i)->app();
     EXPECT_TRUE(app.auth.enabled && app.auth.ready) << "robot " << i;
-    EXPECT_EQ(app.counters.rx_refused, 0) << "robot " << i;
+    // Only the broadcasts that went out before the robot's handshake (a SENSE or two at the start).
+    EXPECT_LE(app.counters.rx_refused, 3) << "robot " << i;
+    EXPECT_EQ(app.auth.challenge, 0u) << "robot " << i << " took the base station's answer";
   }
   const LinkTotals& totals = signed_run->base_station().links().totals();
   EXPECT_EQ(totals.auth_refused, 0u);
+  EXPECT_LE(totals.auth_awaiting, 3u * signed_run->robots().size()) << "refused only before the handshakes";
   EXPECT_EQ(totals.rx_rejected, 0u);
   EXPECT_GT(totals.signed_out, 100u);
   EXPECT_TRUE(std::filesystem::exists(dir / "network.key.counter")) << "the counter survives the run";

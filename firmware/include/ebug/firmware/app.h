@@ -115,6 +115,7 @@ struct AppCounters {
 };
 
 // The radio signing (app_auth.cpp; docs/protocol.md, "Signed messages").
+constexpr uint32_t kAuthUnsynced = 0xFFFFFFFFu;  // AppAuth::challenge before the boot HELLO: no counter
 struct AppAuth {
   bool enabled;  // the EEPROM key block turns signing on
   bool ready;    // and there is a key, valid counters and an AES engine: commands can be verified
@@ -123,7 +124,10 @@ struct AppAuth {
   auth::ReplayWindow base_station;         // counters of the base station's messages
   uint32_t peer_newest[core::kMaxRobots];  // newest PEER counter of each robot (0: none since boot)
   uint32_t tx_counter;                     // the last counter this robot signed with
-  AuthCounters stored;                     // what the EEPROM holds
+  // The counter of this robot's first HELLO since boot: the base station must echo it (or a later
+  // HELLO's) before the robot takes its signed commands (0: answered; kAuthUnsynced: none sent yet).
+  uint32_t challenge;
+  AuthCounters stored;  // what the EEPROM holds
   uint8_t next_slot;
 };
 

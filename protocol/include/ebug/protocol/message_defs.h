@@ -33,6 +33,8 @@
 #define EBUG_RECORD_CoreShape(F, A) A(CoreFpSpec, fp_count, fps, core::kMaxFps)
 
 // --- protocol records -------------------------------------------------------------------------------
+// HELLO is also the signing handshake (docs/protocol.md, "Signed messages"): `echo` is the counter of
+// the signed HELLO this one answers (0: none), `answer_wanted` asks the receiver for a HELLO back.
 #define EBUG_RECORD_Hello(F, A) \
   F(U8, firmware_major)         \
   F(U8, firmware_minor)         \
@@ -40,7 +42,9 @@
   F(NodeRoleU8, role)           \
   F(U16, schema_hash)           \
   F(U8, max_robots)             \
-  F(U8, max_objects)
+  F(U8, max_objects)            \
+  F(U32, echo)                  \
+  F(Bool, answer_wanted)
 
 #define EBUG_RECORD_Ping(F, A) F(U32, token)
 

@@ -47,6 +47,16 @@ struct RobotLink {
   // and the counters accepted from it. What the robot refused of ours is its TELEMETRY rx_refused.
   uint64_t auth_refused = 0;
   auth::ReplayWindow auth_window{0, 0xFFFFu};
+  // The handshake (docs/protocol.md, "Signed messages"): this daemon knows no counter of the robot
+  // until the robot's signed HELLO echoed a challenge of this daemon's; until then its signed
+  // messages are refused and counted here (not in auth_refused).
+  bool auth_synced = false;
+  // The counter of the first HELLO that asked it for an answer since it was last answered (0: none):
+  // the robot's echo of it, or of any later HELLO of ours, proves its HELLO is no older.
+  uint32_t auth_challenge = 0;
+  uint64_t auth_awaiting = 0;
+  std::optional<uint32_t> auth_challenged_ms;  // when that HELLO went out (one a second at most)
+  std::optional<uint16_t> auth_rx_refused;     // the rx_refused of its latest TELEMETRY
 };
 
 struct LinkTotals {
@@ -60,6 +70,8 @@ struct LinkTotals {
   uint64_t fragmented = 0;         // messages that went out as FRAGMENTs
   uint64_t auth_refused = 0;       // robots' messages refused by the signing check
   uint64_t signed_out = 0;         // messages signed before they went out
+  uint64_t auth_awaiting = 0;      // robots' signed messages refused before their handshake
+  uint64_t challenges_out = 0;     // HELLOs that asked a robot for an answer
 };
 
 class RobotLinks {
@@ -125,10 +137,18 @@ class RobotLinks {
       sign(message, &size, sizeof message);
     send_payload(message, size, to, now_us);
   }
+  static constexpr uint32_t kChallengePeriodMs = 1000;
   static constexpr size_t kMaxMessageBytes = 512;  // the largest SENSE is 311 bytes (319 signed)
   void sign(uint8_t* message, size_t* size, size_t capacity);
-  // False when signing is on and the robot's message fails the check (counted).
-  bool admit(RobotLink* robot, const protocol::XbeeFrame& frame, const protocol::MessageHeader& header);
+  // False when signing is on and the robot's message fails the check (counted). *booted: it is a
+  // HELLO that says the robot booted (or the first of this daemon's session), which configures it.
+  bool admit(RobotLink* robot, const protocol::XbeeFrame& frame, const protocol::AnyMessage& message,
+             bool* booted);
+  bool on_signed_hello(RobotLink* robot, const protocol::Hello& hello, uint32_t counter, bool* booted);
+  // A signed HELLO to `robot` echoing `echo`; with `answer_wanted` it is a challenge (at most one a
+  // second to a robot unless `answer_wanted` answers the robot's own).
+  void send_hello(RobotLink* robot, uint32_t echo, bool answer_wanted);
+  void challenge(RobotLink* robot);
   void send_payload(const uint8_t* message, size_t size, const RobotLink* to, uint64_t now_us);
   void send_frame(const uint8_t* payload, size_t size, const RobotLink* to, uint8_t retries_left);
   void on_frame(const uint8_t* data, uint16_t length);
