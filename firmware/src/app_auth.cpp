@@ -24,6 +24,7 @@ bool needs_signature(protocol::MessageType type) {
     case protocol::MessageType::kGoal:
     case protocol::MessageType::kParamSet:
     case protocol::MessageType::kParamBlock:
+    case protocol::MessageType::kCounterFloors:
       return true;
     default:
       return false;
@@ -125,13 +126,21 @@ bool app_auth_admit(App* app, const uint8_t* bytes, size_t length, const protoco
     return true;
   }
   if (header.sender_id < core::kMaxRobots) {
-    // PEER broadcasts are not retried by the radio, so a robot's arrive in order: newest only.
+    // PEER broadcasts are not retried by the radio, so a robot's arrive in order: newest only. None
+    // before the base station's COUNTER_FLOORS gave a floor (0 since boot): a recorded PEER would pass.
     uint32_t& newest = a.peer_newest[header.sender_id];
-    if (counter <= newest) return refuse(app);
+    if (newest == 0 || counter <= newest) return refuse(app);
     newest = counter;
     return true;
   }
   return refuse(app);
+}
+
+void app_auth_take_floors(App* app, const protocol::CounterFloors& floors) {
+  for (uint8_t i = 0; i < floors.count; ++i) {
+    uint32_t& newest = app->auth.peer_newest[floors.floors[i].robot_id];
+    if (floors.floors[i].counter > newest) newest = floors.floors[i].counter;
+  }
 }
 
 void app_auth_sent_hello(App* app) {

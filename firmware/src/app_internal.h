@@ -50,6 +50,8 @@ void app_auth_init(App* app);
 // False (and counted in rx_refused) when `bytes`, which passed message_check, must not be acted on:
 // signing is on and its tag is bad, its counter not newer, or it is unsigned and needs a signature.
 bool app_auth_admit(App* app, const uint8_t* bytes, size_t length, const protocol::MessageHeader& header);
+// COUNTER_FLOORS (signed, from the base station): raises each robot's PEER floor.
+void app_auth_take_floors(App* app, const protocol::CounterFloors& floors);
 // After a HELLO went out signed: the first since boot is the challenge the base station must answer.
 void app_auth_sent_hello(App* app);
 // Signs an encoded message in place when signing is on (capacity must hold 8 more bytes).

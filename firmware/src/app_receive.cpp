@@ -135,6 +135,7 @@ void handle_message(App* app, const uint8_t* bytes, size_t length, bool reassemb
     protocol::ParamSet set;
     protocol::ParamBlock block;
     protocol::Fragment fragment;
+    protocol::CounterFloors floors;
   } scratch;
   switch (header.type) {
     case protocol::MessageType::kDrive: {
@@ -193,6 +194,11 @@ void handle_message(App* app, const uint8_t* bytes, size_t length, bool reassemb
     case protocol::MessageType::kGoal: {
       protocol::Goal& goal = scratch.goal;
       if (decode(app, bytes, length, &goal)) app_set_goal(app, goal);
+      break;
+    }
+    case protocol::MessageType::kCounterFloors: {
+      protocol::CounterFloors& floors = scratch.floors;
+      if (decode(app, bytes, length, &floors)) app_auth_take_floors(app, floors);
       break;
     }
     case protocol::MessageType::kParamGet: {

@@ -234,6 +234,43 @@ TEST_F(SignedRobot, AfterABootCommandsWaitForTheAnswerToItsChallenge) {
   EXPECT_EQ(refused(), 2) << "the HELLOs were not refusals";
 }
 
+TEST_F(SignedRobot, PeerIsTakenOnlyAboveTheFloorTheBaseStationGave) {
+  constexpr uint8_t kOther = 5;
+  protocol::CorePeerMessageList list{};
+  list.count = 1;
+  list.items[0].kind = static_cast<core::PeerKind>(1);
+  list.items[0].sender_id = kOther;
+  list.items[0].subject_id = core::kNoRobot;
+  list.items[0].fp_index = core::kNoFp;
+  const auto recorded = signed_message(list, 700, cmac_.key(), kOther);
+  send(recorded);
+  h_.run_ms(2);
+  EXPECT_EQ(refused(), 1) << "no floor since boot: a PEER recorded before could pass, so none does";
+  EXPECT_EQ(h_.app().inbox.count, 0);
+  protocol::CounterFloors floors{};
+  floors.count = 1;
+  floors.floors[0].robot_id = kOther;
+  floors.floors[0].counter = 800;
+  h_.send(floors);  // unsigned: refused, floors are commands
+  h_.run_ms(2);
+  EXPECT_EQ(refused(), 2);
+  EXPECT_EQ(h_.app().auth.peer_newest[kOther], 0u);
+  send_signed(floors, 2);
+  h_.run_ms(2);
+  EXPECT_EQ(h_.app().auth.peer_newest[kOther], 800u);
+  send(recorded);
+  h_.run_ms(2);
+  EXPECT_EQ(refused(), 3) << "below the floor";
+  send(signed_message(list, 801, cmac_.key(), kOther));
+  h_.run_ms(2);
+  EXPECT_EQ(refused(), 3);
+  EXPECT_EQ(h_.app().inbox.count, 1) << "taken";
+  floors.floors[0].counter = 600;
+  send_signed(floors, 3);
+  h_.run_ms(2);
+  EXPECT_EQ(h_.app().auth.peer_newest[kOther], 801u) << "a floor never moves back";
+}
+
 TEST_F(SignedRobot, BaseStationFloorIsStoredInStepsNotOnEveryFrame) {
   const uint32_t writes = h_.board().eeprom_writes();
   for (uint32_t c = 2; c <= 20; ++c) send_signed(drive(10.0f, 0.0f, 100), c);

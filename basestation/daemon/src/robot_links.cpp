@@ -145,6 +145,7 @@ bool RobotLinks::on_signed_hello(RobotLink* robot, const protocol::Hello& hello,
     auth::replay_window_init(&robot->auth_window, counter);
     robot->auth_synced = true;
     robot->auth_challenge = 0;
+    send_counter_floors(nullptr);  // the other robots may take its PEER from now on
   } else if (fresh) {
     auth::replay_accept(&robot->auth_window, counter);
     if (answers_challenge) robot->auth_challenge = 0;
@@ -155,6 +156,7 @@ bool RobotLinks::on_signed_hello(RobotLink* robot, const protocol::Hello& hello,
     // unknown here: the answer costs air time, and then it is this daemon's own challenge as well.
     if (fresh) signing_->robot_booted();
     send_hello(robot, counter, !robot->auth_synced);
+    send_counter_floors(robot);  // right behind the answer: its PEER windows are closed until then
   }
   const bool taken = fresh || (answers_challenge && !was_synced);
   // Configure the robot on a boot HELLO, and on the one that opens this daemon's session with it.
@@ -182,6 +184,19 @@ void RobotLinks::send_hello(RobotLink* robot, uint32_t echo, bool answer_wanted)
   if (robot->auth_challenge == 0) robot->auth_challenge = signing_->last_counter();
   robot->auth_challenged_ms = now_ms_;
   ++totals_.challenges_out;
+}
+
+void RobotLinks::send_counter_floors(const RobotLink* to) {
+  protocol::CounterFloors floors{};
+  for (const RobotLink& robot : robots_) {
+    if (!robot.auth_synced || floors.count == core::kMaxRobots) continue;
+    floors.floors[floors.count].robot_id = robot.robot_id;
+    floors.floors[floors.count].counter = robot.auth_window.newest;
+    ++floors.count;
+  }
+  if (floors.count == 0) return;
+  send(floors, to, now_us_);
+  ++totals_.counter_floors_out;
 }
 
 void RobotLinks::challenge(RobotLink* robot) {
@@ -229,6 +244,10 @@ void RobotLinks::take_in(std::span<const uint8_t> bytes, uint32_t now_ms, uint64
   if (signing_ == nullptr) return;
   for (RobotLink& robot : robots_) {
     if (!robot.auth_synced) challenge(&robot);
+  }
+  if (!floors_sent_ms_ || now_ms_ - *floors_sent_ms_ >= kCounterFloorsPeriodMs) {
+    floors_sent_ms_ = now_ms_;
+    send_counter_floors(nullptr);
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <vector>
 
 #include "arena_runs.h"
@@ -374,6 +375,96 @@ INSTANTIATE_TEST_SUITE_P(Signing, SignedFunnel,
                          [](const ::testing::TestParamInfo<ControlMode>& mode) {
                            return std::string(control_mode_option_name(mode.param));
                          });
+
+// The RF data of an escaped API frame as a session log keeps it (empty when it is none).
+std::vector<uint8_t> rf_data_of(const std::vector<uint8_t>& escaped) {
+  std::vector<uint8_t> data;
+  protocol::XbeeParser parser{};
+  protocol::xbee_parser_init(
+      &parser, protocol::ApiMode::kEscaped,
+      [](void* context, const uint8_t* bytes, uint16_t length) {
+        protocol::XbeeFrame frame;
+        if (protocol::frame_decode(bytes, length, &frame) != protocol::Error::kOk) return;
+        static_cast<std::vector<uint8_t>*>(context)->assign(frame.data, frame.data + frame.data_length);
+      },
+      nullptr, &data);
+  protocol::xbee_parser_feed_bytes(&parser, escaped.data(), escaped.size());
+  return data;
+}
+
+// PEER between robots after a reboot: the rebooted robot's PEER windows are closed until the base
+// station's COUNTER_FLOORS (signed, after the robot's handshake) give each sender's newest counter,
+// so a PEER recorded earlier in the run is refused, before the floors and after; the formation
+// still reaches the funnel's end with the robot back in it.
+TEST(SignedPeer, ARecordedPeerIsRefusedByARebootedRobotAndTheFormationStillRuns) {
+  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / "signed_peer_reboot";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path key = dir / "network.key";
+  std::ofstream(key) << "2b7e151628aed2a6abf7158809cf4f3c\n";
+  std::filesystem::permissions(key, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  std::filesystem::remove(dir / "network.key.counter");
+  const std::filesystem::path log_path = dir / "run.slog";
+  std::filesystem::remove(log_path);
+  DaemonConfig config = testing::funnel(core::ShapeKind::kWedge, 40.0, ControlMode::kOnboard);
+  config.sil.radio.throughput_bit_s = 60000.0;
+  config.signing = SigningSettings{key.string(), (dir / "network.key.counter").string()};
+  const auto sim = testing::start_run(config, log_path);
+  const auto run_to = [&](uint32_t ms) {
+    while (sim->now_ms() < ms && !sim->done()) EXPECT_EQ(sim->step(), 0);
+  };
+  run_to(8000);
+  constexpr size_t kRebooted = 1;
+  const uint8_t rebooted_id = sim->robots()[kRebooted].robot_id;
+  std::vector<std::vector<uint8_t>> peers;  // the other robots' PEERs so far, as an eavesdropper keeps them
+  std::set<uint8_t> senders;
+  for (const hil::SessionRecord& r : hil::read_session_log(log_path).records) {
+    if (r.direction != hil::Direction::kFromRobot || r.robot_id == rebooted_id) continue;
+    std::vector<uint8_t> data = rf_data_of(r.frame);
+    if (data.size() > 2 && (data[1] & 0x7F) == static_cast<uint8_t>(protocol::MessageType::kPeer)) {
+      senders.insert(data[2]);
+      peers.push_back(std::move(data));
+    }
+  }
+  ASSERT_GE(peers.size(), 4u) << "the formation runs onboard: robots talk by PEER";
+  const int replayed = static_cast<int>(peers.size());
+  const auto replay = [&] {
+    for (const std::vector<uint8_t>& payload : peers) {
+      protocol::XbeeFrame frame = protocol::frame_make(protocol::FrameType::kZbTxRequest);
+      frame.address64 = protocol::address64_broadcast();
+      frame.address16 = protocol::kAddress16Unknown;
+      frame.data = payload.data();
+      frame.data_length = static_cast<uint16_t>(payload.size());
+      uint8_t out[protocol::kMaxEncodedFrameBytes];
+      size_t size = 0;
+      ASSERT_EQ(protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof out, &size),
+                protocol::Error::kOk);
+      sim->sil().radio().write(std::span<const uint8_t>(out, size));
+      run_to(sim->now_ms() + 5);
+    }
+  };
+  const auto app = [&]() -> const firmware::App& { return sim->sil().firmware(kRebooted)->app(); };
+
+  sim->sil().power_off(kRebooted);
+  run_to(sim->now_ms() + 50);
+  sim->sil().power_on(kRebooted);
+  run_to(sim->now_ms() + 2);
+  for (uint8_t id : senders) EXPECT_EQ(app().auth.peer_newest[id], 0u) << "no floor yet for " << int(id);
+  const uint16_t before = app().counters.rx_refused;
+  replay();
+  EXPECT_GE(app().counters.rx_refused - before, replayed) << "refused before the floors came";
+  run_to(sim->now_ms() + 1500);  // handshake, COUNTER_FLOORS
+  EXPECT_EQ(app().auth.challenge, 0u) << "the base station answered its boot HELLO";
+  for (uint8_t id : senders) EXPECT_GT(app().auth.peer_newest[id], 0u) << "a floor for robot " << int(id);
+  const uint16_t after_floors = app().counters.rx_refused;
+  replay();
+  EXPECT_EQ(app().counters.rx_refused - after_floors, replayed) << "refused after the floors: below them";
+
+  run_to(UINT32_MAX);
+  ASSERT_TRUE(sim->formation().leader_exit_s.has_value()) << "the formation still reached the end";
+  EXPECT_EQ(app().state, protocol::RobotMode::kOnboard) << "the rebooted robot is back in it";
+  EXPECT_GT(sim->base_station().links().totals().counter_floors_out, 10u);
+  EXPECT_EQ(sim->base_station().links().totals().auth_refused, 0u);
+}
 
 }  // namespace
 }  // namespace ebug::basestation::daemon

@@ -122,7 +122,7 @@ struct AppAuth {
   uint8_t key[auth::kKeyBytes];
   auth::CmacKey cmac;
   auth::ReplayWindow base_station;         // counters of the base station's messages
-  uint32_t peer_newest[core::kMaxRobots];  // newest PEER counter of each robot (0: none since boot)
+  uint32_t peer_newest[core::kMaxRobots];  // newest PEER counter of each robot (0: no floor since boot)
   uint32_t tx_counter;                     // the last counter this robot signed with
   // The counter of this robot's first HELLO since boot: the base station must echo it (or a later
   // HELLO's) before the robot takes its signed commands (0: answered; kAuthUnsynced: none sent yet).

@@ -107,6 +107,14 @@
   F(AngleQ15, heading_rad)     \
   F(SpeedMmS, speed_mm_s)
 
+// The base station's word on each robot's newest signed counter it verified, so that a robot that
+// booted takes a robot's PEER only above it (docs/protocol.md, "Signed messages").
+#define EBUG_RECORD_CounterFloor(F, A) \
+  F(RobotId, robot_id)                 \
+  F(U32, counter)
+
+#define EBUG_RECORD_CounterFloors(F, A) A(CounterFloor, count, floors, core::kMaxRobots)
+
 #define EBUG_RECORD_ParamGet(F, A) F(ParamKeyU8, id)
 
 #define EBUG_RECORD_ParamSet(F, A) \
@@ -171,6 +179,8 @@
   R(FormationShape)              \
   R(Config)                      \
   R(Goal)                        \
+  R(CounterFloor)                \
+  R(CounterFloors)               \
   R(ParamGet)                    \
   R(ParamSet)                    \
   R(ParamValue)                  \
@@ -202,6 +212,7 @@
   M(0x40, FormationShape, FormationShape, formation_shape) \
   M(0x41, Config, Config, config)                          \
   M(0x42, Goal, Goal, goal)                                \
+  M(0x43, CounterFloors, CounterFloors, counter_floors)    \
   M(0x50, ParamGet, ParamGet, param_get)                   \
   M(0x51, ParamSet, ParamSet, param_set)                   \
   M(0x52, ParamValue, ParamValue, param_value)             \

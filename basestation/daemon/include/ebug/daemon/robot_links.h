@@ -64,14 +64,15 @@ struct LinkTotals {
   uint64_t bytes_out = 0;   // their RF payload bytes
   uint64_t frames_in = 0;   // receive frames from the coordinator, any sender
   uint64_t bytes_in = 0;
-  uint64_t tx_failures = 0;        // TX status other than success
-  uint64_t rx_rejected = 0;        // frames or messages that failed their checks, or from unknown senders
-  uint64_t schema_mismatches = 0;  // HELLOs with another schema hash
-  uint64_t fragmented = 0;         // messages that went out as FRAGMENTs
-  uint64_t auth_refused = 0;       // robots' messages refused by the signing check
-  uint64_t signed_out = 0;         // messages signed before they went out
-  uint64_t auth_awaiting = 0;      // robots' signed messages refused before their handshake
-  uint64_t challenges_out = 0;     // HELLOs that asked a robot for an answer
+  uint64_t tx_failures = 0;         // TX status other than success
+  uint64_t rx_rejected = 0;         // frames or messages that failed their checks, or from unknown senders
+  uint64_t schema_mismatches = 0;   // HELLOs with another schema hash
+  uint64_t fragmented = 0;          // messages that went out as FRAGMENTs
+  uint64_t auth_refused = 0;        // robots' messages refused by the signing check
+  uint64_t signed_out = 0;          // messages signed before they went out
+  uint64_t auth_awaiting = 0;       // robots' signed messages refused before their handshake
+  uint64_t challenges_out = 0;      // HELLOs that asked a robot for an answer
+  uint64_t counter_floors_out = 0;  // COUNTER_FLOORS sent (broadcast once a second, and after a boot)
 };
 
 class RobotLinks {
@@ -138,6 +139,8 @@ class RobotLinks {
     send_payload(message, size, to, now_us);
   }
   static constexpr uint32_t kChallengePeriodMs = 1000;
+  static constexpr uint32_t kCounterFloorsPeriodMs = 1000;
+  std::optional<uint32_t> floors_sent_ms_;
   static constexpr size_t kMaxMessageBytes = 512;  // the largest SENSE is 311 bytes (319 signed)
   void sign(uint8_t* message, size_t* size, size_t capacity);
   // False when signing is on and the robot's message fails the check (counted). *booted: it is a
@@ -149,6 +152,9 @@ class RobotLinks {
   // second to a robot unless `answer_wanted` answers the robot's own).
   void send_hello(RobotLink* robot, uint32_t echo, bool answer_wanted);
   void challenge(RobotLink* robot);
+  // COUNTER_FLOORS: the newest counter verified of every robot whose handshake is done, to `to` (null:
+  // broadcast). A robot that booted takes PEER from another only above that robot's floor.
+  void send_counter_floors(const RobotLink* to);
   void send_payload(const uint8_t* message, size_t size, const RobotLink* to, uint64_t now_us);
   void send_frame(const uint8_t* payload, size_t size, const RobotLink* to, uint8_t retries_left);
   void on_frame(const uint8_t* data, uint16_t length);
