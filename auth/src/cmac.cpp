@@ -40,21 +40,29 @@ void cmac_k2(const CmacKey& key, uint8_t k2[kBlockBytes]) {
 }
 
 void cmac_compute(const CmacKey& key, const uint8_t* message, size_t length, uint8_t mac[kBlockBytes]) {
+  cmac_compute2(key, message, length, nullptr, 0, mac);
+}
+
+void cmac_compute2(const CmacKey& key, const uint8_t* first, size_t first_length, const uint8_t* second,
+                   size_t second_length, uint8_t mac[kBlockBytes]) {
   // Every block but the last goes through the chain as it is; the last is XORed with K1 when it is
-  // whole, or padded (10..0) and XORed with K2 when it is not (or the message is empty).
+  // whole, or padded (10..0) and XORed with K2 when it is not (or the message is empty). The bytes
+  // are taken one at a time so that the two parts need not be contiguous.
   memset(mac, 0, kBlockBytes);
-  while (length > kBlockBytes) {
-    xor_into(mac, message, kBlockBytes);
-    key.cipher.encrypt(key.cipher.context, mac);
-    message += kBlockBytes;
-    length -= kBlockBytes;
+  const size_t length = first_length + second_length;
+  uint8_t fill = 0;
+  for (size_t i = 0; i < length; ++i) {
+    if (fill == kBlockBytes) {
+      key.cipher.encrypt(key.cipher.context, mac);
+      fill = 0;
+    }
+    mac[fill] = static_cast<uint8_t>(mac[fill] ^ (i < first_length ? first[i] : second[i - first_length]));
+    ++fill;
   }
-  const uint8_t rest = static_cast<uint8_t>(length);
-  xor_into(mac, message, rest);
-  if (rest == kBlockBytes) {
+  if (fill == kBlockBytes) {
     xor_into(mac, key.k1, kBlockBytes);
   } else {
-    mac[rest] = static_cast<uint8_t>(mac[rest] ^ 0x80u);
+    mac[fill] = static_cast<uint8_t>(mac[fill] ^ 0x80u);
     uint8_t k2[kBlockBytes];
     cmac_k2(key, k2);
     xor_into(mac, k2, kBlockBytes);

@@ -111,10 +111,14 @@ bool app_auth_admit(App* app, const uint8_t* bytes, size_t length, const protoco
   if (!a.enabled) return true;
   const bool is_signed = protocol::message_signed(bytes);
   if (!is_signed) return !needs_signature(header.type) || refuse(app);
+  const bool from_base_station = header.sender_id == protocol::kBaseStationId;
+  if (!a.ready || (!from_base_station && header.sender_id >= core::kMaxRobots)) return refuse(app);
+  // A counter sent as its low 16 bits is the one nearest the sender's newest accepted.
+  const uint32_t reference = from_base_station ? a.base_station.newest : a.peer_newest[header.sender_id];
   uint32_t counter = 0;
-  if (!a.ready || auth::message_verify(bytes, length, a.cmac, &counter) != auth::Verdict::kOk)
+  if (auth::message_verify(bytes, length, a.cmac, reference, &counter) != auth::Verdict::kOk)
     return refuse(app);
-  if (header.sender_id == protocol::kBaseStationId) {
+  if (from_base_station) {
     if (header.type == protocol::MessageType::kHello) {
       on_base_station_hello(app, bytes, length, counter);
       return false;  // handled (not refused)
@@ -125,15 +129,12 @@ bool app_auth_admit(App* app, const uint8_t* bytes, size_t length, const protoco
     accept_base_station(app, counter);
     return true;
   }
-  if (header.sender_id < core::kMaxRobots) {
-    // PEER broadcasts are not retried by the radio, so a robot's arrive in order: newest only. None
-    // before the base station's COUNTER_FLOORS gave a floor (0 since boot): a recorded PEER would pass.
-    uint32_t& newest = a.peer_newest[header.sender_id];
-    if (newest == 0 || counter <= newest) return refuse(app);
-    newest = counter;
-    return true;
-  }
-  return refuse(app);
+  // PEER broadcasts are not retried by the radio, so a robot's arrive in order: newest only. None
+  // before the base station's COUNTER_FLOORS gave a floor (0 since boot): a recorded PEER would pass.
+  uint32_t& newest = a.peer_newest[header.sender_id];
+  if (newest == 0 || counter <= newest) return refuse(app);
+  newest = counter;
+  return true;
 }
 
 void app_auth_take_floors(App* app, const protocol::CounterFloors& floors) {

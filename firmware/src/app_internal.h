@@ -54,7 +54,7 @@ bool app_auth_admit(App* app, const uint8_t* bytes, size_t length, const protoco
 void app_auth_take_floors(App* app, const protocol::CounterFloors& floors);
 // After a HELLO went out signed: the first since boot is the challenge the base station must answer.
 void app_auth_sent_hello(App* app);
-// Signs an encoded message in place when signing is on (capacity must hold 8 more bytes).
+// Signs an encoded message in place when signing is on (capacity must hold its trailer, <= 8 bytes).
 protocol::Error app_auth_sign(App* app, uint8_t* message, size_t* size, size_t capacity);
 
 // Encodes any message body with this robot's id and the next sequence number (signed when signing

@@ -28,7 +28,8 @@ const MessageRecord kMessageRecords[] EBUG_FLASH = {
 
 Error decode_body(const uint8_t* bytes, size_t length, uint8_t record, void* body) {
   memset(body, 0, layout_record_size(kMessageSetOps.op, record));
-  const size_t trailer = message_signed(bytes) ? kMessageOverhead + kMessageSignatureSize : kMessageOverhead;
+  const size_t trailer =
+      message_signed(bytes) ? kMessageOverhead + message_signature_size(bytes[1]) : kMessageOverhead;
   ByteReader r(bytes + kMessageHeaderSize, length - trailer, Error::kMessageTooShort);
   layout_read(r, kMessageSetOps.op, record, body);
   if (!r.ok()) {
@@ -98,7 +99,9 @@ Error message_check(const uint8_t* bytes, size_t length, MessageHeader* header) 
   header->sender_id = bytes[2];
   header->sequence = bytes[3];
   header->schema_hash = static_cast<uint16_t>(bytes[4] | (bytes[5] << 8));
-  if (length < (message_signed(bytes) ? kMessageOverhead + kMessageSignatureSize : kMessageOverhead)) {
+  const size_t least =
+      message_signed(bytes) ? kMessageOverhead + message_signature_size(bytes[1]) : kMessageOverhead;
+  if (length < least) {
     return Error::kMessageTooShort;
   }
   const size_t crc_at = length - kMessageCrcSize;

@@ -68,18 +68,22 @@ void add_signature(const XbeeFrame& frame, const MessageHeader& header, Json* me
                    std::vector<std::string>* errors) {
   const bool is_signed = message_signed(frame.data);
   uint32_t counter = 0;
-  if (is_signed) {
-    const size_t at = frame.data_length - kMessageCrcSize - kMessageSignatureSize;
-    counter = static_cast<uint32_t>(frame.data[at]) | static_cast<uint32_t>(frame.data[at + 1]) << 8 |
-              static_cast<uint32_t>(frame.data[at + 2]) << 16 |
-              static_cast<uint32_t>(frame.data[at + 3]) << 24;
-    (*message)["counter"] = counter;
-  }
-  if (auth == nullptr || auth->key == nullptr) return;
-  auth::Verdict verdict = auth::message_verify(frame.data, frame.data_length, *auth->key, &counter);
+  const uint8_t counter_size = message_counter_size(frame.data[1]);
+  const size_t at = frame.data_length - kMessageCrcSize - kMessageTagSize - counter_size;
+  // The wire holds the whole counter (HELLO) or its low 16 bits; with a key the rest comes from the
+  // sender's newest in this stream (before any, counters below 32768).
+  for (uint8_t i = 0; is_signed && i < counter_size; ++i)
+    counter |= static_cast<uint32_t>(frame.data[at + i]) << (8 * i);
+  const bool verifying = auth != nullptr && auth->key != nullptr;
+  if (is_signed && !verifying)
+    (*message)[counter_size == kMessageCounterSize ? "counter" : "counter_low16"] = counter;
+  if (!verifying) return;
+  auto [window, fresh_sender] = auth->windows.try_emplace(header.sender_id);
+  if (fresh_sender) auth::replay_window_init(&window->second, 0);
+  auth::Verdict verdict =
+      auth::message_verify(frame.data, frame.data_length, *auth->key, window->second.newest, &counter);
+  if (is_signed) (*message)["counter"] = counter;
   if (verdict == auth::Verdict::kOk) {
-    auto [window, fresh_sender] = auth->windows.try_emplace(header.sender_id);
-    if (fresh_sender) auth::replay_window_init(&window->second, 0);
     if (auth::replay_fresh(window->second, counter)) {
       auth::replay_accept(&window->second, counter);
     } else {

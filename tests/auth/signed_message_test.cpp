@@ -40,7 +40,7 @@ std::vector<uint8_t> signed_batch(const CmacKey& key, uint32_t counter, uint8_t 
             Error::kOk);
   size_t signed_size = 0;
   EXPECT_EQ(message_sign(message.data(), size, message.size(), counter, key, &signed_size), Error::kOk);
-  EXPECT_EQ(signed_size, size + protocol::kMessageSignatureSize);
+  EXPECT_EQ(signed_size, size + protocol::kMessageShortCounterSize + protocol::kMessageTagSize);
   message.resize(signed_size);
   return message;
 }
@@ -61,10 +61,11 @@ TEST(SignedMessage, RoundTripDecodesTheSameBodyAndCounter) {
   EXPECT_EQ(header.type, protocol::MessageType::kDriveBatch);
   EXPECT_TRUE(protocol::message_signed(message.data()));
   uint32_t counter = 0;
-  EXPECT_EQ(message_verify(message.data(), message.size(), cmac.key(), &counter), Verdict::kOk);
+  EXPECT_EQ(message_verify(message.data(), message.size(), cmac.key(), 0x01020000u, &counter), Verdict::kOk);
   EXPECT_EQ(counter, 0x01020304u);
-  const size_t counter_at = message.size() - 10;
-  EXPECT_EQ(message[counter_at], 0x04) << "counter little-endian before the tag";
+  const size_t counter_at = message.size() - 8;
+  EXPECT_EQ(message[counter_at], 0x04) << "the counter's low 16 bits, little-endian, before the tag";
+  EXPECT_EQ(message[counter_at + 1], 0x03);
   protocol::DriveBatch decoded{};
   ASSERT_EQ(protocol::message_decode(message.data(), message.size(), &header, &decoded), Error::kOk);
   EXPECT_EQ(decoded.count, 3);
@@ -78,7 +79,7 @@ TEST(SignedMessage, WrongKeyFlippedBitAndTruncatedTagAreBad) {
   HostCmac other(other_key);
   const auto good = signed_batch(cmac.key(), 5);
   uint32_t counter = 0;
-  EXPECT_EQ(message_verify(signed_batch(other.key(), 5).data(), good.size(), cmac.key(), &counter),
+  EXPECT_EQ(message_verify(signed_batch(other.key(), 5).data(), good.size(), cmac.key(), 0, &counter),
             Verdict::kBad);
   // Every bit but the flag and the CRC, with the CRC recomputed (a forger can always do that).
   for (size_t bit = 0; bit < (good.size() - 2) * 8; ++bit) {
@@ -86,7 +87,7 @@ TEST(SignedMessage, WrongKeyFlippedBitAndTruncatedTagAreBad) {
     auto forged = good;
     forged[bit / 8] ^= static_cast<uint8_t>(1u << (bit % 8));
     fix_crc(&forged);
-    EXPECT_EQ(message_verify(forged.data(), forged.size(), cmac.key(), &counter), Verdict::kBad)
+    EXPECT_EQ(message_verify(forged.data(), forged.size(), cmac.key(), 0, &counter), Verdict::kBad)
         << "bit " << bit;
   }
   // Tag cut short: the last bytes are taken as tag and CRC, which no longer match.
@@ -94,7 +95,7 @@ TEST(SignedMessage, WrongKeyFlippedBitAndTruncatedTagAreBad) {
     auto truncated = good;
     truncated.erase(truncated.end() - 2 - static_cast<ptrdiff_t>(cut), truncated.end() - 2);
     fix_crc(&truncated);
-    EXPECT_EQ(message_verify(truncated.data(), truncated.size(), cmac.key(), &counter), Verdict::kBad)
+    EXPECT_EQ(message_verify(truncated.data(), truncated.size(), cmac.key(), 0, &counter), Verdict::kBad)
         << cut << " tag bytes cut";
   }
   // Shorter than any trailer: message_check refuses it, and so does verify.
@@ -103,7 +104,7 @@ TEST(SignedMessage, WrongKeyFlippedBitAndTruncatedTagAreBad) {
   fix_crc(&stub);
   protocol::MessageHeader header{};
   EXPECT_EQ(protocol::message_check(stub.data(), stub.size(), &header), Error::kMessageTooShort);
-  EXPECT_EQ(message_verify(stub.data(), stub.size(), cmac.key(), &counter), Verdict::kBad);
+  EXPECT_EQ(message_verify(stub.data(), stub.size(), cmac.key(), 0, &counter), Verdict::kBad);
 }
 
 TEST(SignedMessage, UnsignedAndBadCalls) {
@@ -114,9 +115,9 @@ TEST(SignedMessage, UnsignedAndBadCalls) {
                                      message.size(), &size),
             Error::kOk);
   uint32_t counter = 0;
-  EXPECT_EQ(message_verify(message.data(), size, cmac.key(), &counter), Verdict::kUnsigned);
+  EXPECT_EQ(message_verify(message.data(), size, cmac.key(), 0, &counter), Verdict::kUnsigned);
   size_t signed_size = 0;
-  EXPECT_EQ(message_sign(message.data(), size, size + 7, 1, cmac.key(), &signed_size),
+  EXPECT_EQ(message_sign(message.data(), size, size + 5, 1, cmac.key(), &signed_size),
             Error::kBufferTooSmall);
   EXPECT_EQ(message_sign(message.data(), 7, message.size(), 1, cmac.key(), &signed_size),
             Error::kMessageTooShort);
@@ -125,6 +126,44 @@ TEST(SignedMessage, UnsignedAndBadCalls) {
             Error::kFieldOutOfRange)
       << "signed twice";
   EXPECT_STREQ(verdict_name(Verdict::kReplayed), "replayed");
+}
+
+TEST(SignedMessage, AShortCounterIsTheOneNearestTheReceiversNewest) {
+  EXPECT_EQ(counter_from_low(0x12345678u, 0x5679), 0x12345679u);
+  EXPECT_EQ(counter_from_low(0x1234FFF0u, 0x0005), 0x12350005u) << "the low half wrapped forward";
+  EXPECT_EQ(counter_from_low(0x12350005u, 0xFFF0), 0x1234FFF0u) << "a little behind";
+  EXPECT_EQ(counter_from_low(0x12340000u, 0x7FFF), 0x12347FFFu) << "32767 ahead";
+  EXPECT_EQ(counter_from_low(0x12340000u, 0x8000), 0x12338000u) << "32768 behind";
+  EXPECT_EQ(counter_from_low(10, 0xFFF0), 0xFFF0u) << "never below 0";
+  HostCmac cmac(kNetworkKey);
+  const auto message = signed_batch(cmac.key(), 0x00120005u);
+  uint32_t counter = 0;
+  EXPECT_EQ(message_verify(message.data(), message.size(), cmac.key(), 0x0011FFF0u, &counter), Verdict::kOk);
+  EXPECT_EQ(counter, 0x00120005u);
+  EXPECT_EQ(message_verify(message.data(), message.size(), cmac.key(), 0x00020000u, &counter), Verdict::kBad)
+      << "a reference too far behind finds the wrong high bits, and the tag covers them";
+}
+
+TEST(SignedMessage, AHelloCarriesTheWholeCounter) {
+  HostCmac cmac(kNetworkKey);
+  std::array<uint8_t, 64> message{};
+  size_t size = 0;
+  protocol::Hello hello{};
+  hello.role = protocol::NodeRole::kBaseStation;
+  ASSERT_EQ(
+      protocol::message_encode(protocol::kBaseStationId, 1, hello, message.data(), message.size(), &size),
+      Error::kOk);
+  size_t signed_size = 0;
+  ASSERT_EQ(message_sign(message.data(), size, message.size(), 0x89ABCDEFu, cmac.key(), &signed_size),
+            Error::kOk);
+  EXPECT_EQ(signed_size, size + protocol::kMessageCounterSize + protocol::kMessageTagSize);
+  EXPECT_EQ(message[signed_size - 7], 0x89) << "u32le counter before the tag";
+  uint32_t counter = 0;
+  EXPECT_EQ(message_verify(message.data(), signed_size, cmac.key(), 0, &counter), Verdict::kOk)
+      << "whatever the receiver's reference";
+  EXPECT_EQ(counter, 0x89ABCDEFu);
+  protocol::MessageHeader header{};
+  EXPECT_EQ(protocol::message_check(message.data(), signed_size, &header), Error::kOk);
 }
 
 TEST(ReplayWindow, NewerAcceptedDuplicatesAndOldRefused) {

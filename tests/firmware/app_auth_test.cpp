@@ -126,7 +126,9 @@ TEST_F(SignedRobot, RobotSignsWhatItSendsWithIncreasingCounters) {
         protocol::XbeeFrame frame;
         if (protocol::frame_decode(data, length, &frame) != protocol::Error::kOk) return;
         uint32_t counter = 0;
-        if (auth::message_verify(frame.data, frame.data_length, *s->key, &counter) == auth::Verdict::kOk) {
+        if (auth::message_verify(frame.data, frame.data_length, *s->key,
+                                 s->counters.empty() ? 0u : s->counters.back(),
+                                 &counter) == auth::Verdict::kOk) {
           s->counters.push_back(counter);
         } else {
           ++s->bad;

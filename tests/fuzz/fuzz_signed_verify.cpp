@@ -1,6 +1,7 @@
 // Fuzzes the verify path of signed messages (auth/): message_check, then the tag and the replay
 // window, as the robot runs them on every received message. Properties: an unsigned message that
-// passes its checks, once signed, checks, verifies and decodes to the same body; any single bit
+// passes its checks, once signed, checks, verifies (its counter found again from a reference near
+// it when the wire carries only the low 16 bits) and decodes to the same body; any single bit
 // flipped in its signed bytes (CRC made right again) fails the tag; a counter the window accepted
 // is never accepted again.
 #include <stddef.h>
@@ -46,19 +47,24 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   protocol::MessageHeader header;
   if (protocol::message_check(data, size, &header) == protocol::Error::kOk) {
     uint32_t counter = 0;
-    const auth::Verdict verdict = auth::message_verify(data, size, key, &counter);
+    // The receiver's reference for a short counter, from the input too.
+    const uint32_t reference =
+        size >= 4 ? static_cast<uint32_t>(data[0] | data[1] << 8 | data[2] << 16) << 7 : 0u;
+    const auth::Verdict verdict = auth::message_verify(data, size, key, reference, &counter);
     if (protocol::message_signed(data) == (verdict == auth::Verdict::kUnsigned)) abort();
-    if (!protocol::message_signed(data) && size + protocol::kMessageSignatureSize <= 4096 &&
+    if (!protocol::message_signed(data) && size + protocol::kMessageMaxSignatureSize <= 4096 &&
         protocol::message_decode_any(data, size, &original) == protocol::Error::kOk) {
-      static uint8_t buffer[4096 + protocol::kMessageSignatureSize];
+      static uint8_t buffer[4096 + protocol::kMessageMaxSignatureSize];
       memcpy(buffer, data, size);
       size_t signed_size = 0;
-      const uint32_t new_counter = static_cast<uint32_t>(size * 2654435761u) | 1u;
+      // A counter near the reference (a short counter is found from it: within 32767 ahead).
+      const uint32_t new_counter = reference + ((static_cast<uint32_t>(size) * 2654435761u) & 0x7FFFu) + 1u;
       if (auth::message_sign(buffer, size, sizeof buffer, new_counter, key, &signed_size) !=
           protocol::Error::kOk)
         abort();
       if (protocol::message_check(buffer, signed_size, &header) != protocol::Error::kOk) abort();
-      if (auth::message_verify(buffer, signed_size, key, &counter) != auth::Verdict::kOk ||
+      if (signed_size != size + protocol::message_signature_size(buffer[1])) abort();
+      if (auth::message_verify(buffer, signed_size, key, reference, &counter) != auth::Verdict::kOk ||
           counter != new_counter)
         abort();
       if (protocol::message_decode_any(buffer, signed_size, &again) != protocol::Error::kOk ||
@@ -70,7 +76,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       if (bit != 15) {
         buffer[bit / 8] = static_cast<uint8_t>(buffer[bit / 8] ^ (1u << (bit % 8)));
         fix_crc(buffer, signed_size);
-        if (auth::message_verify(buffer, signed_size, key, &counter) == auth::Verdict::kOk) abort();
+        if (auth::message_verify(buffer, signed_size, key, reference, &counter) == auth::Verdict::kOk)
+          abort();
       }
     }
   }

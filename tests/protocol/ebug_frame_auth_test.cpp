@@ -55,9 +55,10 @@ TEST(EbugFrameAuth, EncodeSignsWithTheCounterAndDecodeVerifies) {
   EXPECT_EQ(m["counter"], 42);
   EXPECT_EQ(m["auth"], "ok");
   EXPECT_EQ(m["type"], "drive_batch");
-  // Without a key: the counter is shown, no verdict.
+  // Without a key: the counter's low 16 bits as the wire has them (a HELLO's whole counter), no verdict.
   const Json plain = first_message(decode(signed_run.out, nullptr));
-  EXPECT_EQ(plain["counter"], 42);
+  EXPECT_EQ(plain["counter_low16"], 42);
+  EXPECT_FALSE(plain.contains("counter"));
   EXPECT_FALSE(plain.contains("auth"));
   // Decode output encodes back to the same bytes (the "auth" verdict is ignored).
   const std::string line = decoded.out.substr(0, decoded.out.find('\n'));

@@ -107,8 +107,8 @@ bool RobotLinks::admit(RobotLink* robot, const protocol::XbeeFrame& frame,
   // A robot's FRAGMENTs are unsigned (its whole message is signed); the daemon does not take them in.
   if (signing_ == nullptr || header.type == protocol::MessageType::kFragment) return true;
   uint32_t counter = 0;
-  const auth::Verdict verdict =
-      auth::message_verify(frame.data, frame.data_length, signing_->key(), &counter);
+  const auth::Verdict verdict = auth::message_verify(frame.data, frame.data_length, signing_->key(),
+                                                     robot->auth_window.newest, &counter);
   if (verdict == auth::Verdict::kOk && header.type == protocol::MessageType::kHello) {
     return on_signed_hello(robot, message.body.hello, counter, booted);
   }
@@ -123,6 +123,9 @@ bool RobotLinks::admit(RobotLink* robot, const protocol::XbeeFrame& frame,
     auth::replay_accept(&robot->auth_window, counter);
     return true;
   }
+  // A good key whose short counter fell more than 32767 behind (this daemon missed that many) fails
+  // as kBad too: the robot's answer to a challenge carries its whole counter.
+  if (verdict == auth::Verdict::kBad && robot->auth_synced) challenge(robot);
   if (robot->auth_refused++ == 0) {  // said once per robot, then counted (summary.json)
     warnings_.push_back(
         "robot " + std::to_string(robot->robot_id) + ": its messages are refused ([auth] is on): " +

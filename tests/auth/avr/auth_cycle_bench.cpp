@@ -81,12 +81,14 @@ int main() {
     auth::message_sign(g_batch_message, size, sizeof g_batch_message, 1000u + repeat, g_cmac, &g_batch_size);
     uint32_t counter = 0;
     cycle_mark_begin(5);
-    const auth::Verdict verdict = auth::message_verify(g_batch_message, g_batch_size, g_cmac, &counter);
+    const auth::Verdict verdict =
+        auth::message_verify(g_batch_message, g_batch_size, g_cmac, 1000u, &counter);
     cycle_mark_end();
     bench_check(verdict == auth::Verdict::kOk && counter == 1000u + repeat, 8);
     g_batch_message[20] ^= 0x04;
-    bench_check(auth::message_verify(g_batch_message, g_batch_size, g_cmac, &counter) == auth::Verdict::kBad,
-                9);
+    bench_check(
+        auth::message_verify(g_batch_message, g_batch_size, g_cmac, 1000u, &counter) == auth::Verdict::kBad,
+        9);
 
     protocol::message_encode(1, 2, g_telemetry, g_telemetry_message, sizeof g_telemetry_message, &size);
     size_t signed_size = 0;
@@ -94,7 +96,8 @@ int main() {
     auth::message_sign(g_telemetry_message, size, sizeof g_telemetry_message, 77u, g_cmac, &signed_size);
     cycle_mark_end();
     bench_check(
-        auth::message_verify(g_telemetry_message, signed_size, g_cmac, &counter) == auth::Verdict::kOk, 10);
+        auth::message_verify(g_telemetry_message, signed_size, g_cmac, 0u, &counter) == auth::Verdict::kOk,
+        10);
 
     auth::replay_window_init(&g_window, 0);
     cycle_mark_begin(7);

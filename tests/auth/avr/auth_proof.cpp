@@ -29,7 +29,8 @@ int main() {
   auth::replay_window_init(&g_window, g_length);
   for (;;) {
     uint32_t counter = 0;
-    const auth::Verdict verdict = auth::message_verify(g_message, g_length, g_cmac, &counter);
+    const auth::Verdict verdict =
+        auth::message_verify(g_message, g_length, g_cmac, g_window.newest, &counter);
     if (verdict == auth::Verdict::kOk && auth::replay_fresh(g_window, counter))
       auth::replay_accept(&g_window, counter);
     size_t size = 0;

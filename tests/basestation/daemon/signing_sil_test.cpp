@@ -210,6 +210,26 @@ TEST_F(SignedWorld, FramesReplayedFromASessionLogMoveNoRobotAlsoAfterAReboot) {
   EXPECT_TRUE(genuine_batch_moves()) << "the base station's next counter is past the rebooted robots' floor";
 }
 
+// A counter sent as its low 16 bits is found from the receiver's newest: a robot that missed more
+// than 32767 of the base station's counters finds the wrong high bits and refuses; its TELEMETRY
+// shows the refusals, the daemon sends a HELLO (the whole counter), and the robot follows again.
+TEST_F(SignedWorld, ARobotThatFellMoreThan32767CountersBehindIsResynchronisedByAHello) {
+  ASSERT_TRUE(genuine_batch_moves());
+  run_ms(1500);  // TTL over, ramped down
+  const uint32_t refused_before = refused_by_robots();
+  const uint64_t challenges = links_.totals().challenges_out;
+  for (int i = 0; i < 100000; ++i) signing_.next_counter();  // as if the robots missed all of them
+  const int64_t before = steps();
+  links_.broadcast(batch(), now_ms_ * 1000);
+  run_ms(100);
+  EXPECT_EQ(steps(), before) << "the wrong high bits: refused";
+  EXPECT_GE(refused_by_robots(), refused_before + 2) << "each refused it (and any COUNTER_FLOORS meanwhile)";
+  run_ms(1500);  // TELEMETRY with rx_refused risen, the daemon's HELLO, the robot's answer
+  EXPECT_GT(links_.totals().challenges_out, challenges);
+  EXPECT_TRUE(genuine_batch_moves()) << "following again";
+  EXPECT_EQ(links_.totals().auth_refused, 0u);
+}
+
 // Robot -> base station: a new daemon session knows none of the robots' counters, so it takes their
 // signed messages only after each robot answered its challenge (a HELLO echoing the daemon's fresh
 // counter). What was recorded in the session before is refused, before and after the handshake.
@@ -338,13 +358,10 @@ TEST_P(SignedFunnel, CompletesAsWithoutSigning) {
   std::filesystem::remove(dir / "network.key.counter");
 
   DaemonConfig plain = testing::funnel(core::ShapeKind::kWedge, 30.0, GetParam());
-  // Onboard, three robots with SENSE at 10 Hz fill about half of the model's 35 kbit/s; the 8 bytes
-  // signing adds to every message (PEER 20 -> 28 B) push that run into congestion: in this setup the
-  // air was busy 0.73 of the time instead of 0.52 and the formation broke once. With a radio that
-  // has headroom (50 kbit/s) both runs are the same; that is what this test checks
-  // (docs/protocol.md, "Signed messages", radio budget).
-  // (With the handshake's few HELLOs at the start, 50 kbit/s was at the edge too: one break.)
-  if (GetParam() == ControlMode::kOnboard) plain.sil.radio.throughput_bit_s = 60000.0;
+  // At the radio model's default 35 kbit/s (docs/protocol.md, "Signed messages", radio budget): with
+  // the 8-byte trailer (a u32 counter) onboard congested there (air busy 0.79 of the time instead of
+  // 0.53, the formation broke); with the 6-byte one (the counter's low 16 bits) it runs as unsigned.
+  EXPECT_EQ(plain.sil.radio.throughput_bit_s, 35000.0);
   DaemonConfig with_signing = plain;
   with_signing.signing = SigningSettings{key.string(), (dir / "network.key.counter").string()};
   const auto unsigned_run = testing::run_until_done(plain);
@@ -406,7 +423,6 @@ TEST(SignedPeer, ARecordedPeerIsRefusedByARebootedRobotAndTheFormationStillRuns)
   const std::filesystem::path log_path = dir / "run.slog";
   std::filesystem::remove(log_path);
   DaemonConfig config = testing::funnel(core::ShapeKind::kWedge, 40.0, ControlMode::kOnboard);
-  config.sil.radio.throughput_bit_s = 60000.0;
   config.signing = SigningSettings{key.string(), (dir / "network.key.counter").string()};
   const auto sim = testing::start_run(config, log_path);
   const auto run_to = [&](uint32_t ms) {

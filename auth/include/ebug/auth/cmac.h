@@ -1,6 +1,6 @@
 // AES-CMAC (RFC 4493; NIST SP 800-38B with a 128-bit block) over any BlockCipher: subkey
 // generation, the last block's padding or K1/K2, and verification of a truncated tag. One-shot
-// over a contiguous message, no heap; the same code runs on the eBug and on the host.
+// over a message in one or two parts, no heap; the same code runs on the eBug and on the host.
 #ifndef EBUG_AUTH_CMAC_H
 #define EBUG_AUTH_CMAC_H
 
@@ -27,6 +27,10 @@ void cmac_k2(const CmacKey& key, uint8_t k2[kBlockBytes]);
 
 // The full 16-byte MAC of `length` bytes (length 0 allowed).
 void cmac_compute(const CmacKey& key, const uint8_t* message, size_t length, uint8_t mac[kBlockBytes]);
+
+// The MAC of `first` followed by `second` (either may be empty), as if they were one message.
+void cmac_compute2(const CmacKey& key, const uint8_t* first, size_t first_length, const uint8_t* second,
+                   size_t second_length, uint8_t mac[kBlockBytes]);
 
 // True when `tag` (its first `tag_length` bytes, 1..16: the MAC's leading bytes, RFC 4493 section
 // 2.4's truncation) is the MAC of the message. Compares every byte whatever the first mismatch.

@@ -141,7 +141,7 @@ class RobotLinks {
   static constexpr uint32_t kChallengePeriodMs = 1000;
   static constexpr uint32_t kCounterFloorsPeriodMs = 1000;
   std::optional<uint32_t> floors_sent_ms_;
-  static constexpr size_t kMaxMessageBytes = 512;  // the largest SENSE is 311 bytes (319 signed)
+  static constexpr size_t kMaxMessageBytes = 512;  // the largest SENSE is 311 bytes (317 signed)
   void sign(uint8_t* message, size_t* size, size_t capacity);
   // False when signing is on and the robot's message fails the check (counted). *booted: it is a
   // HELLO that says the robot booted (or the first of this daemon's session), which configures it.
