@@ -8,8 +8,10 @@ namespace auth {
 
 namespace {
 
+using protocol::kMessageCounterSize;
 using protocol::kMessageCrcSize;
 using protocol::kMessageOverhead;
+using protocol::kMessageSignatureSize;
 using protocol::kMessageTagSize;
 
 void put_crc(uint8_t* message, size_t crc_at) {
@@ -18,12 +20,13 @@ void put_crc(uint8_t* message, size_t crc_at) {
   message[crc_at + 1] = static_cast<uint8_t>(crc >> 8);
 }
 
-// The CMAC over the message up to `tag_at` and the counter's high bytes the wire left out.
-void trailer_mac(const CmacKey& key, const uint8_t* message, size_t tag_at, uint8_t counter_size,
-                 uint32_t counter, uint8_t mac[kBlockBytes]) {
-  const uint8_t high[2] = {static_cast<uint8_t>(counter >> 16), static_cast<uint8_t>(counter >> 24)};
-  cmac_compute2(key, message, tag_at, high, counter_size == protocol::kMessageCounterSize ? 0u : 2u, mac);
+// A HELLO's last body field (counter_high, u16le) holds its counter's high 16 bits, right before the
+// trailer's low ones: a HELLO carries its whole counter.
+bool is_hello(const uint8_t* message) {
+  return (message[1] & static_cast<uint8_t>(~protocol::kMessageSignedFlag)) ==
+         static_cast<uint8_t>(protocol::MessageType::kHello);
 }
+constexpr uint8_t kHelloBodyBytes = 15;  // its fixed layout (signed_message_test signs one)
 
 }  // namespace
 
@@ -45,25 +48,26 @@ protocol::Error message_sign(uint8_t* message, size_t length, size_t capacity, u
                              const CmacKey& key, size_t* signed_length) {
   if (length < kMessageOverhead) return protocol::Error::kMessageTooShort;
   if (protocol::message_signed(message)) return protocol::Error::kFieldOutOfRange;
-  const uint8_t counter_size = protocol::message_counter_size(message[1]);
-  const uint8_t signature_size = static_cast<uint8_t>(counter_size + kMessageTagSize);
-  if (capacity < length + signature_size) return protocol::Error::kBufferTooSmall;
+  if (capacity < length + kMessageSignatureSize) return protocol::Error::kBufferTooSmall;
+  const bool hello = is_hello(message);
+  if (hello && length != kMessageOverhead + kHelloBodyBytes) return protocol::Error::kMessageTooShort;
   message[1] = static_cast<uint8_t>(message[1] | protocol::kMessageSignedFlag);
   const size_t counter_at = length - kMessageCrcSize;  // the old CRC's place
-  protocol::ByteWriter w(message + counter_at, counter_size);
-  if (counter_size == protocol::kMessageCounterSize) {
-    w.u32_le(counter);
-  } else {
-    w.u16_le(static_cast<uint16_t>(counter));
+  if (hello) {
+    protocol::ByteWriter high(message + counter_at - 2, 2);  // counter_high
+    high.u16_le(static_cast<uint16_t>(counter >> 16));
   }
-  const size_t tag_at = counter_at + counter_size;
+  protocol::ByteWriter w(message + counter_at, kMessageCounterSize);
+  w.u16_le(static_cast<uint16_t>(counter));
+  const size_t tag_at = counter_at + kMessageCounterSize;
+  const uint8_t high_bytes[2] = {static_cast<uint8_t>(counter >> 16), static_cast<uint8_t>(counter >> 24)};
   uint8_t mac[kBlockBytes];
-  trailer_mac(key, message, tag_at, counter_size, counter, mac);
+  cmac_compute2(key, message, tag_at, high_bytes, sizeof high_bytes, mac);
   for (uint8_t i = 0; i < kMessageTagSize; ++i) {
     message[tag_at + i] = mac[i];
   }
   put_crc(message, tag_at + kMessageTagSize);
-  *signed_length = length + signature_size;
+  *signed_length = length + kMessageSignatureSize;
   return protocol::Error::kOk;
 }
 
@@ -77,14 +81,17 @@ uint32_t counter_from_low(uint32_t reference, uint16_t low) {
 Verdict message_verify(const uint8_t* message, size_t length, const CmacKey& key, uint32_t reference,
                        uint32_t* counter) {
   if (length < 2 || !protocol::message_signed(message)) return Verdict::kUnsigned;
-  const uint8_t counter_size = protocol::message_counter_size(message[1]);
-  if (length < static_cast<size_t>(kMessageOverhead + counter_size + kMessageTagSize)) return Verdict::kBad;
+  if (length < kMessageOverhead + kMessageSignatureSize) return Verdict::kBad;
+  const bool hello = is_hello(message);
+  if (hello && length != kMessageOverhead + kHelloBodyBytes + kMessageSignatureSize) return Verdict::kBad;
   const size_t tag_at = length - kMessageCrcSize - kMessageTagSize;
-  protocol::ByteReader r(message + tag_at - counter_size, counter_size, protocol::Error::kMessageTooShort);
-  *counter =
-      counter_size == protocol::kMessageCounterSize ? r.u32_le() : counter_from_low(reference, r.u16_le());
+  protocol::ByteReader r(message + tag_at - 4, 4, protocol::Error::kMessageTooShort);
+  const uint16_t before = r.u16_le();  // a HELLO's counter_high; the body's last bytes otherwise
+  const uint16_t low = r.u16_le();
+  *counter = hello ? (static_cast<uint32_t>(before) << 16 | low) : counter_from_low(reference, low);
+  const uint8_t high_bytes[2] = {static_cast<uint8_t>(*counter >> 16), static_cast<uint8_t>(*counter >> 24)};
   uint8_t mac[kBlockBytes];
-  trailer_mac(key, message, tag_at, counter_size, *counter, mac);
+  cmac_compute2(key, message, tag_at, high_bytes, sizeof high_bytes, mac);
   uint8_t difference = 0;  // every byte compared, whatever the first mismatch
   for (uint8_t i = 0; i < kMessageTagSize; ++i) {
     difference = static_cast<uint8_t>(difference | (mac[i] ^ message[tag_at + i]));

@@ -156,10 +156,7 @@ void app_send_peer_messages(App* app, const core::PeerMessageList& outbox) {
       size_t size = 0;
       protocol::Error e = protocol::message_encode(app->settings.firmware.robot_id, app->tx_sequence, part,
                                                    payload, sizeof(payload), &size);
-      const size_t trailer =
-          app->auth.enabled
-              ? protocol::message_signature_size(static_cast<uint8_t>(protocol::MessageType::kPeer))
-              : 0u;
+      const size_t trailer = app->auth.enabled ? protocol::kMessageSignatureSize : 0u;
       const bool fits = e == protocol::Error::kOk && size + trailer <= limit;
       if (fits || n == 1) {
         if (e == protocol::Error::kOk) e = app_auth_sign(app, payload, &size, sizeof(payload));

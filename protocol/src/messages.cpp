@@ -28,8 +28,7 @@ const MessageRecord kMessageRecords[] EBUG_FLASH = {
 
 Error decode_body(const uint8_t* bytes, size_t length, uint8_t record, void* body) {
   memset(body, 0, layout_record_size(kMessageSetOps.op, record));
-  const size_t trailer =
-      message_signed(bytes) ? kMessageOverhead + message_signature_size(bytes[1]) : kMessageOverhead;
+  const size_t trailer = message_signed(bytes) ? kMessageOverhead + kMessageSignatureSize : kMessageOverhead;
   ByteReader r(bytes + kMessageHeaderSize, length - trailer, Error::kMessageTooShort);
   layout_read(r, kMessageSetOps.op, record, body);
   if (!r.ok()) {
@@ -99,9 +98,7 @@ Error message_check(const uint8_t* bytes, size_t length, MessageHeader* header) 
   header->sender_id = bytes[2];
   header->sequence = bytes[3];
   header->schema_hash = static_cast<uint16_t>(bytes[4] | (bytes[5] << 8));
-  const size_t least =
-      message_signed(bytes) ? kMessageOverhead + message_signature_size(bytes[1]) : kMessageOverhead;
-  if (length < least) {
+  if (length < (message_signed(bytes) ? kMessageOverhead + kMessageSignatureSize : kMessageOverhead)) {
     return Error::kMessageTooShort;
   }
   const size_t crc_at = length - kMessageCrcSize;

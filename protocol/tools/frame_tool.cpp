@@ -68,15 +68,18 @@ void add_signature(const XbeeFrame& frame, const MessageHeader& header, Json* me
                    std::vector<std::string>* errors) {
   const bool is_signed = message_signed(frame.data);
   uint32_t counter = 0;
-  const uint8_t counter_size = message_counter_size(frame.data[1]);
-  const size_t at = frame.data_length - kMessageCrcSize - kMessageTagSize - counter_size;
-  // The wire holds the whole counter (HELLO) or its low 16 bits; with a key the rest comes from the
-  // sender's newest in this stream (before any, counters below 32768).
-  for (uint8_t i = 0; is_signed && i < counter_size; ++i)
-    counter |= static_cast<uint32_t>(frame.data[at + i]) << (8 * i);
+  // The wire holds the counter's low 16 bits (a HELLO the high ones too, in its last field); with a
+  // key the rest comes from the sender's newest in this stream (before any, counters below 32768).
+  const bool whole = header.type == MessageType::kHello;
+  const size_t at = frame.data_length - kMessageCrcSize - kMessageSignatureSize;
+  if (is_signed)
+    counter = static_cast<uint32_t>(frame.data[at]) | static_cast<uint32_t>(frame.data[at + 1]) << 8;
+  if (is_signed && whole) {
+    counter |= static_cast<uint32_t>(frame.data[at - 2]) << 16 | static_cast<uint32_t>(frame.data[at - 1])
+                                                                     << 24;
+  }
   const bool verifying = auth != nullptr && auth->key != nullptr;
-  if (is_signed && !verifying)
-    (*message)[counter_size == kMessageCounterSize ? "counter" : "counter_low16"] = counter;
+  if (is_signed && !verifying) (*message)[whole ? "counter" : "counter_low16"] = counter;
   if (!verifying) return;
   auto [window, fresh_sender] = auth->windows.try_emplace(header.sender_id);
   if (fresh_sender) auth::replay_window_init(&window->second, 0);

@@ -40,7 +40,8 @@ std::vector<uint8_t> signed_batch(const CmacKey& key, uint32_t counter, uint8_t 
             Error::kOk);
   size_t signed_size = 0;
   EXPECT_EQ(message_sign(message.data(), size, message.size(), counter, key, &signed_size), Error::kOk);
-  EXPECT_EQ(signed_size, size + protocol::kMessageShortCounterSize + protocol::kMessageTagSize);
+  EXPECT_EQ(signed_size, size + protocol::kMessageSignatureSize);
+  EXPECT_EQ(protocol::kMessageSignatureSize, 6) << "the counter's low 16 bits and a 4-byte tag";
   message.resize(signed_size);
   return message;
 }
@@ -156,8 +157,13 @@ TEST(SignedMessage, AHelloCarriesTheWholeCounter) {
   size_t signed_size = 0;
   ASSERT_EQ(message_sign(message.data(), size, message.size(), 0x89ABCDEFu, cmac.key(), &signed_size),
             Error::kOk);
-  EXPECT_EQ(signed_size, size + protocol::kMessageCounterSize + protocol::kMessageTagSize);
-  EXPECT_EQ(message[signed_size - 7], 0x89) << "u32le counter before the tag";
+  EXPECT_EQ(signed_size, size + protocol::kMessageSignatureSize);
+  EXPECT_EQ(message[signed_size - 9], 0x89) << "counter_high, the body's last field";
+  EXPECT_EQ(message[signed_size - 7], 0xCD) << "the low 16 bits in the trailer";
+  protocol::Hello decoded{};
+  protocol::MessageHeader decoded_header{};
+  ASSERT_EQ(protocol::message_decode(message.data(), signed_size, &decoded_header, &decoded), Error::kOk);
+  EXPECT_EQ(decoded.counter_high, 0x89AB);
   uint32_t counter = 0;
   EXPECT_EQ(message_verify(message.data(), signed_size, cmac.key(), 0, &counter), Verdict::kOk)
       << "whatever the receiver's reference";

@@ -52,9 +52,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         size >= 4 ? static_cast<uint32_t>(data[0] | data[1] << 8 | data[2] << 16) << 7 : 0u;
     const auth::Verdict verdict = auth::message_verify(data, size, key, reference, &counter);
     if (protocol::message_signed(data) == (verdict == auth::Verdict::kUnsigned)) abort();
-    if (!protocol::message_signed(data) && size + protocol::kMessageMaxSignatureSize <= 4096 &&
+    if (!protocol::message_signed(data) && size + protocol::kMessageSignatureSize <= 4096 &&
         protocol::message_decode_any(data, size, &original) == protocol::Error::kOk) {
-      static uint8_t buffer[4096 + protocol::kMessageMaxSignatureSize];
+      static uint8_t buffer[4096 + protocol::kMessageSignatureSize];
       memcpy(buffer, data, size);
       size_t signed_size = 0;
       // A counter near the reference (a short counter is found from it: within 32767 ahead).
@@ -63,7 +63,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
           protocol::Error::kOk)
         abort();
       if (protocol::message_check(buffer, signed_size, &header) != protocol::Error::kOk) abort();
-      if (signed_size != size + protocol::message_signature_size(buffer[1])) abort();
+      if (signed_size != size + protocol::kMessageSignatureSize) abort();
       if (auth::message_verify(buffer, signed_size, key, reference, &counter) != auth::Verdict::kOk ||
           counter != new_counter)
         abort();

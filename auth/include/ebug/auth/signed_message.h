@@ -2,9 +2,9 @@
 // signed form and checked again, and the per-sender window that refuses a counter already seen.
 //
 //   [0] version [1] type | 0x80 [2] sender [3] sequence [4..5] schema hash | body |
-//   counter (HELLO: u32le; others: its low 16 bits, u16le) |
-//   tag (4 bytes: AES-128-CMAC over bytes 0 .. end of counter, then the counter's two high bytes when
-//   the wire left them out; truncated) | CRC-16
+//   counter (its low 16 bits, u16le; a HELLO's body ends with the high 16 bits) |
+//   tag (4 bytes: AES-128-CMAC over bytes 0 .. end of counter, then the counter's two high bytes;
+//   truncated) | CRC-16
 //
 // The CRC covers the whole message, tag included, so a radio error is still a CRC error and only a
 // well-formed message reaches the CMAC.
@@ -32,16 +32,17 @@ const char* verdict_name(Verdict verdict);
 
 // Turns an encoded unsigned message of `length` bytes (message_encode's output, CRC checked or
 // not) into its signed form in place: the flag in the type byte, counter and tag before a new CRC.
-// kBufferTooSmall when `capacity` cannot hold the trailer (protocol::message_signature_size: 6
-// bytes, HELLO 8), kMessageTooShort when it is no message, kFieldOutOfRange when it is signed
-// already. On success *signed_length = length + the trailer.
+// kBufferTooSmall when `capacity` cannot hold the 6 more bytes, kMessageTooShort when it is no
+// message (or a HELLO not of HELLO's size: its counter_high is filled here), kFieldOutOfRange when
+// it is signed already. On success *signed_length = length + 6.
 protocol::Error message_sign(uint8_t* message, size_t length, size_t capacity, uint32_t counter,
                              const CmacKey& key, size_t* signed_length);
 
 // The tag of a signed message that passed protocol::message_check: kOk with its counter, kBad,
-// or kUnsigned. A counter sent as its low 16 bits is taken as the one nearest `reference` (the
+// or kUnsigned. The counter is the one with the trailer's low 16 bits nearest `reference` (the
 // newest accepted from that sender: SRTP's rule), so a sender more than 32767 counters ahead of the
-// receiver's reference fails as kBad until a HELLO (whole counter) resynchronises. The counter is
+// receiver's reference fails as kBad until a HELLO (whole counter, whatever the reference)
+// resynchronises. The counter is
 // not judged here (ReplayWindow does that).
 Verdict message_verify(const uint8_t* message, size_t length, const CmacKey& key, uint32_t reference,
                        uint32_t* counter);

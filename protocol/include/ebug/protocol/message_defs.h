@@ -34,7 +34,9 @@
 
 // --- protocol records -------------------------------------------------------------------------------
 // HELLO is also the signing handshake (docs/protocol.md, "Signed messages"): `echo` is the counter of
-// the signed HELLO this one answers (0: none), `answer_wanted` asks the receiver for a HELLO back.
+// the signed HELLO this one answers (0: none), `answer_wanted` asks the receiver for a HELLO back, and
+// `counter_high` (last, right before the trailer's low 16 bits) holds the high 16 bits of a signed
+// HELLO's counter, so a HELLO carries its whole counter (auth/ fills it when signing; 0 unsigned).
 #define EBUG_RECORD_Hello(F, A) \
   F(U8, firmware_major)         \
   F(U8, firmware_minor)         \
@@ -44,7 +46,8 @@
   F(U8, max_robots)             \
   F(U8, max_objects)            \
   F(U32, echo)                  \
-  F(Bool, answer_wanted)
+  F(Bool, answer_wanted)        \
+  F(U16, counter_high)
 
 #define EBUG_RECORD_Ping(F, A) F(U32, token)
 

@@ -30,15 +30,14 @@ constexpr uint8_t kMessageOverhead = kMessageHeaderSize + kMessageCrcSize;
 constexpr uint8_t kBaseStationId = 0xFE;
 
 // Signed messages (auth/, docs/protocol.md "Signed messages"): bit 7 of the type byte set, and between
-// body and CRC the counter (HELLO: u32le; every other message: its low 16 bits, u16le, the receiver
-// finding the rest from the sender's latest) and the first kMessageTagSize bytes of an AES-128-CMAC
-// over every byte before the tag and then the counter's two high bytes when they were left out.
-// This library only decodes them (the body ends before the trailer); auth/ signs and verifies.
+// body and CRC the low 16 bits of the sender's u32 counter (the receiver finds the rest from the
+// sender's latest; a HELLO carries them in its last field) and the first kMessageTagSize bytes of an
+// AES-128-CMAC over every byte before the tag and then the counter's two high bytes. This library
+// only decodes them (the body ends before the trailer); auth/ signs and verifies.
 constexpr uint8_t kMessageSignedFlag = 0x80;
-constexpr uint8_t kMessageCounterSize = 4;       // HELLO: the whole counter (the signing handshake)
-constexpr uint8_t kMessageShortCounterSize = 2;  // any other message: its low 16 bits
+constexpr uint8_t kMessageCounterSize = 2;  // the counter's low 16 bits
 constexpr uint8_t kMessageTagSize = 4;
-constexpr uint8_t kMessageMaxSignatureSize = kMessageCounterSize + kMessageTagSize;
+constexpr uint8_t kMessageSignatureSize = kMessageCounterSize + kMessageTagSize;
 
 constexpr uint16_t kMaxScanBeams = 360;  // one beam per degree
 // Chunk bytes per FRAGMENT: a Zigbee broadcast (92) minus the message overhead and the fragment's
@@ -96,11 +95,10 @@ enum class MessageType : uint8_t { EBUG_MESSAGES(EBUG_MESSAGE_ENUMERATOR) };
 constexpr uint32_t message_set_schema() {
   uint32_t hash = schema_mix_u32(kSchemaSeed, kProtocolVersion);
   // The signed form's trailer is part of the wire format.
-  hash = schema_mix_str(hash,
-                        "signed: type|0x80, body, counter (hello u32le, others u16le low), aes128-cmac tag");
+  hash =
+      schema_mix_str(hash, "signed: type|0x80, body, u16le counter low bits, cmac tag over it + high bits");
   hash = schema_mix_u32(hash, kMessageSignedFlag);
   hash = schema_mix_u32(hash, kMessageCounterSize);
-  hash = schema_mix_u32(hash, kMessageShortCounterSize);
   hash = schema_mix_u32(hash, kMessageTagSize);
 #define EBUG_SCHEMA_MESSAGE(id, Record, Name, json) \
   hash = schema_mix_u32(hash, id);                  \
@@ -123,17 +121,6 @@ struct MessageHeader {
 };
 
 bool message_type_known(uint8_t type);
-
-// The counter's bytes in the signed trailer of a message whose type byte is `type_byte`.
-inline uint8_t message_counter_size(uint8_t type_byte) {
-  return (type_byte & static_cast<uint8_t>(~kMessageSignedFlag)) == static_cast<uint8_t>(MessageType::kHello)
-             ? kMessageCounterSize
-             : kMessageShortCounterSize;
-}
-// The signed trailer's bytes (counter and tag) of such a message.
-inline uint8_t message_signature_size(uint8_t type_byte) {
-  return static_cast<uint8_t>(message_counter_size(type_byte) + kMessageTagSize);
-}
 
 // True when the message carries the signed trailer (kMessageSignedFlag in its type byte).
 inline bool message_signed(const uint8_t* bytes) {
