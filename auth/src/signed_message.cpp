@@ -26,7 +26,7 @@ bool is_hello(const uint8_t* message) {
   return (message[1] & static_cast<uint8_t>(~protocol::kMessageSignedFlag)) ==
          static_cast<uint8_t>(protocol::MessageType::kHello);
 }
-constexpr uint8_t kHelloBodyBytes = 15;  // its fixed layout (signed_message_test signs one)
+constexpr uint8_t kHelloBodyBytes = 14;  // its fixed layout (signed_message_test signs one)
 
 }  // namespace
 

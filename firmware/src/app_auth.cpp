@@ -60,8 +60,8 @@ void accept_base_station(App* app, uint32_t counter) {
 
 // A signed HELLO from the base station is the handshake and is handled here: a fresh one moves the
 // window (it carries the whole counter); one that echoes this robot's outstanding challenge lets the
-// robot take the base station's commands again; one that asks is answered, even when stale (an
-// answer only costs air time, and the base station takes only the answer to its latest challenge).
+// robot take the base station's commands again; a challenge (echo 0) is answered, even when stale
+// (an answer only costs air time, and the base station takes only answers to its own challenges).
 void on_base_station_hello(App* app, const uint8_t* bytes, size_t length, uint32_t counter) {
   AppAuth& a = app->auth;
   protocol::MessageHeader header;
@@ -75,7 +75,9 @@ void on_base_station_hello(App* app, const uint8_t* bytes, size_t length, uint32
     // An echo of this robot's first HELLO since boot, or of a later one: made after the boot.
     if (a.challenge != 0 && hello.echo >= a.challenge && hello.echo <= a.tx_counter) a.challenge = 0;
   }
-  if (hello.answer_wanted) app_send_hello(app, counter);
+  if (hello.echo != 0) return;
+  app_send_hello(app, counter);                  // a challenge: answered
+  if (a.challenge != 0) app_send_hello(app, 0);  // and one of its own while it waits for an answer
 }
 }  // namespace
 

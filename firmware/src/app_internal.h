@@ -37,8 +37,8 @@ void app_on_parse_error(void* context, protocol::Error error);
 enum class Destination : uint8_t { kBaseStation, kBroadcast };
 // Wraps an encoded message in an XBee TX frame and queues it whole, or counts a failure.
 bool app_send_payload(App* app, const uint8_t* payload, size_t length, Destination destination);
-// HELLO to the base station: `echo` the counter of the signed HELLO it answers (0: none); it asks for
-// an answer while this robot waits for the base station to answer its challenge (app_auth.cpp).
+// HELLO to the base station: `echo` the counter of the signed HELLO it answers (0: none, a challenge
+// the base station answers; the boot HELLO is one, app_auth.cpp).
 void app_send_hello(App* app, uint32_t echo);
 void app_send_pong(App* app, uint32_t token);
 void app_send_telemetry(App* app);

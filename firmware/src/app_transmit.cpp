@@ -100,7 +100,6 @@ void app_send_hello(App* app, uint32_t echo) {
   hello.max_robots = core::kMaxRobots;
   hello.max_objects = core::kMaxObjects;
   hello.echo = echo;
-  hello.answer_wanted = app->auth.enabled && app->auth.challenge != 0;
   if (app_send(app, hello, Destination::kBaseStation)) app_auth_sent_hello(app);
 }
 

@@ -158,6 +158,7 @@ TEST(SignedMessage, AHelloCarriesTheWholeCounter) {
   ASSERT_EQ(message_sign(message.data(), size, message.size(), 0x89ABCDEFu, cmac.key(), &signed_size),
             Error::kOk);
   EXPECT_EQ(signed_size, size + protocol::kMessageSignatureSize);
+  EXPECT_EQ(size, protocol::kMessageOverhead + 14u) << "HELLO's body";
   EXPECT_EQ(message[signed_size - 9], 0x89) << "counter_high, the body's last field";
   EXPECT_EQ(message[signed_size - 7], 0xCD) << "the low 16 bits in the trailer";
   protocol::Hello decoded{};

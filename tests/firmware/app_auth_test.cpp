@@ -42,18 +42,17 @@ class SignedRobot : public ::testing::Test {
   void answer_boot_hello(uint32_t counter) {
     const auto hellos = h_.sent_of(MessageType::kHello);
     ASSERT_FALSE(hellos.empty());
-    EXPECT_TRUE(hellos.back().message.body.hello.answer_wanted) << "a booted robot asks for an answer";
+    EXPECT_EQ(hellos.back().message.body.hello.echo, 0u) << "a booted robot's HELLO is a challenge";
     EXPECT_NE(h_.app().auth.challenge, 0u);
-    send_signed(base_hello(h_.app().auth.challenge, false), counter);
+    send_signed(base_hello(h_.app().auth.challenge), counter);
     h_.run_ms(2);
     EXPECT_EQ(h_.app().auth.challenge, 0u) << "answered";
   }
-  static protocol::Hello base_hello(uint32_t echo, bool answer_wanted) {
+  static protocol::Hello base_hello(uint32_t echo) {
     protocol::Hello hello{};
     hello.role = protocol::NodeRole::kBaseStation;
     hello.schema_hash = protocol::kSchemaHash;
     hello.echo = echo;
-    hello.answer_wanted = answer_wanted;
     return hello;
   }
 
@@ -219,20 +218,25 @@ TEST_F(SignedRobot, AfterABootCommandsWaitForTheAnswerToItsChallenge) {
   EXPECT_EQ(refused(), 1);
   // A HELLO that echoes an older counter (an answer from before the boot, replayed) answers nothing.
   h_.clear_sent();
-  send_signed(base_hello(challenge - 1, true), later + 1);
+  send_signed(base_hello(challenge - 1), later + 1);
   h_.run_ms(2);
   EXPECT_EQ(h_.app().auth.challenge, challenge);
+  EXPECT_TRUE(h_.sent_of(MessageType::kHello).empty()) << "an answer is not answered";
+  // A challenge of the base station's is answered, and the robot challenges it again.
+  send_signed(base_hello(0), later + 2);
+  h_.run_ms(2);
   const auto answers = h_.sent_of(MessageType::kHello);
-  ASSERT_EQ(answers.size(), 1u) << "a HELLO that asks is answered";
-  EXPECT_EQ(answers[0].message.body.hello.echo, later + 1);
-  EXPECT_TRUE(answers[0].message.body.hello.answer_wanted) << "still waiting for its own answer";
-  EXPECT_FALSE(moves_after(signed_message(drive(100.0f, 0.0f, 100), later + 2, cmac_.key())));
+  ASSERT_EQ(answers.size(), 2u);
+  EXPECT_EQ(answers[0].message.body.hello.echo, later + 2);
+  EXPECT_EQ(answers[1].message.body.hello.echo, 0u) << "still waiting for its own answer";
+  EXPECT_EQ(h_.app().auth.challenge, challenge) << "the first since boot stays the one to echo";
+  EXPECT_FALSE(moves_after(signed_message(drive(100.0f, 0.0f, 100), later + 3, cmac_.key())));
   EXPECT_EQ(refused(), 2);
   // The answer (a fresh counter, the challenge echoed): commands are taken.
-  send_signed(base_hello(challenge, false), later + 3);
+  send_signed(base_hello(challenge), later + 4);
   h_.run_ms(2);
   EXPECT_EQ(h_.app().auth.challenge, 0u);
-  EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 100), later + 4, cmac_.key())));
+  EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 100), later + 5, cmac_.key())));
   EXPECT_EQ(refused(), 2) << "the HELLOs were not refusals";
 }
 

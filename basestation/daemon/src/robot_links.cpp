@@ -153,12 +153,12 @@ bool RobotLinks::on_signed_hello(RobotLink* robot, const protocol::Hello& hello,
     auth::replay_accept(&robot->auth_window, counter);
     if (answers_challenge) robot->auth_challenge = 0;
   }
-  if (hello.answer_wanted && (fresh || !was_synced)) {
-    // A robot asks only after a boot: it refuses our counters up to its stored floor plus a step,
-    // so jump over that first. A stale request (replayed) is answered only while its counters are
-    // unknown here: the answer costs air time, and then it is this daemon's own challenge as well.
+  if (hello.echo == 0 && (fresh || !was_synced)) {
+    // A robot challenges after a boot: it refuses our counters up to its stored floor plus a step,
+    // so jump over that first. A stale challenge (replayed) is answered only while its counters are
+    // unknown here (the answer costs air time; this daemon's own challenges go out in take_in).
     if (fresh) signing_->robot_booted();
-    send_hello(robot, counter, !robot->auth_synced);
+    send_hello(robot, counter);
     send_counter_floors(robot);  // right behind the answer: its PEER windows are closed until then
   }
   const bool taken = fresh || (answers_challenge && !was_synced);
@@ -174,16 +174,15 @@ bool RobotLinks::on_signed_hello(RobotLink* robot, const protocol::Hello& hello,
   return taken;
 }
 
-void RobotLinks::send_hello(RobotLink* robot, uint32_t echo, bool answer_wanted) {
+void RobotLinks::send_hello(RobotLink* robot, uint32_t echo) {
   protocol::Hello hello{};  // the base station has no firmware version: zeros
   hello.role = protocol::NodeRole::kBaseStation;
   hello.schema_hash = protocol::kSchemaHash;
   hello.max_robots = core::kMaxRobots;
   hello.max_objects = core::kMaxObjects;
   hello.echo = echo;
-  hello.answer_wanted = answer_wanted;
   send(hello, robot, now_us_);
-  if (!answer_wanted) return;
+  if (echo != 0) return;
   if (robot->auth_challenge == 0) robot->auth_challenge = signing_->last_counter();
   robot->auth_challenged_ms = now_ms_;
   ++totals_.challenges_out;
@@ -204,7 +203,7 @@ void RobotLinks::send_counter_floors(const RobotLink* to) {
 
 void RobotLinks::challenge(RobotLink* robot) {
   if (robot->auth_challenged_ms && now_ms_ - *robot->auth_challenged_ms < kChallengePeriodMs) return;
-  send_hello(robot, 0, true);
+  send_hello(robot, 0);
 }
 
 void RobotLinks::send_payload(const uint8_t* message, size_t size, const RobotLink* to, uint64_t now_us) {

@@ -34,7 +34,7 @@
 
 // --- protocol records -------------------------------------------------------------------------------
 // HELLO is also the signing handshake (docs/protocol.md, "Signed messages"): `echo` is the counter of
-// the signed HELLO this one answers (0: none), `answer_wanted` asks the receiver for a HELLO back, and
+// the signed HELLO this one answers (0: none, it is a challenge and asks for an answer), and
 // `counter_high` (last, right before the trailer's low 16 bits) holds the high 16 bits of a signed
 // HELLO's counter, so a HELLO carries its whole counter (auth/ fills it when signing; 0 unsigned).
 #define EBUG_RECORD_Hello(F, A) \
@@ -46,7 +46,6 @@
   F(U8, max_robots)             \
   F(U8, max_objects)            \
   F(U32, echo)                  \
-  F(Bool, answer_wanted)        \
   F(U16, counter_high)
 
 #define EBUG_RECORD_Ping(F, A) F(U32, token)

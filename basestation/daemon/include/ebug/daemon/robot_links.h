@@ -51,7 +51,7 @@ struct RobotLink {
   // until the robot's signed HELLO echoed a challenge of this daemon's; until then its signed
   // messages are refused and counted here (not in auth_refused).
   bool auth_synced = false;
-  // The counter of the first HELLO that asked it for an answer since it was last answered (0: none):
+  // The counter of the first challenge (HELLO, echo 0) sent to it since it last answered (0: none):
   // the robot's echo of it, or of any later HELLO of ours, proves its HELLO is no older.
   uint32_t auth_challenge = 0;
   uint64_t auth_awaiting = 0;
@@ -148,9 +148,9 @@ class RobotLinks {
   bool admit(RobotLink* robot, const protocol::XbeeFrame& frame, const protocol::AnyMessage& message,
              bool* booted);
   bool on_signed_hello(RobotLink* robot, const protocol::Hello& hello, uint32_t counter, bool* booted);
-  // A signed HELLO to `robot` echoing `echo`; with `answer_wanted` it is a challenge (at most one a
-  // second to a robot unless `answer_wanted` answers the robot's own).
-  void send_hello(RobotLink* robot, uint32_t echo, bool answer_wanted);
+  // A signed HELLO to `robot` echoing `echo` (an answer); with echo 0 it is a challenge.
+  void send_hello(RobotLink* robot, uint32_t echo);
+  // A challenge, at most one a second to a robot.
   void challenge(RobotLink* robot);
   // COUNTER_FLOORS: the newest counter verified of every robot whose handshake is done, to `to` (null:
   // broadcast). A robot that booted takes PEER from another only above that robot's floor.
