@@ -100,6 +100,7 @@ void app_send_hello(App* app, uint32_t echo) {
   hello.max_robots = core::kMaxRobots;
   hello.max_objects = core::kMaxObjects;
   hello.echo = echo;
+  hello.counter_high = 0;  // the signing fills it (auth::message_sign)
   if (app_send(app, hello, Destination::kBaseStation)) app_auth_sent_hello(app);
 }
 
