@@ -24,6 +24,21 @@ constexpr auth::Key kKey = {0x2b, 0x7e, 0x15, 0x16, 0x28, 0xae, 0xd2, 0xa6,
                             0xab, 0xf7, 0x15, 0x88, 0x09, 0xcf, 0x4f, 0x3c};
 constexpr uint8_t kIds[] = {3, 5};
 
+// RF data as a broadcast TX request, written to a SIL world's radio as the coordinator (or an
+// attacker's XBee) would.
+void broadcast_on(hil::RadioLink& radio, const std::vector<uint8_t>& payload) {
+  protocol::XbeeFrame frame = protocol::frame_make(protocol::FrameType::kZbTxRequest);
+  frame.address64 = protocol::address64_broadcast();
+  frame.address16 = protocol::kAddress16Unknown;
+  frame.data = payload.data();
+  frame.data_length = static_cast<uint16_t>(payload.size());
+  uint8_t out[protocol::kMaxEncodedFrameBytes];
+  size_t size = 0;
+  ASSERT_EQ(protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof out, &size),
+            protocol::Error::kOk);
+  radio.write(std::span<const uint8_t>(out, size));
+}
+
 hil::SilWorldSettings signed_world() {
   hil::SilWorldSettings settings;
   for (uint8_t id : kIds) {
@@ -89,19 +104,7 @@ class SignedWorld : public ::testing::Test {
     for (size_t i = 0; i < world_.robot_count(); ++i) total += world_.firmware(i)->app().counters.rx_refused;
     return total;
   }
-  // RF data as a broadcast TX request, written to the world's radio as the coordinator would.
-  void broadcast_raw(const std::vector<uint8_t>& payload) {
-    protocol::XbeeFrame frame = protocol::frame_make(protocol::FrameType::kZbTxRequest);
-    frame.address64 = protocol::address64_broadcast();
-    frame.address16 = protocol::kAddress16Unknown;
-    frame.data = payload.data();
-    frame.data_length = static_cast<uint16_t>(payload.size());
-    uint8_t out[protocol::kMaxEncodedFrameBytes];
-    size_t size = 0;
-    ASSERT_EQ(protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof out, &size),
-              protocol::Error::kOk);
-    world_.radio().write(std::span<const uint8_t>(out, size));
-  }
+  void broadcast_raw(const std::vector<uint8_t>& payload) { broadcast_on(world_.radio(), payload); }
   std::vector<uint8_t> signed_batch(const auth::CmacKey& key, uint32_t counter) {
     std::vector<uint8_t> m(128);
     size_t size = 0;
@@ -445,16 +448,7 @@ TEST(SignedPeer, ARecordedPeerIsRefusedByARebootedRobotAndTheFormationStillRuns)
   const int replayed = static_cast<int>(peers.size());
   const auto replay = [&] {
     for (const std::vector<uint8_t>& payload : peers) {
-      protocol::XbeeFrame frame = protocol::frame_make(protocol::FrameType::kZbTxRequest);
-      frame.address64 = protocol::address64_broadcast();
-      frame.address16 = protocol::kAddress16Unknown;
-      frame.data = payload.data();
-      frame.data_length = static_cast<uint16_t>(payload.size());
-      uint8_t out[protocol::kMaxEncodedFrameBytes];
-      size_t size = 0;
-      ASSERT_EQ(protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof out, &size),
-                protocol::Error::kOk);
-      sim->sil().radio().write(std::span<const uint8_t>(out, size));
+      broadcast_on(sim->sil().radio(), payload);
       run_to(sim->now_ms() + 5);
     }
   };
