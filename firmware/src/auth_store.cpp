@@ -4,7 +4,6 @@
 
 #include "ebug/firmware/settings_store.h"
 #include "ebug/protocol/byte_io.h"
-#include "ebug/protocol/crc16.h"
 
 namespace ebug {
 namespace firmware {
@@ -16,16 +15,6 @@ constexpr uint8_t kKeyMagic1 = 'k';
 constexpr uint8_t kKeyLayout = 1;
 constexpr uint8_t kKnownFlags = kAuthSigning;
 
-bool crc_ok(const uint8_t* bytes, uint16_t body) {
-  return protocol::crc16(bytes, body) == static_cast<uint16_t>(bytes[body] | (bytes[body + 1] << 8));
-}
-
-void put_crc(uint8_t* bytes, uint16_t body) {
-  const uint16_t crc = protocol::crc16(bytes, body);
-  bytes[body] = static_cast<uint8_t>(crc);
-  bytes[body + 1] = static_cast<uint8_t>(crc >> 8);
-}
-
 }  // namespace
 
 void auth_key_image_encode(const AuthSettings& settings, uint8_t* out) {
@@ -34,7 +23,7 @@ void auth_key_image_encode(const AuthSettings& settings, uint8_t* out) {
   out[2] = kKeyLayout;
   out[3] = settings.flags;
   memcpy(out + 4, settings.key, auth::kKeyBytes);
-  put_crc(out, kAuthKeyImageSize - 2);
+  eeprom_crc_put(out, kAuthKeyImageSize - 2);
 }
 
 AuthLoad auth_key_image_decode(const uint8_t* image, uint16_t length, AuthSettings* settings) {
@@ -42,7 +31,7 @@ AuthLoad auth_key_image_decode(const uint8_t* image, uint16_t length, AuthSettin
   if (length < kAuthKeyImageSize) return AuthLoad::kCorrupt;
   if (eeprom_erased(image, kAuthKeyImageSize)) return AuthLoad::kBlank;
   if (image[0] != kKeyMagic0 || image[1] != kKeyMagic1 || image[2] != kKeyLayout ||
-      (image[3] & ~kKnownFlags) != 0 || !crc_ok(image, kAuthKeyImageSize - 2)) {
+      (image[3] & ~kKnownFlags) != 0 || !eeprom_crc_ok(image, kAuthKeyImageSize - 2)) {
     return AuthLoad::kCorrupt;
   }
   settings->flags = image[3];
@@ -71,7 +60,7 @@ AuthLoad auth_counters_load(const Hal& hal, AuthCounters* counters, uint8_t* nex
   bool any = false;
   for (uint8_t i = 0; i < 2; ++i) {
     const uint8_t* slot = slots + static_cast<size_t>(i) * kAuthCounterSlotSize;
-    if (!crc_ok(slot, kAuthCounterSlotSize - 2)) continue;
+    if (!eeprom_crc_ok(slot, kAuthCounterSlotSize - 2)) continue;
     protocol::ByteReader r(slot, kAuthCounterSlotSize - 2, protocol::Error::kMessageTooShort);
     const uint32_t tx = r.u32_le();
     const uint32_t rx = r.u32_le();
@@ -88,7 +77,7 @@ bool auth_counters_save(const Hal& hal, const AuthCounters& counters, uint8_t* n
   protocol::ByteWriter w(slot, sizeof slot);
   w.u32_le(counters.tx_reserved);
   w.u32_le(counters.rx_floor);
-  put_crc(slot, kAuthCounterSlotSize - 2);
+  eeprom_crc_put(slot, kAuthCounterSlotSize - 2);
   const uint16_t address =
       static_cast<uint16_t>(kAuthCounterAddress + (*next_slot & 1u) * kAuthCounterSlotSize);
   *next_slot = static_cast<uint8_t>((*next_slot + 1u) & 1u);

@@ -39,6 +39,16 @@ const char* settings_load_name(SettingsLoad result) {
   return "?";
 }
 
+void eeprom_crc_put(uint8_t* bytes, uint16_t body) {
+  const uint16_t crc = protocol::crc16(bytes, body);
+  bytes[body] = static_cast<uint8_t>(crc);
+  bytes[body + 1] = static_cast<uint8_t>(crc >> 8);
+}
+
+bool eeprom_crc_ok(const uint8_t* bytes, uint16_t body) {
+  return protocol::crc16(bytes, body) == static_cast<uint16_t>(bytes[body] | (bytes[body + 1] << 8));
+}
+
 uint16_t settings_image_encode(const Settings& settings, uint8_t* out) {
   protocol::ByteWriter w(out, kSettingsImageMax);
   w.u8(kMagic0);
@@ -56,8 +66,8 @@ uint16_t settings_image_encode(const Settings& settings, uint8_t* out) {
     core::param_get(settings.core, static_cast<core::ParamId>(i), &value);
     protocol::codec_write<protocol::F32>(w, value);
   }
-  w.u16_le(protocol::crc16(out, w.size()));
-  return static_cast<uint16_t>(w.size());
+  eeprom_crc_put(out, static_cast<uint16_t>(w.size()));
+  return static_cast<uint16_t>(w.size() + 2u);
 }
 
 SettingsLoad settings_image_decode(const uint8_t* image, uint16_t length, Settings* settings) {
@@ -71,8 +81,7 @@ SettingsLoad settings_image_decode(const uint8_t* image, uint16_t length, Settin
   if (n_firmware > kFirmwareCount || n_core > kCoreCount) return SettingsLoad::kCorrupt;
   const uint16_t body = static_cast<uint16_t>(kHeaderSize + 4u * (n_firmware + n_core));
   if (length < body + 2u) return SettingsLoad::kCorrupt;
-  protocol::ByteReader crc_reader(image + body, 2, protocol::Error::kMessageTooShort);
-  if (crc_reader.u16_le() != protocol::crc16(image, body)) return SettingsLoad::kCorrupt;
+  if (!eeprom_crc_ok(image, body)) return SettingsLoad::kCorrupt;
 
   Settings loaded = default_settings();
   protocol::ByteReader r(image + kHeaderSize, body - kHeaderSize, protocol::Error::kMessageTooShort);

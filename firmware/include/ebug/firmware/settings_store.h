@@ -41,6 +41,11 @@ bool eeprom_erased(const uint8_t* bytes, uint16_t length);
 // Writes `length` bytes at `address`, then reads them back: false when the write or a read fails or
 // the EEPROM holds other bytes. The settings image and the key and counter blocks are all written so.
 bool eeprom_write_verified(const Hal& hal, uint16_t address, const uint8_t* bytes, uint16_t length);
+
+// The CRC-16 (protocol/crc16.h, u16le) that ends every EEPROM image (settings, key block, counter
+// slots): written after the first `body` bytes, or checked there.
+void eeprom_crc_put(uint8_t* bytes, uint16_t body);
+bool eeprom_crc_ok(const uint8_t* bytes, uint16_t body);
 // False if the EEPROM refused the write or reads back differently.
 bool settings_save(const Hal& hal, const Settings& settings);
 
