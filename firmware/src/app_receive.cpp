@@ -135,6 +135,7 @@ void handle_message(App* app, const uint8_t* bytes, size_t length, bool reassemb
     protocol::ParamSet set;
     protocol::ParamBlock block;
     protocol::Fragment fragment;
+    protocol::CounterFloors floors;
   } scratch;
   switch (header.type) {
     case protocol::MessageType::kDrive: {
@@ -175,7 +176,8 @@ void handle_message(App* app, const uint8_t* bytes, size_t length, bool reassemb
     }
     case protocol::MessageType::kHello: {
       protocol::Hello& hello = scratch.hello;
-      if (decode(app, bytes, length, &hello) && hello.role != protocol::NodeRole::kRobot) app_send_hello(app);
+      if (decode(app, bytes, length, &hello) && hello.role != protocol::NodeRole::kRobot)
+        app_send_hello(app, 0);
       break;
     }
     case protocol::MessageType::kConfig: {
@@ -192,6 +194,11 @@ void handle_message(App* app, const uint8_t* bytes, size_t length, bool reassemb
     case protocol::MessageType::kGoal: {
       protocol::Goal& goal = scratch.goal;
       if (decode(app, bytes, length, &goal)) app_set_goal(app, goal);
+      break;
+    }
+    case protocol::MessageType::kCounterFloors: {
+      protocol::CounterFloors& floors = scratch.floors;
+      if (decode(app, bytes, length, &floors)) app_auth_take_floors(app, floors);
       break;
     }
     case protocol::MessageType::kParamGet: {

@@ -68,18 +68,25 @@ void add_signature(const XbeeFrame& frame, const MessageHeader& header, Json* me
                    std::vector<std::string>* errors) {
   const bool is_signed = message_signed(frame.data);
   uint32_t counter = 0;
-  if (is_signed) {
-    const size_t at = frame.data_length - kMessageCrcSize - kMessageSignatureSize;
-    counter = static_cast<uint32_t>(frame.data[at]) | static_cast<uint32_t>(frame.data[at + 1]) << 8 |
-              static_cast<uint32_t>(frame.data[at + 2]) << 16 |
-              static_cast<uint32_t>(frame.data[at + 3]) << 24;
-    (*message)["counter"] = counter;
+  // The wire holds the counter's low 16 bits (a HELLO the high ones too, in its last field); with a
+  // key the rest comes from the sender's newest in this stream (before any, counters below 32768).
+  const bool whole = header.type == MessageType::kHello;
+  const size_t at = frame.data_length - kMessageCrcSize - kMessageSignatureSize;
+  if (is_signed)
+    counter = static_cast<uint32_t>(frame.data[at]) | static_cast<uint32_t>(frame.data[at + 1]) << 8;
+  if (is_signed && whole) {
+    counter |= static_cast<uint32_t>(frame.data[at - 2]) << 16 | static_cast<uint32_t>(frame.data[at - 1])
+                                                                     << 24;
   }
-  if (auth == nullptr || auth->key == nullptr) return;
-  auth::Verdict verdict = auth::message_verify(frame.data, frame.data_length, *auth->key, &counter);
+  const bool verifying = auth != nullptr && auth->key != nullptr;
+  if (is_signed && !verifying) (*message)[whole ? "counter" : "counter_low16"] = counter;
+  if (!verifying) return;
+  auto [window, fresh_sender] = auth->windows.try_emplace(header.sender_id);
+  if (fresh_sender) auth::replay_window_init(&window->second, 0);
+  auth::Verdict verdict =
+      auth::message_verify(frame.data, frame.data_length, *auth->key, window->second.newest, &counter);
+  if (is_signed) (*message)["counter"] = counter;
   if (verdict == auth::Verdict::kOk) {
-    auto [window, fresh_sender] = auth->windows.try_emplace(header.sender_id);
-    if (fresh_sender) auth::replay_window_init(&window->second, 0);
     if (auth::replay_fresh(window->second, counter)) {
       auth::replay_accept(&window->second, counter);
     } else {

@@ -34,6 +34,26 @@ class SignedRobot : public ::testing::Test {
   SignedRobot() : cmac_(kKey) {
     provision(&h_.board(), kKey);
     h_.boot();
+    answer_boot_hello(1);
+  }
+
+  // The base station's signed HELLO echoing the counter of the robot's boot HELLO: the handshake
+  // after which the robot takes signed commands (docs/protocol.md, "Signed messages").
+  void answer_boot_hello(uint32_t counter) {
+    const auto hellos = h_.sent_of(MessageType::kHello);
+    ASSERT_FALSE(hellos.empty());
+    EXPECT_EQ(hellos.back().message.body.hello.echo, 0u) << "a booted robot's HELLO is a challenge";
+    EXPECT_NE(h_.app().auth.challenge, 0u);
+    send_signed(base_hello(h_.app().auth.challenge), counter);
+    h_.run_ms(2);
+    EXPECT_EQ(h_.app().auth.challenge, 0u) << "answered";
+  }
+  static protocol::Hello base_hello(uint32_t echo) {
+    protocol::Hello hello{};
+    hello.role = protocol::NodeRole::kBaseStation;
+    hello.schema_hash = protocol::kSchemaHash;
+    hello.echo = echo;
+    return hello;
   }
 
   template <class Record>
@@ -76,7 +96,7 @@ class SignedRobot : public ::testing::Test {
 TEST_F(SignedRobot, SignedDriveMovesTheRobotAndTelemetryIsSignedAndCountsNothingRefused) {
   EXPECT_TRUE(h_.app().auth.enabled);
   EXPECT_TRUE(h_.app().auth.ready);
-  EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 300), 1, cmac_.key())));
+  EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 300), 2, cmac_.key())));
   EXPECT_EQ(h_.state(), AppState::kOffboard);
   const auto telemetry = h_.last_telemetry();
   ASSERT_TRUE(telemetry);
@@ -105,7 +125,9 @@ TEST_F(SignedRobot, RobotSignsWhatItSendsWithIncreasingCounters) {
         protocol::XbeeFrame frame;
         if (protocol::frame_decode(data, length, &frame) != protocol::Error::kOk) return;
         uint32_t counter = 0;
-        if (auth::message_verify(frame.data, frame.data_length, *s->key, &counter) == auth::Verdict::kOk) {
+        if (auth::message_verify(frame.data, frame.data_length, *s->key,
+                                 s->counters.empty() ? 0u : s->counters.back(),
+                                 &counter) == auth::Verdict::kOk) {
           s->counters.push_back(counter);
         } else {
           ++s->bad;
@@ -119,7 +141,7 @@ TEST_F(SignedRobot, RobotSignsWhatItSendsWithIncreasingCounters) {
 }
 
 TEST_F(SignedRobot, UnsignedCommandsAreRefusedButStopIsTaken) {
-  EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 1000), 1, cmac_.key())));
+  EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 1000), 2, cmac_.key())));
   h_.send(drive(-100.0f, 0.0f, 1000));
   h_.send(config(protocol::RobotMode::kIdle));
   h_.run_ms(5);
@@ -137,19 +159,19 @@ TEST_F(SignedRobot, ForgedDrivesMoveNothing) {
   auth::Key other = kKey;
   other[3] ^= 0x40;
   auth::HostCmac wrong(other);
-  EXPECT_FALSE(moves_after(signed_message(drive(100.0f, 0.0f, 300), 1, wrong.key()))) << "wrong key";
-  auto flipped = signed_message(drive(100.0f, 0.0f, 300), 2, cmac_.key());
+  EXPECT_FALSE(moves_after(signed_message(drive(100.0f, 0.0f, 300), 2, wrong.key()))) << "wrong key";
+  auto flipped = signed_message(drive(100.0f, 0.0f, 300), 3, cmac_.key());
   flipped[7] ^= 0x01;  // the speed
   fix_crc(&flipped);
   EXPECT_FALSE(moves_after(flipped)) << "flipped bit";
-  auto truncated = signed_message(drive(100.0f, 0.0f, 300), 3, cmac_.key());
+  auto truncated = signed_message(drive(100.0f, 0.0f, 300), 4, cmac_.key());
   truncated.erase(truncated.end() - 4, truncated.end() - 2);  // half the tag
   fix_crc(&truncated);
   EXPECT_FALSE(moves_after(truncated)) << "truncated tag";
   EXPECT_EQ(refused(), 3);
   EXPECT_EQ(h_.state(), AppState::kIdle);
   // The genuine one with a counter the forgeries used still works: they consumed nothing.
-  EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 300), 2, cmac_.key())));
+  EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 300), 3, cmac_.key())));
 }
 
 TEST_F(SignedRobot, ReplayedAndOldCountersAreRefusedReorderedOnesTaken) {
@@ -179,14 +201,85 @@ TEST_F(SignedRobot, AReplayAfterARebootIsStillRefusedAndTheRobotsCountersJumpFor
   EXPECT_FALSE(moves_after(signed_message(drive(100.0f, 0.0f, 100), 5001, cmac_.key())))
       << "within a step of the stored floor: could have been accepted before the reboot";
   EXPECT_EQ(refused(), 2);
-  // The base station jumps its counter by a step on the robot's HELLO; that is taken.
+  // The base station jumps its counter by a step on the robot's HELLO: its answer and what follows
+  // are taken.
+  answer_boot_hello(5000 + kAuthCounterStep + 1);
   EXPECT_TRUE(
-      moves_after(signed_message(drive(100.0f, 0.0f, 100), 5000 + kAuthCounterStep + 1, cmac_.key())));
+      moves_after(signed_message(drive(100.0f, 0.0f, 100), 5000 + kAuthCounterStep + 2, cmac_.key())));
+}
+
+TEST_F(SignedRobot, AfterABootCommandsWaitForTheAnswerToItsChallenge) {
+  h_.boot();
+  const uint32_t challenge = h_.app().auth.challenge;
+  ASSERT_NE(challenge, 0u);
+  const uint32_t later = 100 + kAuthCounterStep + 1;  // past the stored floor plus a step
+  // A command recorded while the robot was off is newer than its floor: refused until the handshake.
+  EXPECT_FALSE(moves_after(signed_message(drive(100.0f, 0.0f, 100), later, cmac_.key())));
+  EXPECT_EQ(refused(), 1);
+  // A HELLO that echoes an older counter (an answer from before the boot, replayed) answers nothing.
+  h_.clear_sent();
+  send_signed(base_hello(challenge - 1), later + 1);
+  h_.run_ms(2);
+  EXPECT_EQ(h_.app().auth.challenge, challenge);
+  EXPECT_TRUE(h_.sent_of(MessageType::kHello).empty()) << "an answer is not answered";
+  // A challenge of the base station's is answered, and the robot challenges it again.
+  send_signed(base_hello(0), later + 2);
+  h_.run_ms(2);
+  const auto answers = h_.sent_of(MessageType::kHello);
+  ASSERT_EQ(answers.size(), 2u);
+  EXPECT_EQ(answers[0].message.body.hello.echo, later + 2);
+  EXPECT_EQ(answers[1].message.body.hello.echo, 0u) << "still waiting for its own answer";
+  EXPECT_EQ(h_.app().auth.challenge, challenge) << "the first since boot stays the one to echo";
+  EXPECT_FALSE(moves_after(signed_message(drive(100.0f, 0.0f, 100), later + 3, cmac_.key())));
+  EXPECT_EQ(refused(), 2);
+  // The answer (a fresh counter, the challenge echoed): commands are taken.
+  send_signed(base_hello(challenge), later + 4);
+  h_.run_ms(2);
+  EXPECT_EQ(h_.app().auth.challenge, 0u);
+  EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 100), later + 5, cmac_.key())));
+  EXPECT_EQ(refused(), 2) << "the HELLOs were not refusals";
+}
+
+TEST_F(SignedRobot, PeerIsTakenOnlyAboveTheFloorTheBaseStationGave) {
+  constexpr uint8_t kOther = 5;
+  protocol::CorePeerMessageList list{};
+  list.count = 1;
+  list.items[0].kind = static_cast<core::PeerKind>(1);
+  list.items[0].sender_id = kOther;
+  list.items[0].subject_id = core::kNoRobot;
+  list.items[0].fp_index = core::kNoFp;
+  const auto recorded = signed_message(list, 700, cmac_.key(), kOther);
+  send(recorded);
+  h_.run_ms(2);
+  EXPECT_EQ(refused(), 1) << "no floor since boot: a PEER recorded before could pass, so none does";
+  EXPECT_EQ(h_.app().inbox.count, 0);
+  protocol::CounterFloors floors{};
+  floors.count = 1;
+  floors.floors[0].robot_id = kOther;
+  floors.floors[0].counter = 800;
+  h_.send(floors);  // unsigned: refused, floors are commands
+  h_.run_ms(2);
+  EXPECT_EQ(refused(), 2);
+  EXPECT_EQ(h_.app().auth.peer_newest[kOther], 0u);
+  send_signed(floors, 2);
+  h_.run_ms(2);
+  EXPECT_EQ(h_.app().auth.peer_newest[kOther], 800u);
+  send(recorded);
+  h_.run_ms(2);
+  EXPECT_EQ(refused(), 3) << "below the floor";
+  send(signed_message(list, 801, cmac_.key(), kOther));
+  h_.run_ms(2);
+  EXPECT_EQ(refused(), 3);
+  EXPECT_EQ(h_.app().inbox.count, 1) << "taken";
+  floors.floors[0].counter = 600;
+  send_signed(floors, 3);
+  h_.run_ms(2);
+  EXPECT_EQ(h_.app().auth.peer_newest[kOther], 801u) << "a floor never moves back";
 }
 
 TEST_F(SignedRobot, BaseStationFloorIsStoredInStepsNotOnEveryFrame) {
   const uint32_t writes = h_.board().eeprom_writes();
-  for (uint32_t c = 1; c <= 20; ++c) send_signed(drive(10.0f, 0.0f, 100), c);
+  for (uint32_t c = 2; c <= 20; ++c) send_signed(drive(10.0f, 0.0f, 100), c);
   h_.run_ms(5);
   EXPECT_EQ(h_.board().eeprom_writes(), writes);
   send_signed(drive(10.0f, 0.0f, 100), kAuthCounterStep + 7);

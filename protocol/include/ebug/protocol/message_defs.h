@@ -33,6 +33,10 @@
 #define EBUG_RECORD_CoreShape(F, A) A(CoreFpSpec, fp_count, fps, core::kMaxFps)
 
 // --- protocol records -------------------------------------------------------------------------------
+// HELLO is also the signing handshake (docs/protocol.md, "Signed messages"): `echo` is the counter of
+// the signed HELLO this one answers (0: none, it is a challenge and asks for an answer), and
+// `counter_high` (last, right before the trailer's low 16 bits) holds the high 16 bits of a signed
+// HELLO's counter, so a HELLO carries its whole counter (auth/ fills it when signing; 0 unsigned).
 #define EBUG_RECORD_Hello(F, A) \
   F(U8, firmware_major)         \
   F(U8, firmware_minor)         \
@@ -40,7 +44,9 @@
   F(NodeRoleU8, role)           \
   F(U16, schema_hash)           \
   F(U8, max_robots)             \
-  F(U8, max_objects)
+  F(U8, max_objects)            \
+  F(U32, echo)                  \
+  F(U16, counter_high)
 
 #define EBUG_RECORD_Ping(F, A) F(U32, token)
 
@@ -102,6 +108,14 @@
   F(F32, y_mm)                 \
   F(AngleQ15, heading_rad)     \
   F(SpeedMmS, speed_mm_s)
+
+// The base station's word on each robot's newest signed counter it verified, so that a robot that
+// booted takes a robot's PEER only above it (docs/protocol.md, "Signed messages").
+#define EBUG_RECORD_CounterFloor(F, A) \
+  F(RobotId, robot_id)                 \
+  F(U32, counter)
+
+#define EBUG_RECORD_CounterFloors(F, A) A(CounterFloor, count, floors, core::kMaxRobots)
 
 #define EBUG_RECORD_ParamGet(F, A) F(ParamKeyU8, id)
 
@@ -167,6 +181,8 @@
   R(FormationShape)              \
   R(Config)                      \
   R(Goal)                        \
+  R(CounterFloor)                \
+  R(CounterFloors)               \
   R(ParamGet)                    \
   R(ParamSet)                    \
   R(ParamValue)                  \
@@ -198,6 +214,7 @@
   M(0x40, FormationShape, FormationShape, formation_shape) \
   M(0x41, Config, Config, config)                          \
   M(0x42, Goal, Goal, goal)                                \
+  M(0x43, CounterFloors, CounterFloors, counter_floors)    \
   M(0x50, ParamGet, ParamGet, param_get)                   \
   M(0x51, ParamSet, ParamSet, param_set)                   \
   M(0x52, ParamValue, ParamValue, param_value)             \

@@ -30,14 +30,14 @@ constexpr uint8_t kMessageOverhead = kMessageHeaderSize + kMessageCrcSize;
 constexpr uint8_t kBaseStationId = 0xFE;
 
 // Signed messages (auth/, docs/protocol.md "Signed messages"): bit 7 of the type byte set, and between
-// body and CRC a u32le counter and the first kMessageTagSize bytes of an AES-128-CMAC over every
-// byte before the tag. This library only decodes them (the body ends before the trailer); auth/
-// signs and verifies.
+// body and CRC the low 16 bits of the sender's u32 counter (the receiver finds the rest from the
+// sender's latest; a HELLO carries them in its last field) and the first kMessageTagSize bytes of an
+// AES-128-CMAC over every byte before the tag and then the counter's two high bytes. This library
+// only decodes them (the body ends before the trailer); auth/ signs and verifies.
 constexpr uint8_t kMessageSignedFlag = 0x80;
-constexpr uint8_t kMessageCounterSize = 4;
+constexpr uint8_t kMessageCounterSize = 2;  // the counter's low 16 bits
 constexpr uint8_t kMessageTagSize = 4;
-constexpr uint8_t kMessageSignatureSize =
-    kMessageCounterSize + kMessageTagSize;  // sender id of the base station (robots use 0 .. kMaxRobots-1)
+constexpr uint8_t kMessageSignatureSize = kMessageCounterSize + kMessageTagSize;
 
 constexpr uint16_t kMaxScanBeams = 360;  // one beam per degree
 // Chunk bytes per FRAGMENT: a Zigbee broadcast (92) minus the message overhead and the fragment's
@@ -95,7 +95,8 @@ enum class MessageType : uint8_t { EBUG_MESSAGES(EBUG_MESSAGE_ENUMERATOR) };
 constexpr uint32_t message_set_schema() {
   uint32_t hash = schema_mix_u32(kSchemaSeed, kProtocolVersion);
   // The signed form's trailer is part of the wire format.
-  hash = schema_mix_str(hash, "signed: type|0x80, body, u32le counter, aes128-cmac tag");
+  hash =
+      schema_mix_str(hash, "signed: type|0x80, body, u16le counter low bits, cmac tag over it + high bits");
   hash = schema_mix_u32(hash, kMessageSignedFlag);
   hash = schema_mix_u32(hash, kMessageCounterSize);
   hash = schema_mix_u32(hash, kMessageTagSize);

@@ -47,6 +47,16 @@ struct RobotLink {
   // and the counters accepted from it. What the robot refused of ours is its TELEMETRY rx_refused.
   uint64_t auth_refused = 0;
   auth::ReplayWindow auth_window{0, 0xFFFFu};
+  // The handshake (docs/protocol.md, "Signed messages"): this daemon knows no counter of the robot
+  // until the robot's signed HELLO echoed a challenge of this daemon's; until then its signed
+  // messages are refused and counted here (not in auth_refused).
+  bool auth_synced = false;
+  // The counter of the first challenge (HELLO, echo 0) sent to it since it last answered (0: none):
+  // the robot's echo of it, or of any later HELLO of ours, proves its HELLO is no older.
+  uint32_t auth_challenge = 0;
+  uint64_t auth_awaiting = 0;
+  std::optional<uint32_t> auth_challenged_ms;  // when that HELLO went out (one a second at most)
+  std::optional<uint16_t> auth_rx_refused;     // the rx_refused of its latest TELEMETRY
 };
 
 struct LinkTotals {
@@ -54,12 +64,15 @@ struct LinkTotals {
   uint64_t bytes_out = 0;   // their RF payload bytes
   uint64_t frames_in = 0;   // receive frames from the coordinator, any sender
   uint64_t bytes_in = 0;
-  uint64_t tx_failures = 0;        // TX status other than success
-  uint64_t rx_rejected = 0;        // frames or messages that failed their checks, or from unknown senders
-  uint64_t schema_mismatches = 0;  // HELLOs with another schema hash
-  uint64_t fragmented = 0;         // messages that went out as FRAGMENTs
-  uint64_t auth_refused = 0;       // robots' messages refused by the signing check
-  uint64_t signed_out = 0;         // messages signed before they went out
+  uint64_t tx_failures = 0;         // TX status other than success
+  uint64_t rx_rejected = 0;         // frames or messages that failed their checks, or from unknown senders
+  uint64_t schema_mismatches = 0;   // HELLOs with another schema hash
+  uint64_t fragmented = 0;          // messages that went out as FRAGMENTs
+  uint64_t auth_refused = 0;        // robots' messages refused by the signing check
+  uint64_t signed_out = 0;          // messages signed before they went out
+  uint64_t auth_awaiting = 0;       // robots' signed messages refused before their handshake
+  uint64_t challenges_out = 0;      // HELLOs that asked a robot for an answer
+  uint64_t counter_floors_out = 0;  // COUNTER_FLOORS sent (broadcast once a second, and after a boot)
 };
 
 class RobotLinks {
@@ -125,10 +138,23 @@ class RobotLinks {
       sign(message, &size, sizeof message);
     send_payload(message, size, to, now_us);
   }
-  static constexpr size_t kMaxMessageBytes = 512;  // the largest SENSE is 311 bytes (319 signed)
+  static constexpr uint32_t kChallengePeriodMs = 1000;
+  static constexpr uint32_t kCounterFloorsPeriodMs = 1000;
+  std::optional<uint32_t> floors_sent_ms_;
+  static constexpr size_t kMaxMessageBytes = 512;  // the largest SENSE is 311 bytes (317 signed)
   void sign(uint8_t* message, size_t* size, size_t capacity);
-  // False when signing is on and the robot's message fails the check (counted).
-  bool admit(RobotLink* robot, const protocol::XbeeFrame& frame, const protocol::MessageHeader& header);
+  // False when signing is on and the robot's message fails the check (counted). *booted: it is a
+  // HELLO that says the robot booted (or the first of this daemon's session), which configures it.
+  bool admit(RobotLink* robot, const protocol::XbeeFrame& frame, const protocol::AnyMessage& message,
+             bool* booted);
+  bool on_signed_hello(RobotLink* robot, const protocol::Hello& hello, uint32_t counter, bool* booted);
+  // A signed HELLO to `robot` echoing `echo` (an answer); with echo 0 it is a challenge.
+  void send_hello(RobotLink* robot, uint32_t echo);
+  // A challenge, at most one a second to a robot.
+  void challenge(RobotLink* robot);
+  // COUNTER_FLOORS: the newest counter verified of every robot whose handshake is done, to `to` (null:
+  // broadcast). A robot that booted takes PEER from another only above that robot's floor.
+  void send_counter_floors(const RobotLink* to);
   void send_payload(const uint8_t* message, size_t size, const RobotLink* to, uint64_t now_us);
   void send_frame(const uint8_t* payload, size_t size, const RobotLink* to, uint8_t retries_left);
   void on_frame(const uint8_t* data, uint16_t length);
