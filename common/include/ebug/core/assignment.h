@@ -53,16 +53,17 @@ bool fp_bid_mm(const ShapeRef& shape, uint8_t fp_index, const Assignment& assign
 // Bid for FP 0: the distance to the destination, or kUnknownDestinationBid for a negative range.
 float leader_bid_mm(float destination_range_mm);
 
+// Widest fields first: no padding on the host (clang-tidy's padding check) or on the AVR.
 struct AssignmentSession {
-  bool active;
-  bool awaiting;  // bids for `fp` were solicited in the previous step: decide in this one
+  float best_value_mm;  // lowest bid so far for `fp` in `epoch` (by best_id)
+  float next_value_mm;  // lowest early bid for fp + 1 (by next_id, from robots a step ahead)
+  float won_value_mm;   // the winning bid of FP fp - 1 (a late better bid for it replaces the winner)
   uint16_t epoch;
+  bool active;
+  bool awaiting;    // bids for `fp` were solicited in the previous step: decide in this one
   uint8_t fp;       // the FP of the current round
   uint8_t best_id;  // lowest bid so far for `fp` in `epoch`
-  float best_value_mm;
   uint8_t next_id;  // lowest early bid for fp + 1 (from robots a step ahead)
-  float next_value_mm;
-  float won_value_mm;  // the winning bid of FP fp - 1 (a late better bid for it replaces the winner)
 };
 
 void assignment_session_init(AssignmentSession* session);
