@@ -71,7 +71,10 @@ float smallest_clearance_mm(const Params& params, int steps, int delay_steps) {
     h[1] = poses[1];
   }
   for (int step = 0; step < steps; ++step) {
-    std::copy(&history[1][0], &history[kMaxDelaySteps + 1][0], &history[0][0]);
+    for (int i = 0; i < kMaxDelaySteps; ++i) {  // one step older each
+      history[i][0] = history[i + 1][0];
+      history[i][1] = history[i + 1][1];
+    }
     history[kMaxDelaySteps][0] = poses[0];
     history[kMaxDelaySteps][1] = poses[1];
     const PlanarPose* sensed = history[kMaxDelaySteps - delay_steps];  // the world delay_steps ago
