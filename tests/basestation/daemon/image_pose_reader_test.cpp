@@ -137,15 +137,16 @@ core::PlanarPose driving(int i, int k) {
           150.0 + 140.0 * i + speed * t * std::sin(heading), heading + (i % 2 ? 0.8 : -0.6) * t};
 }
 
+// The first `count` robots of driving() at image k.
+std::vector<std::optional<core::PlanarPose>> driving_robots(int count, int k) {
+  std::vector<std::optional<core::PlanarPose>> bodies;
+  for (int i = 0; i < count; ++i) bodies.push_back(driving(i, k));
+  return bodies;
+}
+
 TEST_F(WindowedReader, MovingAndTurningRobotsAreFoundInTheirWindowsAsByTheWholeSearch) {
   run(
-      6,
-      [](int k) {
-        std::vector<std::optional<core::PlanarPose>> bodies;
-        for (int i = 0; i < 6; ++i) bodies.push_back(driving(i, k));
-        return bodies;
-      },
-      40);
+      6, [](int k) { return driving_robots(6, k); }, 40);
   EXPECT_EQ(stats().window_misses, 0u);
   EXPECT_EQ(stats().whole, 2u) << "the first image, then every 20th";
   EXPECT_EQ(stats().windowed, 38u);
@@ -172,8 +173,7 @@ TEST_F(WindowedReader, ARobotThatAppearsIsFoundInTheImageItAppearsIn) {
   run(
       4,
       [](int k) {
-        std::vector<std::optional<core::PlanarPose>> bodies;
-        for (int i = 0; i < 4; ++i) bodies.push_back(driving(i, k));
+        std::vector<std::optional<core::PlanarPose>> bodies = driving_robots(4, k);
         if (k < 8) bodies[3].reset();  // put down in view at frame 8
         return bodies;
       },
@@ -186,8 +186,7 @@ TEST_F(WindowedReader, AKidnappedRobotIsMissedInItsWindowAndFoundByAWholeSearchO
   run(
       3,
       [](int k) {
-        std::vector<std::optional<core::PlanarPose>> bodies;
-        for (int i = 0; i < 3; ++i) bodies.push_back(driving(i, k));
+        std::vector<std::optional<core::PlanarPose>> bodies = driving_robots(3, k);
         if (k >= 10) bodies[0] = core::PlanarPose{1800.0, 250.0 + 5.0 * k, 1.0};  // carried across the arena
         return bodies;
       },
