@@ -9,10 +9,13 @@
 
 namespace ebug::testing {
 
-void ScratchDirTest::SetUp() {
+ScratchDirTest::ScratchDirTest() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   dir_ = std::filesystem::temp_directory_path() /
          ("ebug_tool_" + std::to_string(::getpid()) + "_" + info->test_suite_name() + "_" + info->name());
+}
+
+void ScratchDirTest::SetUp() {
   std::filesystem::remove_all(dir_);
   std::filesystem::create_directories(dir_);
 }

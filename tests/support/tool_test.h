@@ -20,6 +20,9 @@ struct ToolRun {
 // A scratch folder per test, removed after it, and files written into and read from it.
 class ScratchDirTest : public ::testing::Test {
  protected:
+  // The folder is named here, not in SetUp(), so that a fixture's members may be initialised with
+  // paths in it (they are built before SetUp() runs).
+  ScratchDirTest();
   void SetUp() override;
   void TearDown() override;
   // Writes `text` to a file in the scratch folder and returns its path.
