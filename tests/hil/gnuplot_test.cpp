@@ -2,6 +2,7 @@
 #include "ebug/hil/gnuplot.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <fstream>
 #include <sstream>
@@ -9,8 +10,13 @@
 namespace ebug::hil {
 namespace {
 
+// Per process: test runs of several builds (or trees) on one machine must not share a folder.
+std::filesystem::path scratch_path(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("ebug_gnuplot_" + name + "_" + std::to_string(::getpid()));
+}
+
 std::filesystem::path fresh_dir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("ebug_gnuplot_" + name);
+  const std::filesystem::path dir = scratch_path(name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -45,8 +51,7 @@ TEST(Gnuplot, AFailingScriptIsReportedWithItsLog) {
 }
 
 TEST(Gnuplot, AMissingFolderIsReported) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / "ebug_gnuplot_missing" / "nested";
+  const std::filesystem::path dir = scratch_path("missing") / "nested";
   std::filesystem::remove_all(dir.parent_path());
   const std::string error = run_gnuplot(dir, "p.gp", "p.log");
   EXPECT_NE(error.find("cannot enter"), std::string::npos) << error;
