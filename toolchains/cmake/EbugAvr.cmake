@@ -1,12 +1,19 @@
 # AVR-only helpers: per-target MCU, images (.hex, .map), size report and the symbol audit.
 
+# Code generation of every AVR object (on top of the toolchain file's -Os and sections), set here
+# rather than in the toolchain file so that an existing build tree picks a change up:
+# -mstrict-X uses the X pointer only the ways the AVR can (indirect, post-increment, pre-decrement),
+# not as X+offset emulated by adiw/sbiw pairs: about 1 % less flash and a few cycles less on every
+# image and bench (docs/performance.md).
+set(EBUG_AVR_CODEGEN_OPTIONS -mstrict-X)
+
 # ebug_avr_target(<target> [MCU <mcu>]): compile and link <target> for <mcu> (default EBUG_AVR_MCU).
 function(ebug_avr_target target)
   cmake_parse_arguments(ARG "" "MCU" "" ${ARGN})
   if(NOT ARG_MCU)
     set(ARG_MCU ${EBUG_AVR_MCU})
   endif()
-  target_compile_options(${target} PRIVATE -mmcu=${ARG_MCU})
+  target_compile_options(${target} PRIVATE -mmcu=${ARG_MCU} ${EBUG_AVR_CODEGEN_OPTIONS})
   target_compile_definitions(${target} PRIVATE F_CPU=${EBUG_F_CPU}UL)
   get_target_property(type ${target} TYPE)
   if(type STREQUAL "EXECUTABLE")
