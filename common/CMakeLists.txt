@@ -3,4 +3,9 @@
 file(GLOB EBUG_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 ebug_portable_library(ebug_core
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
-  SOURCES ${EBUG_CORE_SOURCES})
+  SOURCES ${EBUG_CORE_SOURCES}
+  # AVR: compact code (toolchains/cmake/EbugPortable.cmake) but for what motion_step runs every step,
+  # which keeps its own prologues: motion_step's cycle budget (tests/avr/core.cmake) has no room.
+  AVR_COMPACT AVR_FAST
+    src/angle.cpp src/angular_controller.cpp src/avoidance.cpp src/escape.cpp src/fast_log.cpp
+    src/formation_error.cpp src/local_motion.cpp src/velocity_controller.cpp src/wall_following.cpp)

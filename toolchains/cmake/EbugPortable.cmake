@@ -11,11 +11,28 @@ function(ebug_host_warnings target)
   endif()
 endfunction()
 
-# ebug_portable_library(<name> SOURCES <src>... [INCLUDE <dir>] [DEPENDS <lib>...])
+# ebug_portable_library(<name> SOURCES <src>... [INCLUDE <dir>] [DEPENDS <lib>...]
+#                       [AVR_COMPACT [AVR_FAST <src>...]])
 # A static library of portable code. On the host a second object library <name>_cxx20 compiles
 # the same sources as C++20 to catch portability mistakes in both directions.
+# AVR_COMPACT: on the AVR its sources are compiled with -mcall-prologues (functions save and
+# restore registers through shared libgcc routines instead of their own push/pop sequences: several
+# per cent less flash, a few cycles more per call of a function that saves registers), except the
+# AVR_FAST sources (paths relative to the calling directory): the per-step hot paths whose cycle
+# budgets leave no room. The simavr cycle benches build the same objects, so they measure the cost.
 function(ebug_portable_library name)
-  cmake_parse_arguments(ARG "" "INCLUDE" "SOURCES;DEPENDS" ${ARGN})
+  cmake_parse_arguments(ARG "AVR_COMPACT" "INCLUDE" "SOURCES;DEPENDS;AVR_FAST" ${ARGN})
+  if(EBUG_AVR AND ARG_AVR_COMPACT)
+    set(compact ${ARG_SOURCES})
+    foreach(fast IN LISTS ARG_AVR_FAST)
+      get_filename_component(fast ${fast} ABSOLUTE BASE_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+      if(NOT fast IN_LIST compact)
+        message(FATAL_ERROR "ebug_portable_library(${name}): AVR_FAST ${fast} is not one of its sources")
+      endif()
+      list(REMOVE_ITEM compact ${fast})
+    endforeach()
+    set_property(SOURCE ${compact} APPEND PROPERTY COMPILE_OPTIONS -mcall-prologues)
+  endif()
   add_library(${name} STATIC ${ARG_SOURCES})
   target_include_directories(${name} PUBLIC ${ARG_INCLUDE})
   target_link_libraries(${name} PUBLIC ${ARG_DEPENDS})
