@@ -4,7 +4,10 @@ file(GLOB EBUG_PROTOCOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sr
 ebug_portable_library(ebug_protocol
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   SOURCES ${EBUG_PROTOCOL_SOURCES}
-  DEPENDS ebug_core)
+  DEPENDS ebug_core
+  # AVR: compact code (toolchains/cmake/EbugPortable.cmake) but for the parser, which runs per received
+  # byte under its cycles-per-byte budget (tests/protocol/avr), and the field codec's per-field walk.
+  AVR_COMPACT AVR_FAST src/xbee_parser.cpp src/field_layout.cpp)
 
 # AVR: the proof image and the simavr cycle bench (tests/CMakeLists.txt adds only tests/avr there).
 if(EBUG_AVR)
