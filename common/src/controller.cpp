@@ -5,6 +5,7 @@
 #include "ebug/core/angle.h"
 #include "ebug/core/angular_controller.h"
 #include "ebug/core/avoidance.h"
+#include "ebug/core/clamp.h"
 
 namespace ebug {
 namespace core {
@@ -180,10 +181,6 @@ void refresh_links(const ShapeRef& shape, uint32_t now_ms, ControllerState* s) {
   }
   links.count = spec.leader_count;
   leader_watch_reset(&s->watch, links.count, links.leader_id, links.leader_fp, now_ms);
-}
-
-float clamp_magnitude(float value, float limit) {
-  return fminf(fmaxf(value, -limit), limit);
 }
 
 void leader_motion(const LeaderCommand& command, const Observation& obs, const Params& params,

@@ -41,6 +41,15 @@ int16_t round_rate(float steps_s) {
   return static_cast<int16_t>(steps_s >= 0.0f ? steps_s + 0.5f : steps_s - 0.5f);
 }
 
+// One wheel after the common scaling: the minimum step rate, the rate sent to the stepper and the rim
+// speed it gives. Out of line: the two wheels share one copy (the AVR image's flash).
+__attribute__((noinline)) void finish_wheel(float steps_s, float minimum, float per_mm, bool* below_minimum,
+                                            int16_t* rate, float* rim_mm_s) {
+  const float limited = apply_minimum(steps_s, minimum, below_minimum);
+  *rate = round_rate(limited);
+  *rim_mm_s = limited / per_mm;
+}
+
 }  // namespace
 
 DriveGeometry default_drive_geometry() {
@@ -93,13 +102,10 @@ Status diff_drive_command(float v_mm_s, float omega_rad_s, const DriveGeometry& 
     command->saturated = true;
   }
   const float minimum = static_cast<float>(geometry.min_step_rate_hz);
-  left_steps_s = apply_minimum(left_steps_s, minimum, &command->below_minimum);
-  right_steps_s = apply_minimum(right_steps_s, minimum, &command->below_minimum);
-
-  command->left_steps_s = round_rate(left_steps_s);
-  command->right_steps_s = round_rate(right_steps_s);
-  command->left_mm_s = left_steps_s / per_mm;
-  command->right_mm_s = right_steps_s / per_mm;
+  finish_wheel(left_steps_s, minimum, per_mm, &command->below_minimum, &command->left_steps_s,
+               &command->left_mm_s);
+  finish_wheel(right_steps_s, minimum, per_mm, &command->below_minimum, &command->right_steps_s,
+               &command->right_mm_s);
   return Status::kOk;
 }
 
