@@ -12,10 +12,12 @@ protocol::XbeeFrame tx_frame(const App& app, Destination destination) {
   const bool broadcast = destination == Destination::kBroadcast;
   protocol::XbeeFrame frame = protocol::frame_make(app.reply_802154 ? protocol::FrameType::kTx64Request
                                                                     : protocol::FrameType::kZbTxRequest);
-  // The base station is the Zigbee coordinator (64-bit address 0); 802.15.4 has no coordinator
-  // address, so there the base station's frames are broadcast too (it filters by message type).
-  frame.address64 =
-      (broadcast || app.reply_802154) ? protocol::address64_broadcast() : protocol::address64_from_u32(0, 0);
+  // The base station is the Zigbee coordinator (64-bit address 0, as frame_make leaves it); 802.15.4
+  // has no coordinator address, so there the base station's frames are broadcast too (it filters by
+  // message type).
+  if (broadcast || app.reply_802154) {
+    frame.address64 = protocol::address64_broadcast();
+  }
   frame.address16 = protocol::kAddress16Unknown;
   return frame;
 }

@@ -105,13 +105,32 @@ Address64 address64_from_u32(uint32_t high, uint32_t low) {
   return a;
 }
 
+namespace {
+
+constexpr uint8_t kAddress64Bytes = sizeof(Address64::bytes);
+
+// Byte i of the broadcast address 00 00 00 00 00 00 FF FF, so that neither function builds the other's.
+uint8_t broadcast_byte(uint8_t i) {
+  return i < 6 ? 0x00 : 0xFF;
+}
+
+}  // namespace
+
 Address64 address64_broadcast() {
-  return address64_from_u32(0, 0xFFFF);
+  Address64 a;
+  for (uint8_t i = 0; i < kAddress64Bytes; ++i) {
+    a.bytes[i] = broadcast_byte(i);
+  }
+  return a;
 }
 
 bool address64_is_broadcast(const Address64& address) {
-  const Address64 broadcast = address64_broadcast();
-  return memcmp(address.bytes, broadcast.bytes, sizeof(address.bytes)) == 0;
+  for (uint8_t i = 0; i < kAddress64Bytes; ++i) {
+    if (address.bytes[i] != broadcast_byte(i)) {
+      return false;
+    }
+  }
+  return true;
 }
 
 XbeeFrame frame_make(FrameType type) {

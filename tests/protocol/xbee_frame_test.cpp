@@ -157,6 +157,22 @@ TEST(XbeeFrame, Ieee802154FramesRoundTrip) {
   }
 }
 
+// The broadcast address is 00 00 00 00 00 00 FF FF, and only that address counts as broadcast: any one
+// byte changed (or the coordinator's 0) does not.
+TEST(XbeeFrame, BroadcastAddressAndItsNearMisses) {
+  const Address64 broadcast = address64_broadcast();
+  const uint8_t expected[8] = {0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xFF, 0xFF};
+  EXPECT_EQ(std::memcmp(broadcast.bytes, expected, sizeof(expected)), 0);
+  EXPECT_TRUE(address64_is_broadcast(broadcast));
+  EXPECT_TRUE(address64_is_broadcast(address64_from_u32(0, 0xFFFF)));
+  EXPECT_FALSE(address64_is_broadcast(address64_from_u32(0, 0)));
+  for (size_t i = 0; i < sizeof(broadcast.bytes); ++i) {
+    Address64 near_miss = broadcast;
+    near_miss.bytes[i] = static_cast<uint8_t>(near_miss.bytes[i] ^ 0x01);
+    EXPECT_FALSE(address64_is_broadcast(near_miss)) << "byte " << i;
+  }
+}
+
 // The figures of Digi's user guides ("Maximum RF payload size"; docs/references.md), written out here
 // rather than taken from the table they check.
 TEST(XbeeFrame, OnePacketLimitsAreDigisFigures) {
