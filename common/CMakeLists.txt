@@ -5,7 +5,7 @@ ebug_portable_library(ebug_core
   INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include
   SOURCES ${EBUG_CORE_SOURCES}
   # AVR: compact code (toolchains/cmake/EbugPortable.cmake) but for what motion_step runs every step,
-  # which keeps its own prologues: motion_step's cycle budget (tests/avr/core.cmake) has no room.
+  # which keeps its own prologues: motion_step's cycle budget (tests/avr/core.cmake) is nearly spent.
   AVR_COMPACT AVR_FAST
     src/angle.cpp src/angular_controller.cpp src/avoidance.cpp src/escape.cpp src/fast_log.cpp
     src/formation_error.cpp src/local_motion.cpp src/velocity_controller.cpp src/wall_following.cpp)
