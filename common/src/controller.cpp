@@ -312,6 +312,9 @@ bool wants_start_shape(const Params& params, const ControllerState& s) {
   return params.morph_back_to_start != 0u && s.scaling.reporter_count == 0 && s.shape_index != s.start_shape;
 }
 
+// morph_settle: no total to compare with (before the first decision, or the shape was not eligible).
+constexpr float kNoSettleTotalMm = 1e30f;
+
 void run_morph_round(const ControllerInput& in, const Params& params, const ShapeTable& shapes,
                      ControllerState* s, ControllerOutput* out) {
   const MorphRoundStep step = morph_round_advance(&s->morph, shapes.count);
@@ -336,9 +339,24 @@ void run_morph_round(const ControllerInput& in, const Params& params, const Shap
     const uint16_t eligible = morph_eligible_mask(s->morph, shapes, followers);
     uint8_t chosen =
         morph_choose_shape(s->morph.total_mm, eligible, shapes.count, s->shape_index, params.k_morph);
+    // Improved (morph_settle): right after a switch the robots still stand near the old shape's FPs, so the
+    // old shape has the lower error and the rule switched back each round (a limit cycle, with
+    // morph_back_to_start or morph_when_blocked switching the other way). An eligible current shape stays
+    // while its total falls (the robots are moving into it), and the starting shape while no robot reports
+    // an obstacle (nothing to morph for; morph_back_to_start's target).
+    const bool current_eligible = (eligible & (1u << s->shape_index)) != 0u;
+    const float current_total_mm = s->morph.total_mm[s->shape_index];
+    const bool in_the_open_at_start = s->scaling.reporter_count == 0 && s->shape_index == s->start_shape;
+    if (params.morph_settle != 0u && current_eligible &&
+        (current_total_mm < s->settle_total_mm || in_the_open_at_start)) {
+      chosen = s->shape_index;
+    }
     if (wants_start_shape(params, *s) && (eligible & (1u << s->start_shape)) != 0u) {
       chosen = s->start_shape;
     }
+    s->settle_total_mm = chosen != s->shape_index ? s->morph.total_mm[chosen]
+                         : current_eligible       ? current_total_mm
+                                                  : kNoSettleTotalMm;
     if (chosen != s->shape_index) {
       send(s, out,
            PeerMessage{PeerKind::kMorphDecision, in.self_id, kNoRobot, chosen, kNoFp, s->morph.round,
@@ -402,6 +420,7 @@ void controller_init(ControllerState* state, const Params& params) {
   state->links.for_epoch = 0;
   motion_init(&state->motion);
   state->leader_speed = LeaderSpeed{0.0f, 0, 0};
+  state->settle_total_mm = kNoSettleTotalMm;
   state->fp_blocked = false;
   state->echo_count = 0;
 }

@@ -540,6 +540,165 @@ TEST(ImprovedController, TrapFromMotionDeclaresTheStandingRobotTrapped) {
   EXPECT_TRUE(trapped);
 }
 
+// Default course with the leader-speed feed-forward (right triangle, eta 0.05, seed 1): the taper
+// squeezed FP 1's follower to within R_avoid of the FL, behind-right (95 mm from its body edge at -111
+// degrees at 8.5 s) and keeping up; the FL turned away from it by eq. 15 (from y = 500 to 471 mm by 11 s),
+// reached the lower wall's end and stopped there, and the followers lost it. The FL driving straight at
+// 70 mm/s with a robot held at that offset in its frame (it keeps up); returns how far the FL left its
+// line (|y|) in 2 s, and in *slowest_mm_s the FL's lowest speed.
+float leader_drift_mm(const Params& params, float offset_range_mm, float offset_bearing_deg,
+                      float* slowest_mm_s) {
+  testing::Swarm swarm;
+  swarm.params = params;
+  swarm.shapes.count = 1;
+  swarm.shapes.shapes[0] = shape_line3();
+  const uint8_t ids[] = {1, 2};
+  testing::form_still(&swarm, swarm.shapes.shapes[0], ids, 2, 2);
+  const int leader = swarm.index_of_fp(0);
+  const int follower = swarm.index_of_fp(1);
+  EXPECT_GE(leader, 0);
+  EXPECT_GE(follower, 0);
+  if (leader < 0 || follower < 0) {
+    return 1e9f;
+  }
+  swarm.move = true;
+  swarm.leader = LeaderCommand{LeaderCommandKind::kVelocity, 70.0f, 0.0f, 0.0f, -1.0f, 0.0f};
+  const double centre_mm = offset_range_mm + params.body_diameter_mm;
+  const double bearing_rad = deg_to_rad(offset_bearing_deg);
+  float drift_mm = 0.0f;
+  *slowest_mm_s = 1e9f;
+  for (int i = 0; i < 40; ++i) {
+    const PlanarPose& fl = swarm.poses[leader];
+    swarm.poses[follower] =
+        PlanarPose{fl.x_mm + centre_mm * std::cos(fl.theta_rad + bearing_rad),
+                   fl.y_mm + centre_mm * std::sin(fl.theta_rad + bearing_rad), fl.theta_rad};
+    swarm.step();
+    EXPECT_EQ(swarm.outputs[leader].mode, ControlMode::kLeader);
+    drift_mm = std::fmax(drift_mm, static_cast<float>(std::fabs(swarm.poses[leader].y_mm)));
+    *slowest_mm_s = std::fmin(*slowest_mm_s, swarm.outputs[leader].v_mm_s);
+  }
+  return drift_mm;
+}
+
+TEST(ImprovedController, PaperLeaderSwervesFromAFollowerKeepingUpBehindIt) {
+  float slowest_mm_s = 0.0f;
+  EXPECT_GT(leader_drift_mm(default_params(), 95.0f, -111.0f, &slowest_mm_s), 20.0f);
+  EXPECT_FLOAT_EQ(slowest_mm_s, 70.0f);  // eqs. 9-12 never slow it for an object behind; eq. 15 turns it
+}
+
+TEST(ImprovedController, AvoidIgnoreRobotsBehindKeepsTheLeaderOnItsLine) {
+  Params p = default_params();
+  p.avoid_ignore_robots_behind = 1u;
+  float slowest_mm_s = 0.0f;
+  EXPECT_LT(leader_drift_mm(p, 95.0f, -111.0f, &slowest_mm_s), 0.01f);
+  EXPECT_FLOAT_EQ(slowest_mm_s, 70.0f);
+  // The same robot ahead of abeam (the FL would drive into it) is still avoided: slowed and turned away.
+  EXPECT_GT(leader_drift_mm(p, 95.0f, -69.0f, &slowest_mm_s), 20.0f);
+  EXPECT_LT(slowest_mm_s, 70.0f);
+}
+
+TEST(ImprovedController, AvoidIgnoreRobotsBehindMeasuresBehindFromTheDirectionOfTravel) {
+  Params p = default_params();
+  p.avoid_ignore_robots_behind = 1u;
+  const SensedObject robot_behind{ObjectKind::kRobot, 2, 50.0f, deg_to_rad(-150.0f), 0.0f};
+  const Observation behind = testing::observe({robot_behind});
+  EXPECT_FALSE(avoid_obstacles(70.0f, behind, p).active);  // driving away from it
+  EXPECT_FALSE(avoid_obstacles(0.0f, behind, p).active);   // turning in place: a disc sweeps nothing
+  // Reversing, "behind" is measured from the back: the robot is now on the way and counts.
+  const AvoidanceResult reversing = avoid_obstacles(-70.0f, behind, p);
+  EXPECT_TRUE(reversing.active);
+  EXPECT_TRUE(reversing.blocked);
+  EXPECT_GT(reversing.v_final_mm_s, -70.0f);
+  // ... and a robot ahead is the one left out.
+  const Observation ahead = testing::observe({SensedObject{ObjectKind::kRobot, 2, 50.0f, 0.3f, 0.0f}});
+  EXPECT_FALSE(avoid_obstacles(-70.0f, ahead, p).active);
+  // An obstacle behind still turns the robot, as in the paper (it does not avoid anything itself).
+  const Observation wall_behind = testing::observe({obstacle(50.0f, -150.0f)});
+  const AvoidanceResult wall = avoid_obstacles(70.0f, wall_behind, p);
+  EXPECT_TRUE(wall.active);
+  EXPECT_NE(wall.omega_final_rad_s, 0.0f);
+  EXPECT_FLOAT_EQ(wall.omega_final_rad_s,
+                  avoid_obstacles(70.0f, wall_behind, default_params()).omega_final_rad_s);
+}
+
+TEST(ImprovedController, AvoidIgnoreRobotsBehindLeavesTheEscapeSearchCountingThem) {
+  // Walls ahead and on both sides leave only the back clear, where a robot stands: the escape (which may
+  // turn the robot round) must not pick that way, option or not.
+  Params p = default_params();
+  p.avoid_ignore_robots_behind = 1u;
+  const Observation walls =
+      testing::observe({obstacle(50.0f, 0.0f), obstacle(50.0f, 90.0f), obstacle(50.0f, -90.0f)});
+  float theta_rad = 0.0f;
+  ASSERT_EQ(escape_find_angle(walls, p, &theta_rad), Status::kOk);
+  EXPECT_GT(std::fabs(theta_rad), deg_to_rad(150.0f));  // without the robot: the back
+  const Observation with_robot =
+      testing::observe({obstacle(50.0f, 0.0f), obstacle(50.0f, 90.0f), obstacle(50.0f, -90.0f),
+                        SensedObject{ObjectKind::kRobot, 2, 50.0f, kPi, 0.0f}});
+  EXPECT_EQ(escape_find_angle(with_robot, p, &theta_rad), Status::kNotFound);
+}
+
+// Default course with the leader-speed feed-forward (triangle, eta 0.15, seed 3): past the exit the
+// shape alternated triangle / line every 0.75 s for 50 s (44 morphs, 10 breaks). morph_back_to_start chose
+// the starting triangle; one round later the robots still stood near the line's FPs, so the line had the
+// lower error and the error rule (k_morph) chose it again, and so on. The triangle robots in the open, in
+// the line (the neck morphed it) and standing on the line's FPs; the FL stands, and a robot outside the
+// formation beside it (within R_avoid, a little behind abeam: the FL does not turn away from it) triggers
+// a morph round every T_morph. Returns the number of switches in 10 s (the first: back to the triangle)
+// and the shape at the end.
+int switches_moving_into_the_start_shape(const Params& params, uint8_t* final_shape) {
+  testing::Swarm swarm;
+  const Params& p = params;
+  assign_triangle_of_two_shapes(p, &swarm);
+  const int leader = swarm.index_of_fp(0);
+  EXPECT_GE(leader, 0);
+  PlanarPose start[testing::kMaxSwarm];
+  for (int r = 0; r < swarm.count; ++r) {
+    start[r] = swarm.poses[r];
+  }
+  // Robot r stands on the line's FP of its own FP index, the formation in the line.
+  for (int r = 0; r < swarm.count; ++r) {
+    swarm.states[r].shape_index = 0;
+    float back = 0.0f;
+    float right = 0.0f;
+    EXPECT_EQ(shape_fp_position(swarm.shapes.shapes[0], swarm.outputs[r].fp_index, &back, &right),
+              Status::kOk);
+    float x = 0.0f;
+    float y = 0.0f;
+    testing::fp_world_position(start[leader], back, right, p.l_constraint0_mm, &x, &y);
+    swarm.poses[r] = PlanarPose{x, y, 0.0};
+  }
+  const double beside_mm = 50.0 + p.body_diameter_mm;
+  swarm.add(4, PlanarPose{start[leader].x_mm + beside_mm * std::cos(deg_to_rad(100.0f)),
+                          start[leader].y_mm + beside_mm * std::sin(deg_to_rad(100.0f)), 0.0});
+  swarm.move = true;
+  int switches = 0;
+  uint8_t shape = 0;
+  for (int i = 0; i < 200; ++i) {
+    swarm.step();
+    if (swarm.outputs[leader].shape_index != shape) {
+      ++switches;
+      shape = swarm.outputs[leader].shape_index;
+    }
+  }
+  *final_shape = shape;
+  return switches;
+}
+
+TEST(ImprovedController, PaperErrorRuleAndMorphBackToStartAlternate) {
+  Params p = improved_params();
+  p.morph_settle = 0u;
+  uint8_t shape = 0;
+  EXPECT_GT(switches_moving_into_the_start_shape(p, &shape), 4);
+}
+
+TEST(ImprovedController, MorphSettleKeepsTheShapeTheRobotsAreMovingInto) {
+  Params p = improved_params();
+  p.morph_settle = 1u;
+  uint8_t shape = 0;
+  EXPECT_EQ(switches_moving_into_the_start_shape(p, &shape), 1);
+  EXPECT_EQ(shape, 1);
+}
+
 TEST(ImprovedController, VariantsSetEveryOptionAndNothingElse) {
   Params p = default_params();
   p.r_avoid_mm = 123.0f;
@@ -555,10 +714,12 @@ TEST(ImprovedController, VariantsSetEveryOptionAndNothingElse) {
   EXPECT_EQ(p.trap_from_motion, 1u);
   EXPECT_EQ(p.morph_when_blocked, 1u);
   EXPECT_EQ(p.wf_walls_only, 1u);
+  EXPECT_EQ(p.avoid_ignore_robots_behind, 1u);
+  EXPECT_EQ(p.morph_settle, 1u);
   params_set_variant(&p, ControllerVariant::kPaper);
   EXPECT_EQ(p.avc_when_clear + p.escape_at_v_lock + p.wf_hold_direction + p.scale_ahead_only +
                 p.morph_back_to_start + p.leader_speed_feed_forward + p.vc_sign_hold + p.trap_from_motion +
-                p.morph_when_blocked + p.wf_walls_only,
+                p.morph_when_blocked + p.wf_walls_only + p.avoid_ignore_robots_behind + p.morph_settle,
             0);
   EXPECT_EQ(params_validate(improved_params()), Status::kOk);
 }

@@ -80,7 +80,9 @@ TEST(Params, KeysKeepTheirPublishedOrder) {
                                    "vc_sign_hold",
                                    "trap_from_motion",
                                    "morph_when_blocked",
-                                   "wf_walls_only"};
+                                   "wf_walls_only",
+                                   "avoid_ignore_robots_behind",
+                                   "morph_settle"};
   ASSERT_EQ(std::size(published), static_cast<size_t>(ParamId::kCount));
   for (uint8_t i = 0; i < static_cast<uint8_t>(ParamId::kCount); ++i) {
     EXPECT_STREQ(param_info(static_cast<ParamId>(i)).name, published[i]) << "key " << int{i};

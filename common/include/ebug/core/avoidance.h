@@ -4,7 +4,8 @@
 // "Forward" follows the sign of the VC output: for v >= 0 the front of the robot, for v < 0 its
 // back. Bearings used by eqs. 10, 11 and 13 are measured from the centre of that forward arc
 // ("motion frame"), CCW positive, in (-pi, pi]. Distances are SensedObject::range_mm, from the body
-// edge. Every sensed object counts, obstacles and robots alike.
+// edge. Every sensed object counts, obstacles and robots alike (improved, avoid_ignore_robots_behind:
+// robots outside the forward arc do not).
 #ifndef EBUG_CORE_AVOIDANCE_H
 #define EBUG_CORE_AVOIDANCE_H
 
@@ -48,7 +49,7 @@ struct AvoidanceResult {
   bool blocked;             // some object within R_avoid in the forward 180-degree arc
   bool stopped;             // a blocking object within R_stop: v_final is 0 (§3 zone R_stop)
   uint8_t closest_index;    // index in the observation of the closest blocking object, or kNoObject
-  uint8_t object_count;     // objects within R_avoid (all around)
+  uint8_t object_count;     // objects within R_avoid (all around) that count
   float v_final_mm_s;       // eq. 12 (the VC output unchanged when nothing blocks)
   float omega_final_rad_s;  // eq. 15, summed over all objects within R_avoid; 0 when !active
 };

@@ -143,6 +143,9 @@ struct ControllerState {
   FpLinks links;
   MotionState motion;
   LeaderSpeed leader_speed;
+  // morph_settle, the FL: the total error of the current shape at the last decision (a huge value when
+  // it was not eligible); the error rule keeps the shape while its total stays below it.
+  float settle_total_mm;
   bool
       fp_blocked;  // morph_when_blocked: the last motion step was held up by an obstacle on the way to the FP
   uint8_t echo_count;

@@ -77,7 +77,12 @@ namespace core {
   P(kMorphWhenBlocked, morph_when_blocked, B, 0, 0.0f, 1.0f, "")                                           \
   /* improved: wall following forces V_lock beside obstacles only; a robot ahead of abeam within R_wf  */  \
   /* leaves the avoidance speed (two robots each following the other converge at V_lock)               */  \
-  P(kWfWallsOnly, wf_walls_only, B, 0, 0.0f, 1.0f, "")
+  P(kWfWallsOnly, wf_walls_only, B, 0, 0.0f, 1.0f, "")                                                     \
+  /* improved: eqs. 9-15 leave out robots more than 90 degrees off the direction of travel (they cannot */ \
+  /* be hit driving that way and avoid this robot themselves): an FL no longer swerves from a follower  */ \
+  P(kAvoidIgnoreRobotsBehind, avoid_ignore_robots_behind, B, 0, 0.0f, 1.0f, "")                            \
+  /* improved: the FL keeps the shape while its total error falls (the robots are still moving into it) */ \
+  P(kMorphSettle, morph_settle, B, 0, 0.0f, 1.0f, "")
 
 // The C++ type of a parameter of kind F or Ms.
 typedef float ParamTypeF;
