@@ -72,11 +72,12 @@ AvoidanceResult avoid_obstacles(float v_vc_mm_s, const Observation& obs, const P
       continue;
     }
     const float theta_rad = motion_frame_bearing_rad(object.bearing_rad, reversing);
-    const bool in_forward_arc = fabsf(theta_rad) <= kRightAngleRad;
     // Improved (avoid_ignore_robots_behind): a robot behind the direction of travel cannot be hit moving
     // that way, and it avoids this robot by itself; only its turn demand (eq. 15) is dropped, since eqs.
-    // 9-12 never slow for an object behind. Obstacles behind still count.
-    if (!in_forward_arc && object.kind == ObjectKind::kRobot && params.avoid_ignore_robots_behind != 0u) {
+    // 9-12 never slow for an object behind. Obstacles behind still count. (The byte tests first: the
+    // paper's path pays no float compare.)
+    if (params.avoid_ignore_robots_behind != 0u && object.kind == ObjectKind::kRobot &&
+        fabsf(theta_rad) > kRightAngleRad) {
       continue;
     }
     result.active = true;
@@ -86,6 +87,7 @@ AvoidanceResult avoid_obstacles(float v_vc_mm_s, const Observation& obs, const P
     if (object.range_mm > 0.0f) {
       sum_range_avoid_mm_rad += object.range_mm * avoid_rad;
     }
+    const bool in_forward_arc = fabsf(theta_rad) <= kRightAngleRad;
     if (in_forward_arc && (result.closest_index == kNoObject || object.range_mm < closest_range_mm)) {
       result.closest_index = i;
       closest_range_mm = object.range_mm;
