@@ -110,7 +110,23 @@ void assignment_session_start(AssignmentSession* session, Assignment* assignment
 
 void assignment_session_receive(AssignmentSession* session, const PeerMessage& message,
                                 Assignment* assignment) {
-  if (message.kind != PeerKind::kFpBid || !session->active || message.round != session->epoch) {
+  if (message.kind != PeerKind::kFpBid || message.round != session->epoch) {
+    return;
+  }
+  if (!session->active) {
+    // Late for the round that ended the session without a bid (onboard its sender heard the round open
+    // a step after this robot closed it): it takes that FP and the session goes on from the next one,
+    // as it does on the sender and on every robot that hears the bid.
+    if (assignment != nullptr && message.fp_index == session->fp && assignment->fp_count == session->fp &&
+        session->fp < kMaxFps && assignment_fp_of(*assignment, message.sender_id) == kNoFp) {
+      assignment->robot_at[session->fp] = message.sender_id;
+      assignment->fp_count = static_cast<uint8_t>(session->fp + 1);
+      session->won_value_mm = message.value;
+      ++session->fp;
+      session->active = true;
+      session->awaiting = false;
+      reset_round(session);
+    }
     return;
   }
   if (message.fp_index == session->fp) {

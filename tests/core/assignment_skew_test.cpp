@@ -126,6 +126,31 @@ TEST_F(SessionAfterFp1, ALateBidOnlyReplacesTheLastWinnerWhenBetter) {
   EXPECT_EQ(assignment.robot_at[1], 12);
 }
 
+TEST_F(SessionAfterFp1, ALateBidForTheRoundThatEndedWithoutBidsTakesItsFp) {
+  // Onboard line, once the configuration at HELLO took a SENSE period longer (two more parameters): the
+  // last robot's bid for FP 2 reached the others after they had closed that round without a bid, and it
+  // never got an FP.
+  const AssignmentRound round = step();
+  ASSERT_TRUE(round.ended);
+  ASSERT_FALSE(session.active);
+  EXPECT_EQ(assignment.fp_count, 2);
+  receive(12, 1, 7, 1.0f);  // late for FP 1, not for the round that ended: nothing
+  receive(12, 2, 6, 1.0f);  // another epoch
+  receive(11, 2, 7, 1.0f);  // robot 11 holds FP 1 already
+  EXPECT_FALSE(session.active);
+  EXPECT_EQ(assignment.fp_count, 2);
+  receive(12, 2, 7, 40.0f);
+  EXPECT_TRUE(session.active);
+  EXPECT_EQ(assignment.robot_at[2], 12);
+  EXPECT_EQ(assignment.fp_count, 3);
+  const AssignmentRound next = step();  // the line has no FP 3: the session is over
+  EXPECT_TRUE(next.ended);
+  EXPECT_TRUE(next.full);
+  receive(13, 2, 7, 1.0f);
+  EXPECT_EQ(assignment.robot_at[2], 12);
+  EXPECT_FALSE(session.active);
+}
+
 TEST_F(SessionAfterFp1, AnEarlyBidCountsForTheNextRound) {
   // Before FP 2's round opened here (a new session at FP 1), robot 12 already bid for FP 2.
   assignment_session_start(&session, &assignment, 8, 1, kNoRobot);

@@ -293,7 +293,8 @@ TEST(PipelineOnboard, TheRobotsRunTheirOwnControllersOnTheBaseStationsSense) {
 // Issue 10 (docs/experiments.md): on the course with the funnel 300 mm further on (exit at 1600 mm, the
 // leader from x = 800 mm to (2700, 500)) the onboard line's last robot once missed its round of the FP
 // assignment and never got an FP. Not reproduced on this version; the scene is kept: every robot of
-// every shape holds its FP, formed within 1 s, the assignment over.
+// every shape holds its FP, formed within 1.25 s (the configuration at HELLO, a PARAM_BLOCK of 37
+// parameters, ends at about 0.8 s), the assignment over.
 class OnboardMovedCourse : public ::testing::TestWithParam<core::ShapeKind> {};
 
 TEST_P(OnboardMovedCourse, EveryRobotGetsItsFp) {
@@ -304,7 +305,7 @@ TEST_P(OnboardMovedCourse, EveryRobotGetsItsFp) {
   auto sim = start_run(config);
   run_to_end(sim.get());
   ASSERT_TRUE(sim->formation().formed_s.has_value());
-  EXPECT_LT(*sim->formation().formed_s, 1.0);
+  EXPECT_LT(*sim->formation().formed_s, 1.25);
   std::vector<bool> held(sim->robots().size(), false);
   for (size_t i = 0; i < sim->robots().size(); ++i) {
     const core::ControllerOutput& out = sim->sil().firmware(i)->app().control_out;
