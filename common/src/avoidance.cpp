@@ -72,6 +72,14 @@ AvoidanceResult avoid_obstacles(float v_vc_mm_s, const Observation& obs, const P
       continue;
     }
     const float theta_rad = motion_frame_bearing_rad(object.bearing_rad, reversing);
+    // Improved (avoid_ignore_robots_behind): a robot behind the direction of travel cannot be hit moving
+    // that way, and it avoids this robot by itself; only its turn demand (eq. 15) is dropped, since eqs.
+    // 9-12 never slow for an object behind. Obstacles behind still count. (The byte tests first: the
+    // paper's path pays no float compare.)
+    if (params.avoid_ignore_robots_behind != 0u && object.kind == ObjectKind::kRobot &&
+        fabsf(theta_rad) > kRightAngleRad) {
+      continue;
+    }
     result.active = true;
     ++result.object_count;
     const float avoid_rad = omega_avoid_rad(theta_rad);
