@@ -144,6 +144,8 @@ void escape_init(EscapeState* state) {
 
 namespace {
 
+constexpr float kHalfPi = 0.5f * kPi;
+
 // The forced motion of §3.5 for this step, from the remaining turn.
 // Improved (escape_at_v_lock): an object within R_stop that the theta_escape search would call
 // blocking, i.e. within Theta_side of the front, the direction the escape moves in.
@@ -157,13 +159,39 @@ bool stop_ahead_within_side(const Observation& obs, const Params& params) {
   return false;
 }
 
+// Improved (escape_at_v_lock), the front half within R_wf: the speed is capped so that the robot closes
+// in on each such object at no more than V_lock * (range - R_stop / 10) / R_wf, which falls to 0 just
+// short of contact (R_stop / 10, 0.5 mm by default, is the margin left for sensing; closing to 0 left
+// robots pinned 0.05 mm from a wall, where the drive's last steps touched it; R_stop / 2 slowed the
+// escapes sliding along the 140 mm neck so much that followers fell out of R_scan of their LLs). An
+// escape that began with a wall within R_stop at 60-90 degrees (beyond what the search cleared) drove
+// into it while turning away, and one on a heading converging with the wall slid into it (both in the
+// funnel's 120 mm gap). The closing speed is v cos(bearing); (90 degrees - |bearing|) >= cos(bearing)
+// stands in for the cosine (no trigonometry on the AVR), which only lowers the cap. Sliding along an
+// object abeam is not slowed.
+constexpr float kClosingMarginPerRStop = 0.1f;
+
+float closing_speed_cap_mm_s(const Observation& obs, const Params& params) {
+  float v_mm_s = params.v_lock_mm_s;
+  const float margin_mm = kClosingMarginPerRStop * params.r_stop_mm;
+  for (uint8_t i = 0; i < obs.object_count; ++i) {
+    const float off_abeam_rad = kHalfPi - fabsf(wrap_rad(obs.objects[i].bearing_rad));
+    if (obs.objects[i].range_mm < params.r_wf_mm && off_abeam_rad > 0.0f) {
+      v_mm_s = fminf(v_mm_s, params.v_lock_mm_s * (obs.objects[i].range_mm - margin_mm) /
+                                 (params.r_wf_mm * off_abeam_rad));
+    }
+  }
+  return v_mm_s > 0.0f ? v_mm_s : 0.0f;
+}
+
 // The escape's forward speed before the heading factor. Paper: the v_final of eqs. 9-12 for |v_vc|,
 // which is ~0 exactly when the robot is trapped (the trap is declared because it is), and stopped by
 // R_stop over the whole front half although the search cleared only +-Theta_side. Improved: V_lock
-// (the speed the paper deems safe around tight corners), stopped only within R_stop and Theta_side.
+// (the speed the paper deems safe around tight corners), stopped only within R_stop and Theta_side,
+// and capped by what lies within R_wf in the front half (closing_speed_cap_mm_s).
 float escape_speed_mm_s(float v_vc_mm_s, const Observation& obs, const Params& params) {
   if (params.escape_at_v_lock != 0u) {
-    return stop_ahead_within_side(obs, params) ? 0.0f : params.v_lock_mm_s;
+    return stop_ahead_within_side(obs, params) ? 0.0f : closing_speed_cap_mm_s(obs, params);
   }
   return avoid_obstacles(fabsf(v_vc_mm_s), obs, params).v_final_mm_s;
 }
@@ -172,8 +200,7 @@ float escape_speed_mm_s(float v_vc_mm_s, const Observation& obs, const Params& p
 // degrees) is not in the way the search cleared, but a robot driving at V_lock on a heading that
 // converges with a long wall slides along it in contact (the triangle along the funnel's taper). The
 // remaining turn is bent so that such an object ends up kEscapeSideMarginRad behind abeam.
-constexpr float kEscapeSideMarginRad = 0.1745f;  // 10 degrees
-constexpr float kHalfPi = 0.5f * kPi;
+constexpr float kEscapeSideMarginRad = 0.1745f;                    // 10 degrees
 constexpr float kBehindAbeamRad = kHalfPi + kEscapeSideMarginRad;  // one constant: one float subtraction
 
 void keep_off_the_side(const Observation& obs, const Params& params, EscapeState* state) {

@@ -186,6 +186,63 @@ TEST(ImprovedController, EscapeAtVLockTurnsAWallBesideItBehindAbeam) {
   EXPECT_GT(step.v_mm_s, 0.5f * p.v_lock_mm_s);  // and on at V_lock * cos(remaining turn)
 }
 
+// Width sweep, 120 mm gap (the body's diameter), right-angled triangle, seed 24, robot 2 at 27.35 s: the
+// escape began with the funnel's wall 2.3 mm away at 61 degrees right, beyond the +-Theta_side the search
+// cleared; it turned left at V_lock * cos(remaining turn) = 54 mm/s, closing in on the wall at about
+// 26 mm/s, and touched it 0.15 s later. (The equilateral triangle's contacts in that gap: a wall 3 mm
+// away at 75 degrees left, the escape turning right at 63 mm/s.) Here the wall is the line y = 0 and
+// the robot moves by what the escape commands; returns the smallest clearance over 3 s of the escape.
+float escape_clearance_from_a_wall_mm(const Params& p, float clearance_mm, float wall_bearing_deg) {
+  EscapeState state;
+  escape_init(&state);
+  // The wall's nearest point lies straight down (-90 degrees in the world): heading = -90 - bearing.
+  float heading_rad = deg_to_rad(-90.0f - wall_bearing_deg);
+  float y_mm = clearance_mm;  // the body's edge above the wall
+  float closest_mm = clearance_mm;
+  bool escaped = false;
+  for (uint32_t t = 0; t <= p.t_trap_ms + 3000u; t += 50u) {
+    const float bearing_rad = wrap_rad(deg_to_rad(-90.0f) - heading_rad);
+    const Observation obs = testing::observe({obstacle(y_mm, rad_to_deg(bearing_rad))});
+    const EscapeStep step = escape_update(&state, t, 0.0f, 0.0f, 400.0f, obs, p);
+    if (!step.active) {
+      continue;  // trapped: standing still until T_trap
+    }
+    escaped = true;
+    // Unicycle over one 50 ms period in 1 ms steps.
+    for (int ms = 0; ms < 50; ++ms) {
+      y_mm += step.v_mm_s * sinf(heading_rad) * 0.001f;
+      heading_rad += step.omega_rad_s * 0.001f;
+      closest_mm = fminf(closest_mm, y_mm);
+    }
+  }
+  EXPECT_TRUE(escaped);
+  return closest_mm;
+}
+
+TEST(ImprovedController, EscapeAtVLockNeverClosesInOnAWallBesideTheClearedArc) {
+  Params p = default_params();
+  p.escape_at_v_lock = 1u;
+  EXPECT_GT(escape_clearance_from_a_wall_mm(p, 2.3f, -61.0f), 0.0f);
+  EXPECT_GT(escape_clearance_from_a_wall_mm(p, 2.7f, 75.0f), 0.0f);
+  EXPECT_GT(escape_clearance_from_a_wall_mm(p, 0.8f, 85.0f), 0.0f);
+}
+
+TEST(ImprovedController, EscapeAtVLockSlidesAlongAWallAbeamAtFullSpeed) {
+  // Width sweep, 140 mm gap, equilateral triangle: an escape along the neck with the wall 4.4 mm away
+  // at 77-90 degrees; slowing it there made followers fall out of R_scan of their LLs.
+  Params p = default_params();
+  p.escape_at_v_lock = 1u;
+  EscapeState state;
+  escape_init(&state);
+  const Observation obs = testing::observe({obstacle(4.4f, 88.0f)});
+  EscapeStep step{};
+  for (uint32_t t = 0; t <= p.t_trap_ms + 50u; t += 50u) {
+    step = escape_update(&state, t, 0.0f, 0.0f, 400.0f, obs, p);
+  }
+  ASSERT_TRUE(step.active);
+  EXPECT_GT(step.v_mm_s, 0.9f * p.v_lock_mm_s * cosf(deg_to_rad(88.0f - 100.0f)));
+}
+
 // Three robots standing on the triangle's FPs, assigned the triangle, with the line as the other shape.
 void assign_triangle_of_two_shapes(const Params& params, testing::Swarm* swarm) {
   swarm->params = params;
