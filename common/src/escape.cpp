@@ -168,30 +168,31 @@ bool stop_ahead_within_side(const Observation& obs, const Params& params) {
 // into it while turning away, and one on a heading converging with the wall slid into it (both in the
 // funnel's 120 mm gap). The closing speed is v cos(bearing); (90 degrees - |bearing|) >= cos(bearing)
 // stands in for the cosine (no trigonometry on the AVR), which only lowers the cap. Sliding along an
-// object abeam is not slowed.
+// object abeam is not slowed. The tightest object is kept as a fraction, room / off_abeam, compared by
+// cross-multiplying: one division per step, not one per object (~500 cycles each on the AVR).
 constexpr float kClosingMarginPerRStop = 0.1f;
 
-float closing_speed_cap_mm_s(const Observation& obs, const Params& params) {
-  float v_mm_s = params.v_lock_mm_s;
-  const float margin_mm = kClosingMarginPerRStop * params.r_stop_mm;
-  for (uint8_t i = 0; i < obs.object_count; ++i) {
-    const float off_abeam_rad = kHalfPi - fabsf(wrap_rad(obs.objects[i].bearing_rad));
-    if (obs.objects[i].range_mm < params.r_wf_mm && off_abeam_rad > 0.0f) {
-      v_mm_s = fminf(v_mm_s, params.v_lock_mm_s * (obs.objects[i].range_mm - margin_mm) /
-                                 (params.r_wf_mm * off_abeam_rad));
-    }
+struct ClosingCap {
+  float room_mm;        // range - margin of the tightest object; R_wf with none (the cap is V_lock)
+  float off_abeam_rad;  // 90 degrees - |bearing| of that object; 1 with none
+};
+
+float closing_speed_cap_mm_s(const ClosingCap& cap, const Params& params) {
+  if (!(cap.room_mm > 0.0f)) {
+    return 0.0f;
   }
-  return v_mm_s > 0.0f ? v_mm_s : 0.0f;
+  return params.v_lock_mm_s * cap.room_mm / (params.r_wf_mm * cap.off_abeam_rad);
 }
 
 // The escape's forward speed before the heading factor. Paper: the v_final of eqs. 9-12 for |v_vc|,
 // which is ~0 exactly when the robot is trapped (the trap is declared because it is), and stopped by
 // R_stop over the whole front half although the search cleared only +-Theta_side. Improved: V_lock
 // (the speed the paper deems safe around tight corners), stopped only within R_stop and Theta_side,
-// and capped by what lies within R_wf in the front half (closing_speed_cap_mm_s).
-float escape_speed_mm_s(float v_vc_mm_s, const Observation& obs, const Params& params) {
+// and capped by what lies within R_wf in the front half (`cap`, from keep_off_the_side()).
+float escape_speed_mm_s(float v_vc_mm_s, const Observation& obs, const Params& params,
+                        const ClosingCap& cap) {
   if (params.escape_at_v_lock != 0u) {
-    return stop_ahead_within_side(obs, params) ? 0.0f : closing_speed_cap_mm_s(obs, params);
+    return stop_ahead_within_side(obs, params) ? 0.0f : closing_speed_cap_mm_s(cap, params);
   }
   return avoid_obstacles(fabsf(v_vc_mm_s), obs, params).v_final_mm_s;
 }
@@ -199,11 +200,13 @@ float escape_speed_mm_s(float v_vc_mm_s, const Observation& obs, const Params& p
 // Improved (escape_at_v_lock): an object within R_wf beside the front (beyond Theta_side, within 90
 // degrees) is not in the way the search cleared, but a robot driving at V_lock on a heading that
 // converges with a long wall slides along it in contact (the triangle along the funnel's taper). The
-// remaining turn is bent so that such an object ends up kEscapeSideMarginRad behind abeam.
+// remaining turn is bent so that such an object ends up kEscapeSideMarginRad behind abeam. The same
+// objects (within R_wf, in the front half) set the closing-speed cap.
 constexpr float kEscapeSideMarginRad = 0.1745f;                    // 10 degrees
 constexpr float kBehindAbeamRad = kHalfPi + kEscapeSideMarginRad;  // one constant: one float subtraction
 
-void keep_off_the_side(const Observation& obs, const Params& params, EscapeState* state) {
+void keep_off_the_side(const Observation& obs, const Params& params, EscapeState* state, ClosingCap* cap) {
+  const float margin_mm = kClosingMarginPerRStop * params.r_stop_mm;
   for (uint8_t i = 0; i < obs.object_count; ++i) {
     const float bearing_rad = wrap_rad(obs.objects[i].bearing_rad);
     if (!(obs.objects[i].range_mm < params.r_wf_mm) || fabsf(bearing_rad) > kHalfPi) {
@@ -214,17 +217,25 @@ void keep_off_the_side(const Observation& obs, const Params& params, EscapeState
     } else {
       state->turn_left_rad = fmaxf(state->turn_left_rad, bearing_rad + kBehindAbeamRad);
     }
+    const float off_abeam_rad = kHalfPi - fabsf(bearing_rad);
+    const float room_mm = obs.objects[i].range_mm - margin_mm;
+    if (off_abeam_rad > 0.0f && room_mm * cap->off_abeam_rad < cap->room_mm * off_abeam_rad) {
+      cap->room_mm = room_mm;  // room / off_abeam below the tightest so far (both denominators > 0)
+      cap->off_abeam_rad = off_abeam_rad;
+    }
   }
 }
 
 void escape_command(EscapeState* state, float v_vc_mm_s, const Observation& obs, const Params& params,
                     EscapeStep* step) {
+  ClosingCap cap{params.r_wf_mm, 1.0f};
   if (params.escape_at_v_lock != 0u) {
-    keep_off_the_side(obs, params, state);
+    keep_off_the_side(obs, params, state, &cap);
   }
   const float heading_factor = cosf(state->turn_left_rad);
   step->active = true;
-  step->v_mm_s = heading_factor > 0.0f ? escape_speed_mm_s(v_vc_mm_s, obs, params) * heading_factor : 0.0f;
+  step->v_mm_s =
+      heading_factor > 0.0f ? escape_speed_mm_s(v_vc_mm_s, obs, params, cap) * heading_factor : 0.0f;
   step->omega_rad_s =
       clamp_magnitude(params.k_omega_per_s * state->turn_left_rad, params.omega_max_out_rad_s);
   state->omega_rad_s = step->omega_rad_s;

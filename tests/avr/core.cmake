@@ -18,11 +18,12 @@ target_include_directories(ebug-core-bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/c
 # its share of the step budgets above: motion_step in the open (5) within half of a normal step
 # (16,000), among obstacles (4) within a whole one (32,000); the escape search (1, 2) and
 # avoidance of 32 objects (3) within 64,000 and the trap step (6) within 128,000, so that with the
-# formation layer the worst case stays within 320,000; diff_drive_command (7) within 8,000.
+# formation layer the worst case stays within 320,000; diff_drive_command (7) within 8,000; an
+# escaping step among 32 objects within R_wf (8, improved escape_at_v_lock) within the trap step's 128,000.
 ebug_avr_cycle_bench(ebug-motion-bench
   SOURCES ${PROJECT_SOURCE_DIR}/tests/core/avr/motion_cycles.cpp
   LIBS ebug_core
-  BUDGET_MAX 1:64000 2:64000 3:64000 4:32000 5:16000 6:128000 7:8000)
+  BUDGET_MAX 1:64000 2:64000 3:64000 4:32000 5:16000 6:128000 7:8000 8:128000)
 
 # The formation layer's own scenes (tests/core/avr/formation_cycles.cpp).
 ebug_avr_cycle_bench(ebug-formation-bench

@@ -139,18 +139,24 @@ TEST(ImprovedController, EscapeAtVLockMovesTheTrappedFollowerOut) {
   EXPECT_GT(escape_distance_mm(p), 200.0f);
 }
 
-TEST(ImprovedController, EscapeAtVLockStillStopsForAnObjectAheadInsideRStop) {
-  Params p = default_params();
-  p.escape_at_v_lock = 1u;
+// The first step of the escape from a trap (v = 0 for T_trap, the FP far) with one object in view.
+EscapeStep first_escape_step(const Params& p, const SensedObject& object) {
   EscapeState state;
   escape_init(&state);
-  // Trapped by a wall ahead inside R_stop; after the search the robot has not turned yet, so the
-  // wall is still ahead: it turns on the spot.
-  const Observation obs = testing::observe({obstacle(3.0f, 0.0f)});
+  const Observation obs = testing::observe({object});
   EscapeStep step{};
   for (uint32_t t = 0; t <= p.t_trap_ms + 50u; t += 50u) {
     step = escape_update(&state, t, 0.0f, 0.0f, 400.0f, obs, p);
   }
+  return step;
+}
+
+TEST(ImprovedController, EscapeAtVLockStillStopsForAnObjectAheadInsideRStop) {
+  Params p = default_params();
+  p.escape_at_v_lock = 1u;
+  // Trapped by a wall ahead inside R_stop; after the search the robot has not turned yet, so the
+  // wall is still ahead: it turns on the spot.
+  const EscapeStep step = first_escape_step(p, obstacle(3.0f, 0.0f));
   ASSERT_TRUE(step.active);
   EXPECT_FLOAT_EQ(step.v_mm_s, 0.0f);
   EXPECT_NE(step.omega_rad_s, 0.0f);
@@ -160,14 +166,7 @@ TEST(ImprovedController, EscapeAtVLockStillStopsForAnObjectAheadInsideRStop) {
 // heading 4 degrees into the wall slid along it in contact (the search had cleared +-Theta_side only and
 // the wall's nearest point was at 86 degrees). The escape now turns such an object behind abeam.
 EscapeStep escape_beside_a_wall(const Params& p) {
-  EscapeState state;
-  escape_init(&state);
-  const Observation obs = testing::observe({obstacle(10.0f, 80.0f)});  // within R_wf, ahead-left
-  EscapeStep step{};
-  for (uint32_t t = 0; t <= p.t_trap_ms + 50u; t += 50u) {
-    step = escape_update(&state, t, 0.0f, 0.0f, 400.0f, obs, p);
-  }
-  return step;
+  return first_escape_step(p, obstacle(10.0f, 80.0f));  // within R_wf, ahead-left
 }
 
 TEST(ImprovedController, PaperEscapeHeadsOnAlongAWallBesideIt) {
@@ -232,13 +231,7 @@ TEST(ImprovedController, EscapeAtVLockSlidesAlongAWallAbeamAtFullSpeed) {
   // at 77-90 degrees; slowing it there made followers fall out of R_scan of their LLs.
   Params p = default_params();
   p.escape_at_v_lock = 1u;
-  EscapeState state;
-  escape_init(&state);
-  const Observation obs = testing::observe({obstacle(4.4f, 88.0f)});
-  EscapeStep step{};
-  for (uint32_t t = 0; t <= p.t_trap_ms + 50u; t += 50u) {
-    step = escape_update(&state, t, 0.0f, 0.0f, 400.0f, obs, p);
-  }
+  const EscapeStep step = first_escape_step(p, obstacle(4.4f, 88.0f));
   ASSERT_TRUE(step.active);
   EXPECT_GT(step.v_mm_s, 0.9f * p.v_lock_mm_s * cosf(deg_to_rad(88.0f - 100.0f)));
 }

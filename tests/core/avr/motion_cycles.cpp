@@ -8,6 +8,8 @@
 //   5  motion_step, 16 objects none within R_avoid (a normal step in the open)
 //   6  motion_step on the step that declares a trap: 32 objects, search without a clear angle
 //   7  diff_drive_command
+//   8  motion_step while escaping (improved escape_at_v_lock): 32 objects within R_wf at 61-89
+//      degrees either side, each bending the turn and capping the speed (the escape's worst case)
 // Self-checks (bench_check ids), each what the scene is built to produce:
 //   1  no clear escape angle all round (kNotFound, angle untouched), at both resolutions
 //   2  avoidance reversing: all 32 objects within R_avoid counted, the nearest in the back arc
@@ -15,10 +17,12 @@
 //   3  motion_step sees an object within R_avoid in the first scene and none in the second
 //   4  the boxed-in step declares the trap and finds no clear angle
 //   5  the wheels give back v and omega: (l + r) / 2 = v, (r - l) / track = omega
+//   6  the escape is active and moving on the measured step
 #include <math.h>
 
 #include "cycle_mark.h"
 #include "ebug/core/angle.h"
+#include "ebug/core/angular_controller.h"
 #include "ebug/core/avoidance.h"
 #include "ebug/core/diff_drive.h"
 #include "ebug/core/escape.h"
@@ -105,6 +109,33 @@ int main() {
     g_sink = command.no_clear_angle ? 1.0f : 0.0f;
     bench_check(command.trapped_now && command.no_clear_angle, 4);
     g_range_mm = 50.0f;
+
+    // Pinned (trap_from_motion: measured speed 0) with the FP abeam, 32 objects within R_wf (beyond
+    // R_stop) at 61-89 degrees either side: straight ahead stays clear, so the escape moves forwards and each
+    // object both bends the turn and caps the speed (the escape's worst case).
+    Params improved = params;
+    improved.escape_at_v_lock = 1u;
+    improved.trap_from_motion = 1u;
+    observation_clear(&g_obs, 0);
+    for (uint8_t i = 0; i < 32; ++i) {
+      const float side = i < 16 ? 1.0f : -1.0f;
+      const float k = static_cast<float>(i & 15u);
+      SensedObject object{ObjectKind::kObstacle, kNoRobot, g_range_mm * 0.12f + 0.8f * k,
+                          side * deg_to_rad(61.0f + 1.8f * k), 0.0f};
+      observation_add(&g_obs, object);
+    }
+    const MotionInput abeam{0, 0.0f, -400.0f, formation_frame_heading_rad(0.0f), &g_obs, 0.0f, true, 0.0f};
+    motion_init(&state);
+    motion_step(abeam, &state, improved);
+    MotionInput at = abeam;
+    at.now_ms = improved.t_trap_ms;
+    motion_step(at, &state, improved);
+    at.now_ms = improved.t_trap_ms + 50u;
+    cycle_mark_begin(8);
+    command = motion_step(at, &state, improved);
+    cycle_mark_end();
+    g_sink = command.v_mm_s;
+    bench_check(command.mode == MotionMode::kEscaping && command.v_mm_s > 0.0f, 6);
 
     WheelCommand wheels;
     cycle_mark_begin(7);
