@@ -63,22 +63,20 @@ vision::ArenaFrameTracker arena_frame_tracker(vision::CameraIntrinsics intrinsic
 MarkerSearchSettings marker_search_settings(const DaemonConfig& config) {
   MarkerSearchSettings search;
   search.max_speed_mm_s = config.params.v_max_mm_s;
+  search.max_turn_rad_s = config.params.omega_max_out_rad_s;
   return search;
 }
 
 ImagePoseReader::ImagePoseReader(const tracking::TrackingConfig& arena, MarkerSearchSettings search)
-    : detector_(detector_options(arena.camera)),
-      height_mm_(marker_heights_mm(arena)),
-      search_(search),
-      tracker_(arena) {
+    : detector_(detector_options(arena.camera)), height_mm_(marker_heights_mm(arena)), search_(search) {
   if (!(search_.max_speed_mm_s >= 0.0 && std::isfinite(search_.max_speed_mm_s)) ||
+      !(search_.max_turn_rad_s >= 0.0 && std::isfinite(search_.max_turn_rad_s)) ||
       search_.whole_every_images < 1)
     throw std::invalid_argument(
-        "marker search: max_speed_mm_s must be finite and >= 0, whole_every_images >= 1");
+        "marker search: max_speed_mm_s and max_turn_rad_s must be finite and >= 0, whole_every_images >= 1");
   for (const tracking::RobotSpec& robot : arena.robots) {
     Target& target = targets_.emplace_back(robot.marker_id, robot.marker_size_mm, robot.marker_height_mm);
-    target.offset_mm = robot.marker_offset_mm;
-    target.theta_rad = robot.marker_theta_rad;
+    target.offset_mm = robot.marker_offset_mm.norm();
   }
   for (const tracking::ObstacleSpec& obstacle : arena.obstacles) {
     if (obstacle.marker_id)
@@ -110,23 +108,11 @@ std::vector<cv::Rect> ImagePoseReader::windows(const vision::CameraModel& model,
   const double dt_s = static_cast<double>(capture_time_us - *previous_us_) / 1e6;
   std::vector<cv::Rect> out;
   for (const Target& target : targets_) {
-    core::PlanarPose centre;
-    double motion_mm = 0.0;
-    if (target.fixed) {
-      centre = *target.fixed;
-    } else {
-      const tracking::Track* track = tracker_.track(target.marker_id);
-      if (track != nullptr && track->state == tracking::TrackState::kTracking) {
-        const double ahead_s = static_cast<double>(capture_time_us - tracker_.latest_frame_us()) / 1e6;
-        const core::PlanarPose body{track->pose.x_mm + track->velocity_mm_s.x() * ahead_s,
-                                    track->pose.y_mm + track->velocity_mm_s.y() * ahead_s,
-                                    track->pose.theta_rad + track->omega_rad_s * ahead_s};
-        centre = tracking::marker_from_body(body, target.offset_mm, target.theta_rad);
-      } else {
-        centre = target.last_pose;  // a jump the gate rejected (a kidnapped robot): where it was seen
-      }
-      motion_mm = search_.max_speed_mm_s * dt_s;
-    }
+    // A reference lies where it is configured; a robot's or obstacle's marker, where the image before
+    // showed it, and it can have moved by at most the body's speed plus its turn about the body's centre.
+    const core::PlanarPose centre = target.fixed ? *target.fixed : target.last_pose;
+    const double motion_mm =
+        target.fixed ? 0.0 : (search_.max_speed_mm_s + search_.max_turn_rad_s * target.offset_mm) * dt_s;
     // Half the black square's diagonal, one cell (of the thin border) for blur and the edge's reach,
     // and the motion allowance.
     const double reach_mm = 0.5 * std::sqrt(2.0) * target.side_mm + target.side_mm / 8.0 + motion_mm;
@@ -212,7 +198,6 @@ std::vector<tracking::MarkerDetection> ImagePoseReader::read(const cv::Mat& imag
     markers.push_back(marker);
   }
   note_seen(markers);
-  tracker_.update(tracking::DetectionFrame{capture_time_us, markers});
   return markers;
 }
 

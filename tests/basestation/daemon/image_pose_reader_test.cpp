@@ -1,4 +1,4 @@
-// Where ImagePoseReader searches an image (image_pose_reader.h): in windows around the predicted place
+// Where ImagePoseReader searches an image (image_pose_reader.h): in windows around the last seen place
 // of every marker the configuration names, whole when one is missing. On rendered frames of moving
 // robots, a reader searching in windows gives, frame by frame, exactly what one searching every image
 // whole gives: robots moving and turning, a robot appearing, a robot kidnapped across the arena, robots
@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <numbers>
 #include <optional>
 #include <tuple>
@@ -81,14 +82,20 @@ std::vector<tracking::MarkerDetection> sorted(std::vector<tracking::MarkerDetect
   return list;
 }
 
+// The capture time of frame k.
+using FrameTime = std::function<int64_t(int k)>;
+int64_t every_frame_period(int k) {
+  return k * kFrameUs;
+}
+
 // Both readers on the same frames: the windowed one's detections equal the whole one's, every frame.
 void expect_same_as_whole(ImagePoseReader& windowed, ImagePoseReader& whole,
                           const tracking::TrackingConfig& arena, const Camera& camera, const Motion& motion,
-                          int frames) {
+                          int frames, const FrameTime& time_us = every_frame_period) {
   for (int k = 0; k < frames; ++k) {
     const cv::Mat image = render_frame(arena, motion(k), camera(k), k);
-    const auto got = sorted(windowed.read(image, k * kFrameUs));
-    const auto want = sorted(whole.read(image, k * kFrameUs));
+    const auto got = sorted(windowed.read(image, time_us(k)));
+    const auto want = sorted(whole.read(image, time_us(k)));
     ASSERT_EQ(got.size(), want.size()) << "frame " << k;
     for (size_t i = 0; i < got.size(); ++i) {
       EXPECT_EQ(got[i].marker_id, want[i].marker_id) << "frame " << k;
@@ -105,14 +112,14 @@ void expect_same_as_whole(ImagePoseReader& windowed, ImagePoseReader& whole,
 
 class WindowedReader : public ::testing::Test {
  protected:
-  void run(int robots, const Motion& motion, int frames) {
-    arena_ = arena_of(robots);
+  void run(int robots, const Motion& motion, int frames, const FrameTime& time_us = every_frame_period) {
+    if (arena_.robots.size() != static_cast<size_t>(robots)) arena_ = arena_of(robots);
     windowed_.emplace(camera_, arena_, search_);
     MarkerSearchSettings whole;
     whole.windows = false;
     whole_.emplace(camera_, arena_, whole);
     expect_same_as_whole(
-        *windowed_, *whole_, arena_, [this](int) { return camera_; }, motion, frames);
+        *windowed_, *whole_, arena_, [this](int) { return camera_; }, motion, frames, time_us);
   }
   const MarkerSearchStats& stats() const { return windowed_->search_stats(); }
 
@@ -163,6 +170,44 @@ TEST_F(WindowedReader, RobotsThatStopDeadOrTurnBackAreStillFoundInTheirWindows) 
         return std::vector<std::optional<core::PlanarPose>>{
             core::PlanarPose{300.0 + 280.0 * t, 300.0, 0.0},
             core::PlanarPose{300.0 + 280.0 * t - 140.0 * back, 700.0, 0.0}};
+      },
+      20);
+  EXPECT_EQ(stats().window_misses, 0u);
+  EXPECT_EQ(stats().windowed, 19u);
+}
+
+// The windows are centred where the image before showed each marker, grown by the furthest it can have
+// gone since (no prediction: the reader keeps no track of its own, image_pose_reader.h). A robot at
+// 290 mm/s turns back at full speed while the camera drops two images (150 ms between frames 9 and 10):
+// it is 43.5 mm behind where it was, within the 45 mm it may have moved, where a prediction that it
+// went on would have been 87 mm off.
+TEST_F(WindowedReader, ARobotTurningBackAtFullSpeedOverDroppedImagesIsStillFoundInItsWindow) {
+  const auto time_us = [](int k) { return (k <= 9 ? k : k + 2) * kFrameUs; };
+  run(
+      2,
+      [&](int k) {
+        const double turned_s = 9 * kFrameUs / 1e6;
+        const double t = time_us(k) / 1e6;
+        const double x = 800.0 + 290.0 * std::min(t, turned_s) - 290.0 * std::max(t - turned_s, 0.0);
+        return std::vector<std::optional<core::PlanarPose>>{core::PlanarPose{x, 300.0, 0.0},
+                                                            core::PlanarPose{900.0, 700.0, 0.0}};
+      },
+      16, time_us);
+  EXPECT_EQ(stats().window_misses, 0u);
+  EXPECT_EQ(stats().windowed, 15u);
+}
+
+// A marker 60 mm off its body's centre on a robot that drives at 290 mm/s and spins at 6 rad/s moves
+// by up to 290 + 6 * 60 mm/s: its window allows for the turn (MarkerSearchSettings::max_turn_rad_s).
+TEST_F(WindowedReader, AnOffCentreMarkerOnASpinningRobotIsFoundInItsWindow) {
+  arena_ = arena_of(2);
+  arena_.robots[0].marker_offset_mm = tracking::Vec2{60.0, 0.0};
+  run(
+      2,
+      [](int k) {
+        const double t = k * kFrameUs / 1e6;
+        return std::vector<std::optional<core::PlanarPose>>{
+            core::PlanarPose{500.0 + 290.0 * t, 400.0, 6.0 * t}, core::PlanarPose{900.0, 700.0, 0.0}};
       },
       20);
   EXPECT_EQ(stats().window_misses, 0u);
@@ -294,11 +339,18 @@ TEST(MarkerSearchSettings, ASpeedBelowZeroOrNoWholeSearchIsRefused) {
   bad.max_speed_mm_s = std::nan("");
   EXPECT_THROW(ImagePoseReader(camera, arena_of(1), bad), std::invalid_argument);
   bad = MarkerSearchSettings{};
+  bad.max_turn_rad_s = -0.5;
+  EXPECT_THROW(ImagePoseReader(camera, arena_of(1), bad), std::invalid_argument);
+  bad.max_turn_rad_s = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(ImagePoseReader(camera, arena_of(1), bad), std::invalid_argument);
+  bad = MarkerSearchSettings{};
   bad.whole_every_images = 0;
   EXPECT_THROW(ImagePoseReader(camera, arena_of(1), bad), std::invalid_argument);
   DaemonConfig config = default_daemon_config();
   config.params.v_max_mm_s = 220.0f;
+  config.params.omega_max_out_rad_s = 4.5f;
   EXPECT_EQ(marker_search_settings(config).max_speed_mm_s, 220.0);
+  EXPECT_EQ(marker_search_settings(config).max_turn_rad_s, 4.5);
   EXPECT_TRUE(marker_search_settings(config).windows);
 }
 

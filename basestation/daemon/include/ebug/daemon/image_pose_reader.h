@@ -16,7 +16,6 @@
 
 #include "ebug/daemon/daemon_config.h"
 #include "ebug/tracking/detection.h"
-#include "ebug/tracking/tracker.h"
 #include "ebug/tracking/tracking_config.h"
 #include "ebug/vision/arena_frame.h"
 #include "ebug/vision/camera_model.h"
@@ -30,27 +29,30 @@ vision::MarkerKind marker_kind(const tracking::CameraSettings& camera);
 
 // Where the markers are searched in an image. The targets are the markers the configuration names:
 // robots, marked obstacles and, for a camera whose pose is fitted, the references. An image is searched
-// in windows (vision::MarkerDetector::detect with windows), one around each target's predicted place,
+// in windows (vision::MarkerDetector::detect with windows), one around each target's expected place,
 // when every target was found in the image before; else, every `whole_every_images`-th image, and
-// without a camera pose, it is searched whole. A target's window: its track's pose (the reader's own
-// tracking::Tracker, fed with its detections) moved on by the track's velocity to the image's capture
-// time (a track the tracker's gate did not follow in the image before: the marker's pose there), a
-// square of the marker's diagonal plus one cell, grown by max_speed_mm_s times the time since the image
-// before (the prediction's error allowance: the speed may have changed by up to that much), projected
-// to the image at the marker's height; a reference's: its configured pose, no motion. When a
-// window search misses a target (it moved further than allowed, was kidnapped or covered), the same
-// image is searched whole at once. So every image gives, for every target, the detections the
-// whole-image search gives (to the bit); what only a whole search finds is a marker no target names,
-// or a second copy of a target's ID outside its window: found within whole_every_images images.
+// without a camera pose, it is searched whole. A target's window: the marker's arena pose in the image
+// before, a square of the marker's diagonal plus one cell, grown by the furthest the marker can have
+// moved since: (max_speed_mm_s + max_turn_rad_s times the marker's offset from the body's centre) times
+// the time since the image before, projected to the image at the marker's height; a reference's: its
+// configured pose, no motion. The reader predicts nothing and keeps no track: tracking is the
+// pipeline's (BaseStation's tracking::Tracker, one track per robot), which a capture thread could only
+// read across threads and a frame late, and a prediction would not make the window smaller (its
+// allowance for a change of speed is the same max_speed_mm_s times the time). When a window search
+// misses a target (it moved faster than allowed, was kidnapped or covered), the same image is searched
+// whole at once. So every image gives, for every target, the detections the whole-image search gives
+// (to the bit); what only a whole search finds is a marker no target names, or a second copy of a
+// target's ID outside its window: found within whole_every_images images.
 struct MarkerSearchSettings {
   bool windows = true;            // false: every image is searched whole
-  double max_speed_mm_s = 300.0;  // the fastest a target moves ([params] v_max_mm_s)
+  double max_speed_mm_s = 300.0;  // the fastest a body moves ([params] v_max_mm_s)
+  double max_turn_rad_s = 6.0;    // the fastest it turns ([params] omega_max_out_rad_s)
   // 1..: an image is searched whole at least this often. Only markers no target names (and a second
   // copy of a target's ID) wait for it; 50 keeps its cost out of the 95th percentile of a run's images.
   int whole_every_images = 50;
 };
 
-// A daemon's marker search: windows, the robots' v_max_mm_s.
+// A daemon's marker search: windows, the robots' v_max_mm_s and omega_max_out_rad_s.
 MarkerSearchSettings marker_search_settings(const DaemonConfig& config);
 
 struct MarkerSearchStats {
@@ -90,8 +92,7 @@ class ImagePoseReader {
     uint16_t marker_id = 0;
     double side_mm = 0.0;
     double height_mm = 0.0;
-    tracking::Vec2 offset_mm{0.0, 0.0};  // robots: the marker on the body
-    double theta_rad = 0.0;
+    double offset_mm = 0.0;                 // robots: the marker's distance from the body's centre
     std::optional<core::PlanarPose> fixed;  // a reference: where it lies
     bool seen = false;                      // found in the image before
     core::PlanarPose last_pose;             // the marker's arena pose there (the first, of two copies)
@@ -107,7 +108,6 @@ class ImagePoseReader {
   std::optional<vision::ArenaFrameTracker> arena_frame_;
   MarkerSearchSettings search_;
   std::vector<Target> targets_;
-  tracking::Tracker tracker_;  // predicts the windows
   std::optional<int64_t> previous_us_;
   int images_since_whole_ = 0;
   MarkerSearchStats stats_;
