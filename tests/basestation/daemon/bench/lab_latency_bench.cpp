@@ -5,7 +5,9 @@
 //   feed     a PoseFeedSource on loopback UDP, the fake lab sending its true poses as datagrams;
 //   camera   a CameraPoseSource (the lab camera's code: capture thread, marker detector, camera pose
 //            fitted to four reference markers) reading images that vision's simulated camera renders
-//            of the fake lab's world each time the world moves by a camera period (SIL render mode).
+//            of the fake lab's world each time the world moves by a camera period (SIL render mode),
+//            rendered in a child process of its own session (CameraDevice: a lab camera is separate
+//            hardware, so its drawing is not charged to the lab run's CPU share).
 // For each DRIVE_BATCH the base station writes to the serial port it takes the period's figure, and for
 // the first one after a new pose (feed: a datagram sent since the last; camera: a detection frame queued
 // since the last) the ages:
@@ -19,17 +21,24 @@
 // a marker (image_pose_reader.h: the others are searched in windows around the robots and references).
 // Prints one JSON object (median, 95th percentile, max per source and robot count) on stdout. Run the
 // release build: build/release/bin/lab_latency_bench [SECONDS_PER_RUN].
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -153,16 +162,166 @@ void add_references(DaemonConfig* config) {
   }
 }
 
+// The image the rendered SIL camera takes of the robots at `bodies` (configuration order) and the
+// references.
+cv::Mat render_lab_image(const DaemonConfig& config, const ebug::basestation::vision::CameraModel& camera,
+                         const std::vector<ebug::core::PlanarPose>& bodies) {
+  const ebug::basestation::vision::MarkerKind kind = marker_kind(config.arena.camera);
+  ebug::basestation::vision::SimScene scene =
+      robots_scene(config.arena.robots, bodies, kind, 0.5 * config.arena.scan.body_diameter_mm);
+  for (const ebug::basestation::tracking::ReferenceMarker& reference : config.arena.references) {
+    ebug::basestation::vision::SimMarker marker;
+    marker.kind = kind;
+    marker.id = reference.marker_id;
+    marker.pose = reference.pose;
+    marker.side_mm = reference.size_mm;
+    scene.markers.push_back(marker);
+  }
+  return ebug::basestation::vision::render(scene, camera, rendered_camera_options());
+}
+
+DaemonConfig camera_run_config(int robots) {
+  DaemonConfig config = camera_course(robots);
+  add_references(&config);
+  finalize_daemon_config(&config);
+  return config;
+}
+
+void write_all(int fd, const void* data, size_t size) {
+  const auto* bytes = static_cast<const uint8_t*>(data);
+  while (size > 0) {
+    const ssize_t n = ::write(fd, bytes, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw std::runtime_error(std::string("camera device: write: ") + std::strerror(errno));
+    bytes += n, size -= static_cast<size_t>(n);
+  }
+}
+
+// false at the end of the stream (the other side closed it before the first byte).
+bool read_all(int fd, void* data, size_t size) {
+  auto* bytes = static_cast<uint8_t*>(data);
+  const size_t wanted = size;
+  while (size > 0) {
+    const ssize_t n = ::read(fd, bytes, size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n == 0 && size == wanted) return false;
+    if (n <= 0) throw std::runtime_error("camera device: the stream broke off");
+    bytes += n, size -= static_cast<size_t>(n);
+  }
+  return true;
+}
+
+// The renderer as a camera of its own: a real lab camera is separate hardware, and its images cost the
+// base station nothing until they are delivered, whereas the SIL renderer draws a 2280 x 2040 image of
+// 16 robots in about 20 ms of CPU. So that this CPU does not count against the lab run (on Linux, with
+// autogroup scheduling, a process's threads share one fair share of the CPU with the process's session),
+// the renderer runs in a child process of this binary (`lab_latency_bench --camera-device ROBOTS FD`) in
+// a session of its own: asked with the robots' poses on a pipe, it draws the image into shared memory
+// (the memfd FD) and answers with one byte; the capture thread copies the image out, as a camera
+// driver's buffer is copied.
+class CameraDevice {
+ public:
+  CameraDevice(int robots, cv::Size size) : size_(size), bytes_(static_cast<size_t>(size.area())) {
+    memfd_ = ::memfd_create("ebug-lab-latency-camera", 0);
+    if (memfd_ < 0 || ::ftruncate(memfd_, static_cast<off_t>(bytes_)) != 0)
+      throw std::runtime_error(std::string("camera device: memfd: ") + std::strerror(errno));
+    void* mapped = ::mmap(nullptr, bytes_, PROT_READ, MAP_SHARED, memfd_, 0);
+    if (mapped == MAP_FAILED)
+      throw std::runtime_error(std::string("camera device: mmap: ") + std::strerror(errno));
+    image_ = static_cast<const uint8_t*>(mapped);
+    int to_child[2], from_child[2];
+    if (::pipe2(to_child, O_CLOEXEC) != 0 || ::pipe2(from_child, O_CLOEXEC) != 0)
+      throw std::runtime_error(std::string("camera device: pipe: ") + std::strerror(errno));
+    const std::string robots_text = std::to_string(robots), fd_text = std::to_string(memfd_);
+    pid_ = ::fork();
+    if (pid_ < 0) throw std::runtime_error(std::string("camera device: fork: ") + std::strerror(errno));
+    if (pid_ == 0) {  // only async-signal-safe calls until exec
+      ::setsid();
+      ::dup2(to_child[0], 0);
+      ::dup2(from_child[1], 1);
+      ::fcntl(memfd_, F_SETFD, 0);  // kept across exec (memfd_create without MFD_CLOEXEC: already)
+      char* const args[] = {const_cast<char*>("lab_latency_bench"), const_cast<char*>("--camera-device"),
+                            const_cast<char*>(robots_text.c_str()), const_cast<char*>(fd_text.c_str()),
+                            nullptr};
+      ::execv("/proc/self/exe", args);
+      ::_exit(127);
+    }
+    ::close(to_child[0]);
+    ::close(from_child[1]);
+    to_child_ = to_child[1];
+    from_child_ = from_child[0];
+  }
+  ~CameraDevice() {
+    ::close(to_child_);  // the child ends at the end of its input
+    ::close(from_child_);
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    ::munmap(const_cast<uint8_t*>(image_), bytes_);
+    ::close(memfd_);
+  }
+  CameraDevice(const CameraDevice&) = delete;
+  CameraDevice& operator=(const CameraDevice&) = delete;
+
+  // Blocks until the device has drawn the image.
+  cv::Mat take(const std::vector<ebug::core::PlanarPose>& bodies) {
+    const uint32_t count = static_cast<uint32_t>(bodies.size());
+    write_all(to_child_, &count, sizeof count);
+    for (const ebug::core::PlanarPose& body : bodies) {
+      const double pose[3] = {body.x_mm, body.y_mm, body.theta_rad};
+      write_all(to_child_, pose, sizeof pose);
+    }
+    uint8_t done = 0;
+    if (!read_all(from_child_, &done, 1) || done != 1) throw std::runtime_error("camera device: no image");
+    return cv::Mat(size_, CV_8U, const_cast<uint8_t*>(image_)).clone();
+  }
+
+ private:
+  cv::Size size_;
+  size_t bytes_;
+  int memfd_ = -1;
+  const uint8_t* image_ = nullptr;
+  pid_t pid_ = -1;
+  int to_child_ = -1, from_child_ = -1;
+};
+
+// The child's side: renders until its input ends.
+int camera_device_main(int robots, int memfd) {
+  const DaemonConfig config = camera_run_config(robots);
+  const ebug::basestation::vision::CameraModel camera = overhead_camera(config.course);
+  const size_t bytes = static_cast<size_t>(camera.intrinsics.image_size.area());
+  void* mapped = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED, memfd, 0);
+  if (mapped == MAP_FAILED) {
+    std::fprintf(stderr, "lab_latency_bench --camera-device: mmap: %s\n", std::strerror(errno));
+    return 1;
+  }
+  for (;;) {
+    uint32_t count = 0;
+    if (!read_all(0, &count, sizeof count)) return 0;
+    if (count > 64) throw std::runtime_error("camera device: more robots than a run has");
+    std::vector<ebug::core::PlanarPose> bodies(count);
+    for (ebug::core::PlanarPose& body : bodies) {
+      double pose[3];
+      if (!read_all(0, pose, sizeof pose)) throw std::runtime_error("camera device: poses cut short");
+      body = ebug::core::PlanarPose{pose[0], pose[1], pose[2]};
+    }
+    const cv::Mat image = render_lab_image(config, camera, bodies);
+    if (!image.isContinuous() || image.total() != bytes || image.type() != CV_8U)
+      throw std::runtime_error("camera device: the rendered image is not the camera's size");
+    std::memcpy(mapped, image.data, bytes);
+    const uint8_t done = 1;
+    write_all(1, &done, 1);
+  }
+}
+
 // The overhead camera of the rendered SIL camera, as a frame source: each time the fake lab's world has
-// moved by a camera period (the fake lab's sampler hands the bodies over) it renders the robots and the
-// references, and read() returns the image, noting when it did.
+// moved by a camera period (the fake lab's sampler hands the bodies over) the camera device renders the
+// robots and the references, and read() returns the image, noting when it did.
 class RenderedLabCamera : public ebug::basestation::vision::FrameSource {
  public:
   explicit RenderedLabCamera(const DaemonConfig& config)
       : config_(config),
         camera_(overhead_camera(config.course)),
-        kind_(marker_kind(config.arena.camera)),
-        radius_mm_(0.5 * config.arena.scan.body_diameter_mm) {}
+        device_(static_cast<int>(config.arena.robots.size()), camera_.intrinsics.image_size) {}
 
   const ebug::basestation::vision::CameraModel& camera() const { return camera_; }
   // From the fake lab's thread.
@@ -190,16 +349,12 @@ class RenderedLabCamera : public ebug::basestation::vision::FrameSource {
       fresh_ = false;
       bodies = bodies_;
     }
-    ebug::basestation::vision::SimScene scene = robots_scene(config_.arena.robots, bodies, kind_, radius_mm_);
-    for (const ebug::basestation::tracking::ReferenceMarker& reference : config_.arena.references) {
-      ebug::basestation::vision::SimMarker marker;
-      marker.kind = kind_;
-      marker.id = reference.marker_id;
-      marker.pose = reference.pose;
-      marker.side_mm = reference.size_mm;
-      scene.markers.push_back(marker);
+    try {
+      frame.image = device_.take(bodies);
+    } catch (const std::exception& error) {
+      std::fprintf(stderr, "lab_latency_bench: %s\n", error.what());
+      return false;  // the camera ends
     }
-    frame.image = ebug::basestation::vision::render(scene, camera_, rendered_camera_options());
     const Steady::time_point now = Steady::now();
     frame.timestamp_us =
         std::chrono::duration_cast<std::chrono::microseconds>(now.time_since_epoch()).count();
@@ -215,8 +370,7 @@ class RenderedLabCamera : public ebug::basestation::vision::FrameSource {
  private:
   const DaemonConfig& config_;
   ebug::basestation::vision::CameraModel camera_;
-  ebug::basestation::vision::MarkerKind kind_;
-  double radius_mm_;
+  CameraDevice device_;
   std::mutex mutex_;
   std::condition_variable moved_;
   std::vector<ebug::core::PlanarPose> bodies_;
@@ -228,9 +382,8 @@ enum class Source { kFeed, kCamera };
 
 std::string run(Source source, int robots, double seconds) {
   const bool camera_run = source == Source::kCamera;
-  DaemonConfig config = camera_run ? camera_course(robots) : open_course(robots);
-  if (camera_run) add_references(&config);
-  finalize_daemon_config(&config);
+  DaemonConfig config = camera_run ? camera_run_config(robots) : open_course(robots);
+  if (!camera_run) finalize_daemon_config(&config);
   ArenaContacts contacts = arena_contacts(config);
   const std::unique_ptr<ebug::hil::SilWorld> world = make_sil_world(config, &contacts);
 
@@ -238,7 +391,8 @@ std::string run(Source source, int robots, double seconds) {
       std::filesystem::temp_directory_path() / ("ebug-lab-latency-" + std::to_string(::getpid()));
   PoseFeedSettings feed_settings;                           // 127.0.0.1, a port of the system's choice
   PoseFeedSource feed(feed_settings, config.arena.robots);  // the camera run sends it datagrams it ignores
-  RenderedLabCamera renderer(config);
+  std::optional<RenderedLabCamera> renderer;                // the camera run's, with its camera device
+  if (camera_run) renderer.emplace(config);
 
   std::atomic<int64_t> newest_sent_ns{0};
   ebug::hil::FakeLabSettings lab_settings;
@@ -246,7 +400,7 @@ std::string run(Source source, int robots, double seconds) {
   lab_settings.pose_feed = ebug::hil::parse_host_port("127.0.0.1:" + std::to_string(feed.port()));
   lab_settings.pose_period_ms = config.sil.camera.frame_period_ms;
   ebug::hil::FakeLab fake_lab(*world, lab_settings, [&](const ebug::hil::SilWorld& sil) {
-    if (camera_run) renderer.world_moved(ebug::hil::body_poses(sil));
+    if (camera_run) renderer->world_moved(ebug::hil::body_poses(sil));
     std::vector<ebug::hil::PoseFeedEntry> poses = true_marker_poses(config, sil);
     newest_sent_ns = Steady::now().time_since_epoch().count();  // sent right after this returns
     return poses;
@@ -274,12 +428,12 @@ std::string run(Source source, int robots, double seconds) {
   std::unique_ptr<CameraPoseSource> camera;
   if (camera_run) {
     camera = std::make_unique<CameraPoseSource>(
-        std::make_unique<Forward>(renderer), renderer.camera().intrinsics, config.arena,
+        std::make_unique<Forward>(*renderer), renderer->camera().intrinsics, config.arena,
         marker_search_settings(config), CameraPoseSource::Pacing::kLive,
         1000.0 / config.sil.camera.frame_period_ms);
   }
   PoseSource& poses = camera_run ? static_cast<PoseSource&>(*camera) : feed;
-  std::atomic<int64_t>& newest_ns = camera_run ? renderer.delivered_ns : newest_sent_ns;
+  std::atomic<int64_t>& newest_ns = camera_run ? renderer->delivered_ns : newest_sent_ns;
 
   RadioPortSettings port;
   port.port = link.string();
@@ -350,6 +504,14 @@ std::string run(Source source, int robots, double seconds) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 4 && std::string(argv[1]) == "--camera-device") {  // the child of CameraDevice
+    try {
+      return camera_device_main(std::atoi(argv[2]), std::atoi(argv[3]));
+    } catch (const std::exception& error) {
+      std::fprintf(stderr, "lab_latency_bench --camera-device: %s\n", error.what());
+      return 1;
+    }
+  }
   const double seconds = argc > 1 ? std::atof(argv[1]) : 5.0;
   if (!(seconds > 0.0 && seconds <= 600.0)) {
     std::fprintf(stderr, "lab_latency_bench: SECONDS_PER_RUN must be in (0 .. 600]\n");
