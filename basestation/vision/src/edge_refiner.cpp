@@ -46,6 +46,50 @@ std::optional<cv::Point2f> edge_crossing(const cv::Mat& gray, cv::Point2f on_edg
   return std::nullopt;
 }
 
+// The line through `points` that minimises the Huber loss of their distances to it (cv::fitLine's
+// DIST_HUBER constant, 1.345 px), by iteratively reweighted least squares from the least-squares line:
+// each round fits the weighted centroid and principal direction, then weighs each point 1 within the
+// constant and constant / distance beyond. The loss is convex, so the rounds converge to its one
+// minimum. (cv::fitLine runs the same rounds from 20 random subsets of 10 points and keeps the round
+// with the least sum of distances: some 20 times the work for the same line, to well under 0.01 px.)
+Line fit_line_huber(const std::vector<cv::Point2f>& points) {
+  constexpr double kHuberPx = 1.345;
+  constexpr int kMaxRounds = 30;
+  constexpr double kConvergedPx = 1e-4;  // centroid and direction (over a 100 px edge) still by less
+  std::vector<double> weight(points.size(), 1.0);
+  cv::Point2d centre, direction;
+  for (int round = 0; round < kMaxRounds; ++round) {
+    double sum_w = 0.0, sum_x = 0.0, sum_y = 0.0;
+    for (size_t i = 0; i < points.size(); ++i) {
+      sum_w += weight[i];
+      sum_x += weight[i] * points[i].x;
+      sum_y += weight[i] * points[i].y;
+    }
+    const cv::Point2d mean(sum_x / sum_w, sum_y / sum_w);
+    double xx = 0.0, xy = 0.0, yy = 0.0;
+    for (size_t i = 0; i < points.size(); ++i) {
+      const double dx = points[i].x - mean.x, dy = points[i].y - mean.y;
+      xx += weight[i] * dx * dx;
+      xy += weight[i] * dx * dy;
+      yy += weight[i] * dy * dy;
+    }
+    const double angle = 0.5 * std::atan2(2.0 * xy, xx - yy);
+    const cv::Point2d along(std::cos(angle), std::sin(angle));
+    const bool converged = round > 0 && cv::norm(mean - centre) < kConvergedPx &&
+                           std::abs(along.x * direction.y - along.y * direction.x) < kConvergedPx / 100.0;
+    centre = mean;
+    direction = along;
+    if (converged) break;
+    for (size_t i = 0; i < points.size(); ++i) {
+      const double distance =
+          std::abs((points[i].y - centre.y) * direction.x - (points[i].x - centre.x) * direction.y);
+      weight[i] = distance <= kHuberPx ? 1.0 : kHuberPx / distance;
+    }
+  }
+  return Line{cv::Point2f(static_cast<float>(centre.x), static_cast<float>(centre.y)),
+              cv::Point2f(static_cast<float>(direction.x), static_cast<float>(direction.y))};
+}
+
 std::optional<Line> fit_edge(const cv::Mat& gray, cv::Point2f from, cv::Point2f to, float reach_px) {
   const cv::Point2f side = to - from;
   const auto length = static_cast<float>(cv::norm(side));
@@ -59,9 +103,7 @@ std::optional<Line> fit_edge(const cv::Mat& gray, cv::Point2f from, cv::Point2f 
     if (const auto p = edge_crossing(gray, from + side * t, outward, reach_px)) points.push_back(*p);
   }
   if (points.size() < kMinEdgePoints) return std::nullopt;
-  cv::Vec4f line;
-  cv::fitLine(points, line, cv::DIST_HUBER, 0, 0.01, 0.01);
-  return Line{{line[2], line[3]}, {line[0], line[1]}};
+  return fit_line_huber(points);
 }
 
 std::optional<cv::Point2f> intersect(const Line& a, const Line& b) {

@@ -1,7 +1,8 @@
 // Sub-pixel marker outline from its four edges: each edge is located along its normal at the
 // half-way grey level between the black border and the white margin, a line is fitted to it
-// (cv::fitLine, Huber), and the corners are the intersections of neighbouring lines. This removes
-// the blur- and angle-dependent bias that cv::cornerSubPix leaves at L-shaped corners.
+// (Huber loss, by reweighted least squares: edge_refiner.cpp), and the corners are the intersections of
+// neighbouring lines. This removes the blur- and angle-dependent bias that cv::cornerSubPix leaves at
+// L-shaped corners.
 #ifndef EBUG_VISION_EDGE_REFINER_H
 #define EBUG_VISION_EDGE_REFINER_H
 
