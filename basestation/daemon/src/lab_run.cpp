@@ -142,7 +142,7 @@ bool LabRun::poll() {
   next_due_ms_ = now_ms_ + config_.run.control_period_ms;
   if (pose_started) {
     ++pose_started_periods_;
-    next_due_ms_ += config_.run.control_period_ms / 4;
+    next_due_ms_ += config_.run.control_period_ms / 2;
   }
   base_station_.receive(now_ms_);
   if (stop_pending) begin_stop(LabEnd::kStopRequest);

@@ -465,9 +465,9 @@ TEST_F(LabRunTest, AWaitingPoseFrameStartsAPeriodAtOnceButNotTooSoonAfterTheLast
   poll_at(last_ms + 1);
   EXPECT_EQ(drives(), before + 1) << "the first frame after two plain periods starts one at once";
   EXPECT_EQ(lab_->pose_started_periods(), 1u);
-  // After a period a frame started, the next without one comes a period and a quarter later.
+  // After a period a frame started, the next without one comes a period and a half later.
   const uint32_t started_ms = last_ms + 1;
-  EXPECT_EQ(lab_->next_due_ms(), started_ms + period + period / 4);
+  EXPECT_EQ(lab_->next_due_ms(), started_ms + period + period / 2);
   poll_at(started_ms + spacing - 1);
   EXPECT_EQ(drives(), before + 1) << "a frame waits, but 3/4 of a period has not passed since the last";
   signalled_->waiting = false;
@@ -496,8 +496,38 @@ TEST_F(LabRunTest, AWaitingPoseFrameStartsAPeriodAtOnceButNotTooSoonAfterTheLast
   // woken by a descriptor): it never returns with nothing to do before the spacing has passed.
   const uint32_t woke_from = manual_.now_ms();
   lab_->wait();
-  EXPECT_GE(manual_.now_ms() - (lab_->next_due_ms() - period - period / 4), spacing);
+  EXPECT_GE(manual_.now_ms() - (lab_->next_due_ms() - period - period / 2), spacing);
   EXPECT_GT(manual_.now_ms(), woke_from);
+}
+
+// A camera's image that took longer to read comes late: up to half a control period late, it is waited
+// for, and starts its period at once when it comes, not held back by a plain period run just before it.
+TEST_F(LabRunTest, AFrameUpToHalfAPeriodLateIsWaitedForNotMetByAPlainPeriodBeforeIt) {
+  start(lab_config(MissingRobotPolicy::kStop), std::nullopt, 0, {}, true);
+  run_until([&] { return lab_->phase() == LabPhase::kRunning; }, 5000);
+  ASSERT_EQ(lab_->phase(), LabPhase::kRunning) << all_events();
+  const uint32_t period = config_.run.control_period_ms;
+  auto drives = [&] { return radio_->count(protocol::MessageType::kDriveBatch, true); };
+  auto poll_at = [&](uint32_t t_ms) {
+    clock_->sleep_until_ms(t_ms);
+    lab_->poll();
+  };
+  poll_at(lab_->next_due_ms());  // a plain period, then a frame that starts one at once
+  const uint32_t started_ms = manual_.now_ms() + 1;
+  signalled_->waiting = true;
+  poll_at(started_ms);
+  signalled_->waiting = false;
+  const size_t before = drives();
+  const uint64_t started_before = lab_->pose_started_periods();
+  // The next frame is 0.4 of a period late: no period runs until it comes.
+  const uint32_t late_ms = started_ms + period + period * 2 / 5;
+  for (uint32_t t = started_ms + 1; t < late_ms; ++t) poll_at(t);
+  EXPECT_EQ(drives(), before) << "no period while the frame is awaited";
+  signalled_->waiting = true;
+  poll_at(late_ms);
+  EXPECT_EQ(drives(), before + 1) << "the late frame starts its period when it comes";
+  EXPECT_EQ(lab_->pose_started_periods(), started_before + 1);
+  signalled_->waiting = false;
 }
 
 // Frames timed to get the most periods out of the spacing rules: held back until n plain periods have

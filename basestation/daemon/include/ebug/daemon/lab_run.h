@@ -13,9 +13,10 @@
 //              but never sooner than 3/4 of a control period after one a frame started, or 1/4 after a
 //              plain one (a flood of datagrams, or frames that keep coming just after plain periods,
 //              get at most 4/3 of the control rate onto the radio); without a frame a period runs one
-//              control period after the one before, or a period and a quarter after one that a frame
-//              started (so that a feed at the control rate that comes a little late is waited for
-//              instead of met by a period without it). Stock mode keeps the plain periods: its speed
+//              control period after the one before, or a period and a half after one that a frame
+//              started (so that a feed at the control rate that comes late, up to half a period, is
+//              waited for instead of met by a period without it, which would then hold the frame back
+//              by the spacing after a plain period). Stock mode keeps the plain periods: its speed
 //              ramp is per period (stock_commands.h).
 //   stopping:  STOP broadcast stop_repeats times, one per period, until every robot still heard
 //              reports in TELEMETRY that it stands (not offboard or onboard, both wheels at zero) or
@@ -117,8 +118,8 @@ class LabRun {
   // two plain periods in a row (no frame for a whole period: the first frame after start-up, or after
   // the feed paused), none, so that the first frame is not held back while the loop takes the feed's
   // phase. Whatever the frames' timing, the periods average at most 4/3 of the control rate: from a
-  // period a frame started, n plain periods and the next frame's take at least 5/4 + 1/4 periods for
-  // n = 1 and 5/4 + (n - 1) for n >= 2, for n + 1 periods (docs/basestation.md, "Running").
+  // period a frame started, n plain periods and the next frame's take at least 3/2 + 1/4 periods for
+  // n = 1 and 3/2 + (n - 1) for n >= 2, for n + 1 periods (docs/basestation.md, "Running").
   uint32_t min_spacing_ms() const {
     const uint32_t period = config_.run.control_period_ms;
     if (last_pose_started_) return period * 3 / 4;
