@@ -21,7 +21,7 @@ struct ParsedFrame {
 inline std::vector<uint8_t> encoded(protocol::XbeeFrame frame, const std::vector<uint8_t>& data) {
   frame.data = data.data();
   frame.data_length = static_cast<uint16_t>(data.size());
-  uint8_t out[600];
+  uint8_t out[protocol::kMaxEncodedFrameBytes];
   size_t size = 0;
   if (protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof out, &size) !=
       protocol::Error::kOk) {

@@ -22,6 +22,7 @@
 #include "ebug/protocol/messages.h"
 #include "ebug/protocol/xbee_frame.h"
 #include "ebug/protocol/xbee_parser.h"
+#include "radio_test_frames.h"
 #include "sent_messages.h"
 #include "stepped_clock.h"
 
@@ -68,13 +69,9 @@ class RecordingRadio : public hil::RadioLink {
     ASSERT_EQ(protocol::frame_decode(data, length, &frame), protocol::Error::kOk);
     std::vector<uint8_t> rf(frame.data, frame.data + frame.data_length);
     if (frame.type == protocol::FrameType::kZbRx && !tamper(frame, &rf)) return;
-    frame.data = rf.data();
-    frame.data_length = static_cast<uint16_t>(rf.size());
-    uint8_t out[protocol::kMaxEncodedFrameBytes];
-    size_t size = 0;
-    ASSERT_EQ(protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof out, &size),
-              protocol::Error::kOk);
-    passed_.insert(passed_.end(), out, out + size);
+    const std::vector<uint8_t> bytes = hil::testing::encoded(frame, rf);
+    ASSERT_FALSE(bytes.empty()) << "the passed-on frame encodes";
+    passed_.insert(passed_.end(), bytes.begin(), bytes.end());
   }
 
   hil::RadioLink& inner_;

@@ -18,6 +18,7 @@
 #include "ebug/hil/session_log.h"
 #include "ebug/hil/sil_world.h"
 #include "ebug/protocol/crc16.h"
+#include "radio_test_frames.h"
 
 namespace ebug::basestation::daemon {
 namespace {
@@ -29,16 +30,10 @@ constexpr uint8_t kIds[] = {3, 5};
 // RF data as a broadcast TX request, written to a SIL world's radio as the coordinator (or an
 // attacker's XBee) would.
 void broadcast_on(hil::RadioLink& radio, const std::vector<uint8_t>& payload) {
-  protocol::XbeeFrame frame = protocol::frame_make(protocol::FrameType::kZbTxRequest);
-  frame.address64 = protocol::address64_broadcast();
-  frame.address16 = protocol::kAddress16Unknown;
-  frame.data = payload.data();
-  frame.data_length = static_cast<uint16_t>(payload.size());
-  uint8_t out[protocol::kMaxEncodedFrameBytes];
-  size_t size = 0;
-  ASSERT_EQ(protocol::frame_encode(frame, protocol::ApiMode::kEscaped, out, sizeof out, &size),
-            protocol::Error::kOk);
-  radio.write(std::span<const uint8_t>(out, size));
+  const std::vector<uint8_t> bytes =
+      hil::testing::tx_request(protocol::address64_broadcast(), /*frame_id=*/0, payload);
+  ASSERT_FALSE(bytes.empty()) << "the TX request encodes";
+  radio.write(bytes);
 }
 
 hil::SilWorldSettings signed_world() {
