@@ -223,11 +223,7 @@ void LabRun::startup_period() {
   }
   if (now_ms_ < next_hello_ms_) return;
   next_hello_ms_ = now_ms_ + config_.run.lab.hello_period_ms;
-  protocol::Hello hello{};  // the base station has no firmware version: zeros
-  hello.role = protocol::NodeRole::kBaseStation;
-  hello.schema_hash = protocol::kSchemaHash;
-  hello.max_robots = core::kMaxRobots;
-  hello.max_objects = core::kMaxObjects;
+  const protocol::Hello hello = base_station_hello(0);
   for (size_t i : missing) base_station_.links().unicast(hello, i, us_of(now_ms_));
 }
 

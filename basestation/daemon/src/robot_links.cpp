@@ -15,6 +15,16 @@ std::string hex16(uint16_t value) {
 
 }  // namespace
 
+protocol::Hello base_station_hello(uint32_t echo) {
+  protocol::Hello hello{};
+  hello.role = protocol::NodeRole::kBaseStation;
+  hello.schema_hash = protocol::kSchemaHash;
+  hello.max_robots = core::kMaxRobots;
+  hello.max_objects = core::kMaxObjects;
+  hello.echo = echo;
+  return hello;
+}
+
 protocol::Address64 sil_address64(uint8_t robot_id) {
   return protocol::address64_from_u32(0x0013A200u, 0x40000000u | robot_id);
 }
@@ -175,13 +185,7 @@ bool RobotLinks::on_signed_hello(RobotLink* robot, const protocol::Hello& hello,
 }
 
 void RobotLinks::send_hello(RobotLink* robot, uint32_t echo) {
-  protocol::Hello hello{};  // the base station has no firmware version: zeros
-  hello.role = protocol::NodeRole::kBaseStation;
-  hello.schema_hash = protocol::kSchemaHash;
-  hello.max_robots = core::kMaxRobots;
-  hello.max_objects = core::kMaxObjects;
-  hello.echo = echo;
-  send(hello, robot, now_us_);
+  send(base_station_hello(echo), robot, now_us_);
   if (echo != 0) return;
   if (robot->auth_challenge == 0) robot->auth_challenge = signing_->last_counter();
   robot->auth_challenged_ms = now_ms_;

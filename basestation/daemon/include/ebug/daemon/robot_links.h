@@ -194,6 +194,10 @@ class RobotLinks {
 // none: Digi's OUI 0013A200 and the id, so every robot's is distinct and readable.
 protocol::Address64 sil_address64(uint8_t robot_id);
 
+// The base station's HELLO (it has no firmware version: zeros), echoing `echo` (0: a plain HELLO, or
+// with signing on a challenge).
+protocol::Hello base_station_hello(uint32_t echo);
+
 }  // namespace ebug::basestation::daemon
 
 #endif
