@@ -31,6 +31,14 @@ void reset_round(AssignmentSession* session) {
   session->next_value_mm = 0.0f;
 }
 
+// `robot_id` holds the session's FP, won with `value_mm`; the session moves on to the next FP.
+void award_fp(AssignmentSession* session, Assignment* assignment, uint8_t robot_id, float value_mm) {
+  assignment->robot_at[session->fp] = robot_id;
+  assignment->fp_count = static_cast<uint8_t>(session->fp + 1);
+  session->won_value_mm = value_mm;
+  ++session->fp;
+}
+
 }  // namespace
 
 void assignment_clear(Assignment* assignment) {
@@ -119,10 +127,7 @@ void assignment_session_receive(AssignmentSession* session, const PeerMessage& m
     // as it does on the sender and on every robot that hears the bid.
     if (assignment != nullptr && message.fp_index == session->fp && assignment->fp_count == session->fp &&
         session->fp < kMaxFps && assignment_fp_of(*assignment, message.sender_id) == kNoFp) {
-      assignment->robot_at[session->fp] = message.sender_id;
-      assignment->fp_count = static_cast<uint8_t>(session->fp + 1);
-      session->won_value_mm = message.value;
-      ++session->fp;
+      award_fp(session, assignment, message.sender_id, message.value);
       session->active = true;
       session->awaiting = false;
       reset_round(session);
@@ -162,10 +167,7 @@ AssignmentRound assignment_session_step(AssignmentSession* session, Assignment* 
       round.ended = true;
       return round;
     }
-    assignment->robot_at[session->fp] = session->best_id;
-    assignment->fp_count = static_cast<uint8_t>(session->fp + 1);
-    session->won_value_mm = session->best_value_mm;
-    ++session->fp;
+    award_fp(session, assignment, session->best_id, session->best_value_mm);
     session->best_id = session->next_id;  // the early bids for the new round
     session->best_value_mm = session->next_value_mm;
     session->next_id = kNoRobot;
