@@ -348,6 +348,22 @@ void run_morph_round(const ControllerInput& in, const Params& params, const Shap
         (current_total_mm < s->settle_total_mm || in_the_open_at_start)) {
       chosen = s->shape_index;
     }
+    // Improved (morph_no_return_to_blocked): default run with the leader-speed feed-forward (triangle):
+    // the FL left the triangle for the line at the neck because a follower's FP was behind a wall
+    // (morph_when_blocked); at the next decisions the line's error had not fallen yet (the robots were
+    // still moving into it), so the error rule chose the triangle again, and the shape flipped several
+    // times in the neck. While obstacles are reported, the FL does not go back to a shape it left as not
+    // eligible; once none are (the formation in the open) the memory is cleared.
+    if (params.morph_no_return_to_blocked != 0u) {
+      if (s->scaling.reporter_count == 0) {
+        s->blocked_shape = kMaxShapes;
+      } else if (current_eligible && chosen == s->blocked_shape) {
+        chosen = s->shape_index;
+      }
+      if (!current_eligible && chosen != s->shape_index) {
+        s->blocked_shape = s->shape_index;
+      }
+    }
     if (wants_start_shape(params, *s) && (eligible & (1u << s->start_shape)) != 0u) {
       chosen = s->start_shape;
     }
@@ -418,6 +434,7 @@ void controller_init(ControllerState* state, const Params& params) {
   motion_init(&state->motion);
   state->leader_speed = LeaderSpeed{0.0f, 0, 0};
   state->settle_total_mm = kNoSettleTotalMm;
+  state->blocked_shape = kMaxShapes;
   state->fp_blocked = false;
   state->echo_count = 0;
 }

@@ -6,6 +6,7 @@
 #include "ebug/core/avoidance.h"
 #include "ebug/core/capacity.h"
 #include "ebug/core/clamp.h"
+#include "ebug/core/wall_following.h"
 
 namespace ebug {
 namespace core {
@@ -140,6 +141,7 @@ void escape_init(EscapeState* state) {
   state->theta_escape_rad = 0.0f;
   state->turn_left_rad = 0.0f;
   state->omega_rad_s = 0.0f;
+  state->slow_error_mm = 0.0f;
 }
 
 namespace {
@@ -159,40 +161,18 @@ bool stop_ahead_within_side(const Observation& obs, const Params& params) {
   return false;
 }
 
-// Improved (escape_at_v_lock), the front half within R_wf: the speed is capped so that the robot closes
-// in on each such object at no more than V_lock * (range - R_stop / 10) / R_wf, which falls to 0 just
-// short of contact (R_stop / 10, 0.5 mm by default, is the margin left for sensing; closing to 0 left
-// robots pinned 0.05 mm from a wall, where the drive's last steps touched it; R_stop / 2 slowed the
-// escapes sliding along the 140 mm neck so much that followers fell out of R_scan of their LLs). An
-// escape that began with a wall within R_stop at 60-90 degrees (beyond what the search cleared) drove
-// into it while turning away, and one on a heading converging with the wall slid into it (both in the
-// funnel's 120 mm gap). The closing speed is v cos(bearing); (90 degrees - |bearing|) >= cos(bearing)
-// stands in for the cosine (no trigonometry on the AVR), which only lowers the cap. Sliding along an
-// object abeam is not slowed. The tightest object is kept as a fraction, room / off_abeam, compared by
-// cross-multiplying: one division per step, not one per object (~500 cycles each on the AVR).
-constexpr float kClosingMarginPerRStop = 0.1f;
-
-struct ClosingCap {
-  float room_mm;        // range - margin of the tightest object; R_wf with none (the cap is V_lock)
-  float off_abeam_rad;  // 90 degrees - |bearing| of that object; 1 with none
-};
-
-float closing_speed_cap_mm_s(const ClosingCap& cap, const Params& params) {
-  if (!(cap.room_mm > 0.0f)) {
-    return 0.0f;
-  }
-  return params.v_lock_mm_s * cap.room_mm / (params.r_wf_mm * cap.off_abeam_rad);
-}
-
 // The escape's forward speed before the heading factor. Paper: the v_final of eqs. 9-12 for |v_vc|,
 // which is ~0 exactly when the robot is trapped (the trap is declared because it is), and stopped by
 // R_stop over the whole front half although the search cleared only +-Theta_side. Improved: V_lock
 // (the speed the paper deems safe around tight corners), stopped only within R_stop and Theta_side,
-// and capped by what lies within R_wf in the front half (`cap`, from keep_off_the_side()).
+// and capped by what lies within R_wf in the front half (`cap`, from keep_off_the_side(); ClosingCap,
+// wall_following.h): an escape that began with a wall within R_stop at 60-90 degrees (beyond what the
+// search cleared) drove into it while turning away, and one on a heading converging with the wall slid
+// into it (both in the funnel's 120 mm gap).
 float escape_speed_mm_s(float v_vc_mm_s, const Observation& obs, const Params& params,
                         const ClosingCap& cap) {
   if (params.escape_at_v_lock != 0u) {
-    return stop_ahead_within_side(obs, params) ? 0.0f : closing_speed_cap_mm_s(cap, params);
+    return stop_ahead_within_side(obs, params) ? 0.0f : closing_cap_speed_mm_s(cap, params);
   }
   return avoid_obstacles(fabsf(v_vc_mm_s), obs, params).v_final_mm_s;
 }
@@ -206,7 +186,6 @@ constexpr float kEscapeSideMarginRad = 0.1745f;                    // 10 degrees
 constexpr float kBehindAbeamRad = kHalfPi + kEscapeSideMarginRad;  // one constant: one float subtraction
 
 void keep_off_the_side(const Observation& obs, const Params& params, EscapeState* state, ClosingCap* cap) {
-  const float margin_mm = kClosingMarginPerRStop * params.r_stop_mm;
   for (uint8_t i = 0; i < obs.object_count; ++i) {
     const float bearing_rad = wrap_rad(obs.objects[i].bearing_rad);
     if (!(obs.objects[i].range_mm < params.r_wf_mm) || fabsf(bearing_rad) > kHalfPi) {
@@ -217,18 +196,13 @@ void keep_off_the_side(const Observation& obs, const Params& params, EscapeState
     } else {
       state->turn_left_rad = fmaxf(state->turn_left_rad, bearing_rad + kBehindAbeamRad);
     }
-    const float off_abeam_rad = kHalfPi - fabsf(bearing_rad);
-    const float room_mm = obs.objects[i].range_mm - margin_mm;
-    if (off_abeam_rad > 0.0f && room_mm * cap->off_abeam_rad < cap->room_mm * off_abeam_rad) {
-      cap->room_mm = room_mm;  // room / off_abeam below the tightest so far (both denominators > 0)
-      cap->off_abeam_rad = off_abeam_rad;
-    }
+    closing_cap_add(cap, obs.objects[i].range_mm, fabsf(bearing_rad), params);
   }
 }
 
 void escape_command(EscapeState* state, float v_vc_mm_s, const Observation& obs, const Params& params,
                     EscapeStep* step) {
-  ClosingCap cap{params.r_wf_mm, 1.0f};
+  ClosingCap cap = closing_cap_none(params);
   if (params.escape_at_v_lock != 0u) {
     keep_off_the_side(obs, params, state, &cap);
   }
@@ -269,8 +243,21 @@ EscapeStep escape_update(EscapeState* state, uint32_t now_ms, float v_vc_mm_s, f
   if (!state->slow) {
     state->slow = true;
     state->slow_since_ms = now_ms;
+    state->slow_error_mm = d_error_mm;
   }
   if (now_ms - state->slow_since_ms < params.t_trap_ms) {
+    return step;
+  }
+  // Improved (trap_needs_no_progress): default run with the leader-speed feed-forward (triangle, eta 0.05,
+  // seed 18): a follower standing in the neck while its FP came towards it (the formation squeezing into
+  // the line) was declared trapped, escaped into the neck beside the other follower, and both stood there
+  // for T_escape. A robot whose d_error fell by more than V_trap * T_trap over the window is not trapped:
+  // the window starts again from here.
+  if (params.trap_needs_no_progress != 0u &&
+      d_error_mm <
+          state->slow_error_mm - params.v_trap_mm_s * static_cast<float>(params.t_trap_ms) * 0.001f) {
+    state->slow_since_ms = now_ms;
+    state->slow_error_mm = d_error_mm;
     return step;
   }
   step.trapped_now = true;

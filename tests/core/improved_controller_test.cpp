@@ -10,6 +10,7 @@
 #include "ebug/core/escape.h"
 #include "ebug/core/local_motion.h"
 #include "ebug/core/scaling.h"
+#include "ebug/core/wall_following.h"
 #include "motion_test_support.h"
 #include "swarm_harness.h"
 
@@ -749,6 +750,168 @@ TEST(ImprovedController, MorphSettleKeepsTheShapeTheRobotsAreMovingInto) {
   EXPECT_EQ(shape, 1);
 }
 
+// Default course with the leader-speed feed-forward (triangle, eta 0.05, seed 18): the FP 2 follower stood
+// in the neck behind the other follower (held by it within R_stop) while the formation squeezed into the
+// line and its FP came towards it; after T_trap it was declared trapped, escaped into the neck beside the
+// other follower, and both stood there for T_escape. The robot standing (v = 0) between two walls with
+// its FP closing in at `fp_closing_mm_s` from 400 mm; returns whether a trap is declared within `ms`.
+bool trapped_while_the_fp_comes(const Params& p, float fp_closing_mm_s, uint32_t ms) {
+  EscapeState state;
+  escape_init(&state);
+  const Observation obs = testing::observe({SensedObject{ObjectKind::kRobot, 2, 3.0f, 0.0f, 0.0f},
+                                            obstacle(15.0f, 90.0f), obstacle(15.0f, -90.0f)});
+  for (uint32_t t = 0; t <= ms; t += 50u) {
+    const float d_error_mm = 400.0f - fp_closing_mm_s * static_cast<float>(t) * 0.001f;
+    if (escape_update(&state, t, 0.0f, 0.0f, d_error_mm, obs, p).trapped_now) {
+      return true;
+    }
+  }
+  return false;
+}
+
+TEST(ImprovedController, PaperDeclaresAWaitingRobotTrappedWhileItsFpComesCloser) {
+  EXPECT_TRUE(trapped_while_the_fp_comes(default_params(), 30.0f, default_params().t_trap_ms + 100u));
+}
+
+TEST(ImprovedController, TrapNeedsNoProgressLetsTheRobotWaitForItsFp) {
+  Params p = default_params();
+  p.trap_needs_no_progress = 1u;
+  EXPECT_FALSE(trapped_while_the_fp_comes(p, 30.0f, 8000u));  // 240 mm closer in 8 s: never trapped
+  // The FP coming at V_trap or slower, or not at all: a trap after T_trap as in the paper.
+  EXPECT_TRUE(trapped_while_the_fp_comes(p, 0.0f, p.t_trap_ms + 100u));
+  EXPECT_TRUE(trapped_while_the_fp_comes(p, 0.8f * p.v_trap_mm_s, p.t_trap_ms + 100u));
+  // The FP stops coming: trapped one T_trap later.
+  EscapeState state;
+  escape_init(&state);
+  const Observation obs = testing::observe({obstacle(3.0f, 0.0f)});
+  uint32_t trapped_at_ms = 0;
+  for (uint32_t t = 0; t <= 6000u && trapped_at_ms == 0; t += 50u) {
+    const float d_error_mm = 400.0f - 30.0f * static_cast<float>(t < 3000u ? t : 3000u) * 0.001f;
+    if (escape_update(&state, t, 0.0f, 0.0f, d_error_mm, obs, p).trapped_now) {
+      trapped_at_ms = t;
+    }
+  }
+  EXPECT_GE(trapped_at_ms, 3000u + p.t_trap_ms);
+  EXPECT_LE(trapped_at_ms, 3000u + 2u * p.t_trap_ms);
+}
+
+// Default course with the leader-speed feed-forward (triangle): at the neck the FL left the triangle for
+// the line because a follower's FP lay behind the wall (morph_when_blocked); at the next decision the
+// robots had not moved into the line yet, so the line's error had not fallen (morph_settle did not
+// hold) and the error rule chose the triangle again, which was blocked again: the shape flipped line /
+// triangle in the neck. The scene of left_shape_when_blocked() held for 4 s (the robots do not move, and
+// l_constraint does not shrink: K_scale = 1, so the line's error stays as it is); returns the number of
+// shape switches.
+int switches_at_a_blocked_shape(Params params) {
+  params.k_scale = 1.0f;
+  testing::Swarm swarm;
+  assign_triangle_of_two_shapes(params, &swarm);
+  const int first = swarm.index_of_fp(1);
+  EXPECT_GE(first, 0);
+  swarm.poses[first].x_mm -= 200.0;
+  swarm.obstacles[0] = testing::PointObstacle{static_cast<float>(swarm.poses[first].x_mm) + 54.6f,
+                                              static_cast<float>(swarm.poses[first].y_mm) + 31.5f};
+  swarm.obstacle_count = 1;
+  int switches = 0;
+  uint8_t shape = swarm.outputs[0].shape_index;
+  for (int i = 0; i < 80; ++i) {
+    swarm.step();
+    if (swarm.outputs[0].shape_index != shape) {
+      ++switches;
+      shape = swarm.outputs[0].shape_index;
+    }
+  }
+  return switches;
+}
+
+TEST(ImprovedController, PaperErrorRuleReturnsToTheBlockedShape) {
+  Params p = improved_params();
+  p.morph_no_return_to_blocked = 0u;
+  EXPECT_GT(switches_at_a_blocked_shape(p), 2);
+}
+
+TEST(ImprovedController, MorphNoReturnToBlockedStaysInTheShapeItMorphedTo) {
+  Params p = improved_params();
+  p.morph_no_return_to_blocked = 1u;
+  EXPECT_EQ(switches_at_a_blocked_shape(p), 1);
+}
+
+// Default course with the leader-speed feed-forward (triangle, eta 0.15, seed 3, robot 2 at 15.0 s): wall
+// following at V_lock 6 mm from the funnel's taper, the wall's nearest point at 66 degrees right (the
+// heading 24 degrees into it); the R_stop stop came while the robot still closed in at about 28 mm/s, the
+// drive slowed down over 0.2 s and the robot touched the wall. Here the wall is the line y = 0, the FP
+// 300 mm ahead along it, the robot senses the world `delay_steps` control steps late and its speed
+// follows the command at no more than kDriveAccelMmS2; returns the smallest clearance over 2 s.
+constexpr float kDriveAccelMmS2 = 400.0f;  // the SIL run's measured deceleration from V_lock
+
+float wall_following_clearance_mm(const Params& p, int delay_steps, bool* followed) {
+  constexpr int kMaxDelay = 4;
+  constexpr float kStepS = 0.05f;
+  const float radius_mm = 0.5f * p.body_diameter_mm;
+  PlanarPose pose{0.0, radius_mm + 6.0f, deg_to_rad(-24.0f)};
+  PlanarPose history[kMaxDelay + 1];
+  for (PlanarPose& h : history) {
+    h = pose;
+  }
+  MotionState state;
+  motion_init(&state);
+  float v_mm_s = p.v_lock_mm_s;
+  float closest_mm = 6.0f;
+  *followed = false;
+  for (int step = 0; step < 40; ++step) {
+    for (int i = 0; i < kMaxDelay; ++i) {
+      history[i] = history[i + 1];
+    }
+    history[kMaxDelay] = pose;
+    const PlanarPose& sensed = history[kMaxDelay - delay_steps];
+    const Observation obs =
+        testing::observe({testing::sense_point(sensed, static_cast<float>(sensed.x_mm), 0.0f, p)});
+    MotionInput in{};
+    in.now_ms = static_cast<uint32_t>(step) * 50u;
+    in.e_forward_mm = static_cast<float>(sensed.x_mm) - 300.0f;
+    in.e_normal_mm = static_cast<float>(sensed.y_mm) - radius_mm - 10.0f;
+    in.theta_heading_rad = static_cast<float>(sensed.theta_rad);
+    in.obs = &obs;
+    const MotionCommand command = motion_step(in, &state, p);
+    *followed = *followed || command.mode == MotionMode::kWallFollowing;
+    const float dv_mm_s = kDriveAccelMmS2 * kStepS;
+    v_mm_s = std::fmin(std::fmax(command.v_mm_s, v_mm_s - dv_mm_s), v_mm_s + dv_mm_s);
+    testing::integrate(&pose, v_mm_s, command.omega_rad_s, kStepS);
+    closest_mm = std::fmin(closest_mm, static_cast<float>(pose.y_mm) - radius_mm);
+  }
+  return closest_mm;
+}
+
+TEST(ImprovedController, PaperWallFollowingDrivesIntoAConvergingWall) {
+  Params p = improved_params();
+  p.wf_closing_cap = 0u;
+  bool followed = false;
+  EXPECT_LT(wall_following_clearance_mm(p, 3, &followed), 0.0f);  // three steps late: contact
+  EXPECT_TRUE(followed);
+  EXPECT_LT(wall_following_clearance_mm(p, 0, &followed), 3.0f);
+}
+
+TEST(ImprovedController, WfClosingCapKeepsAWallFollowerOffAConvergingWall) {
+  Params p = improved_params();
+  p.wf_closing_cap = 1u;
+  for (int delay = 0; delay <= 4; ++delay) {
+    bool followed = false;
+    EXPECT_GT(wall_following_clearance_mm(p, delay, &followed), 1.0f) << "delay " << delay;
+    EXPECT_TRUE(followed) << "delay " << delay;
+  }
+  // Along a wall abeam the cap leaves V_lock; 6 mm away at 66 degrees (the scene) it slows the robot.
+  const Observation abeam = testing::observe({obstacle(8.0f, -90.0f)});
+  EXPECT_FLOAT_EQ(wall_follow(10.0f, 300.0f, abeam, p).v_mm_s, p.v_lock_mm_s);
+  const Observation converging = testing::observe({obstacle(6.0f, -66.0f)});
+  const WallFollowResult slowed = wall_follow(10.0f, 300.0f, converging, p);
+  EXPECT_TRUE(slowed.engaged);
+  EXPECT_LT(slowed.v_mm_s, p.v_lock_mm_s);
+  EXPECT_GT(slowed.v_mm_s, 0.0f);
+  // Reversing, the cap is measured from the back and keeps the sign.
+  const Observation behind = testing::observe({obstacle(6.0f, -114.0f)});
+  EXPECT_FLOAT_EQ(wall_follow(-10.0f, 300.0f, behind, p).v_mm_s, -slowed.v_mm_s);
+}
+
 TEST(ImprovedController, VariantsSetEveryOptionAndNothingElse) {
   Params p = default_params();
   p.r_avoid_mm = 123.0f;
@@ -766,10 +929,14 @@ TEST(ImprovedController, VariantsSetEveryOptionAndNothingElse) {
   EXPECT_EQ(p.wf_walls_only, 1u);
   EXPECT_EQ(p.avoid_ignore_robots_behind, 1u);
   EXPECT_EQ(p.morph_settle, 1u);
+  EXPECT_EQ(p.trap_needs_no_progress, 1u);
+  EXPECT_EQ(p.morph_no_return_to_blocked, 1u);
+  EXPECT_EQ(p.wf_closing_cap, 1u);
   params_set_variant(&p, ControllerVariant::kPaper);
   EXPECT_EQ(p.avc_when_clear + p.escape_at_v_lock + p.wf_hold_direction + p.scale_ahead_only +
                 p.morph_back_to_start + p.leader_speed_feed_forward + p.vc_sign_hold + p.trap_from_motion +
-                p.morph_when_blocked + p.wf_walls_only + p.avoid_ignore_robots_behind + p.morph_settle,
+                p.morph_when_blocked + p.wf_walls_only + p.avoid_ignore_robots_behind + p.morph_settle +
+                p.trap_needs_no_progress + p.morph_no_return_to_blocked + p.wf_closing_cap,
             0);
   EXPECT_EQ(params_validate(improved_params()), Status::kOk);
 }

@@ -82,7 +82,10 @@ TEST(Params, KeysKeepTheirPublishedOrder) {
                                    "morph_when_blocked",
                                    "wf_walls_only",
                                    "avoid_ignore_robots_behind",
-                                   "morph_settle"};
+                                   "morph_settle",
+                                   "trap_needs_no_progress",
+                                   "morph_no_return_to_blocked",
+                                   "wf_closing_cap"};
   ASSERT_EQ(std::size(published), static_cast<size_t>(ParamId::kCount));
   for (uint8_t i = 0; i < static_cast<uint8_t>(ParamId::kCount); ++i) {
     EXPECT_STREQ(param_info(static_cast<ParamId>(i)).name, published[i]) << "key " << int{i};

@@ -111,9 +111,12 @@ float smallest_clearance_mm(const Params& params, int steps, int delay_steps) {
 
 constexpr int kSteps = 60;  // 3 s: into the neck
 
+// Also without wf_closing_cap: its cap on V_lock alone keeps these two apart at 3 steps (a robot within R_wf
+// beside the way ahead counts for it as a wall does; WfClosingCapAloneKeepsTheFollowersApart).
 Params improved_without_wf_walls_only() {
   Params p = improved_params();
   p.wf_walls_only = 0u;
+  p.wf_closing_cap = 0u;
   return p;
 }
 

@@ -146,6 +146,9 @@ struct ControllerState {
   // morph_settle, the FL: the total error of the current shape at the last decision (a huge value when
   // it was not eligible); the error rule keeps the shape while its total stays below it.
   float settle_total_mm;
+  // morph_no_return_to_blocked, the FL: the shape it left because it was not eligible (kMaxShapes: none, or
+  // no robot reports an obstacle); the error rule does not choose it again.
+  uint8_t blocked_shape;
   bool
       fp_blocked;  // morph_when_blocked: the last motion step was held up by an obstacle on the way to the FP
   uint8_t echo_count;

@@ -82,7 +82,13 @@ namespace core {
   /* be hit driving that way and avoid this robot themselves): an FL no longer swerves from a follower  */ \
   P(kAvoidIgnoreRobotsBehind, avoid_ignore_robots_behind, B, 0, 0.0f, 1.0f, "")                            \
   /* improved: the FL keeps the shape while its total error falls (the robots are still moving into it) */ \
-  P(kMorphSettle, morph_settle, B, 0, 0.0f, 1.0f, "")
+  P(kMorphSettle, morph_settle, B, 0, 0.0f, 1.0f, "")                                                      \
+  /* improved: no trap while d_error falls by more than V_trap * T_trap in T_trap (the FP is coming)    */ \
+  P(kTrapNeedsNoProgress, trap_needs_no_progress, B, 0, 0.0f, 1.0f, "")                                    \
+  /* improved: while obstacles are reported the FL does not morph back into a shape it left blocked     */ \
+  P(kMorphNoReturnToBlocked, morph_no_return_to_blocked, B, 0, 0.0f, 1.0f, "")                             \
+  /* improved: wall following's V_lock gets the escape's closing-speed cap (escape_at_v_lock)           */ \
+  P(kWfClosingCap, wf_closing_cap, B, 0, 0.0f, 1.0f, "")
 
 // The C++ type of a parameter of kind F or Ms.
 typedef float ParamTypeF;
