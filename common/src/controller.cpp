@@ -1,6 +1,7 @@
 #include "ebug/core/controller.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "ebug/core/angle.h"
 #include "ebug/core/angular_controller.h"
@@ -305,7 +306,7 @@ bool object_within_avoid(const Observation& obs, const Params& params) {
 // is not in the shape it was assigned. The paper morphs only when an object is within R_avoid, to the
 // shape of lowest error, so a formation squeezed into a line by a funnel stays a line in the open and
 // never "rebuilds itself to the starting shape" (§5).
-bool wants_start_shape(const Params& params, const ControllerState& s) {
+__attribute__((noinline)) bool wants_start_shape(const Params& params, const ControllerState& s) {
   return params.morph_back_to_start != 0u && s.scaling.reporter_count == 0 && s.shape_index != s.start_shape;
 }
 
@@ -357,11 +358,11 @@ void run_morph_round(const ControllerInput& in, const Params& params, const Shap
     if (params.morph_no_return_to_blocked != 0u) {
       if (s->scaling.reporter_count == 0) {
         s->blocked_shape = kMaxShapes;
-      } else if (current_eligible && chosen == s->blocked_shape) {
-        chosen = s->shape_index;
       }
-      if (!current_eligible && chosen != s->shape_index) {
-        s->blocked_shape = s->shape_index;
+      if (!current_eligible) {
+        s->blocked_shape = s->shape_index;  // (kept unless another shape is chosen: then it is the current)
+      } else if (chosen == s->blocked_shape) {
+        chosen = s->shape_index;
       }
     }
     if (wants_start_shape(params, *s) && (eligible & (1u << s->start_shape)) != 0u) {
@@ -416,27 +417,19 @@ const char* control_mode_name(ControlMode mode) {
 }
 
 void controller_init(ControllerState* state, const Params& params) {
-  state->shape_index = 0;
-  state->start_shape = 0;
+  // Every member 0 (false, 0.0f), then the ones that start otherwise: one memset is less AVR flash than
+  // a store per member.
+  memset(state, 0, sizeof(*state));
   state->fp = kNoFp;
-  state->no_free_fp = false;
   assignment_clear(&state->assignment);
   assignment_session_init(&state->session);
   scaling_init(&state->scaling, params);
   morph_init(&state->morph);
   join_init(&state->join);
-  state->watch.count = 0;
-  state->watch.reported = false;
-  state->links.count = 0;
   state->links.for_fp = kNoFp;
-  state->links.for_shape = 0;
-  state->links.for_epoch = 0;
   motion_init(&state->motion);
-  state->leader_speed = LeaderSpeed{0.0f, 0, 0};
   state->settle_total_mm = kNoSettleTotalMm;
   state->blocked_shape = kMaxShapes;
-  state->fp_blocked = false;
-  state->echo_count = 0;
 }
 
 Status controller_step(const Params& params, const ShapeTable& shapes, const ControllerInput& in,

@@ -1,12 +1,12 @@
 #include "ebug/core/escape.h"
 
 #include <math.h>
+#include <string.h>
 
 #include "ebug/core/angle.h"
 #include "ebug/core/avoidance.h"
 #include "ebug/core/capacity.h"
 #include "ebug/core/clamp.h"
-#include "ebug/core/wall_following.h"
 
 namespace ebug {
 namespace core {
@@ -133,83 +133,86 @@ Status escape_find_angle(const Observation& obs, const Params& params, float* th
 }
 
 void escape_init(EscapeState* state) {
-  state->slow = false;
-  state->escaping = false;
-  state->slow_since_ms = 0;
-  state->escape_start_ms = 0;
-  state->last_update_ms = 0;
-  state->theta_escape_rad = 0.0f;
-  state->turn_left_rad = 0.0f;
-  state->omega_rad_s = 0.0f;
-  state->slow_error_mm = 0.0f;
+  memset(state, 0, sizeof(*state));  // every member false / 0: less AVR flash than a store per member
 }
 
 namespace {
 
 constexpr float kHalfPi = 0.5f * kPi;
 
-// The forced motion of §3.5 for this step, from the remaining turn.
-// Improved (escape_at_v_lock): an object within R_stop that the theta_escape search would call
-// blocking, i.e. within Theta_side of the front, the direction the escape moves in.
-bool stop_ahead_within_side(const Observation& obs, const Params& params) {
-  for (uint8_t i = 0; i < obs.object_count; ++i) {
-    if (obs.objects[i].range_mm < params.r_stop_mm &&
-        !(fabsf(wrap_rad(obs.objects[i].bearing_rad)) > params.theta_side_rad)) {
-      return true;
-    }
-  }
-  return false;
-}
-
 // The escape's forward speed before the heading factor. Paper: the v_final of eqs. 9-12 for |v_vc|,
 // which is ~0 exactly when the robot is trapped (the trap is declared because it is), and stopped by
 // R_stop over the whole front half although the search cleared only +-Theta_side. Improved: V_lock
-// (the speed the paper deems safe around tight corners), stopped only within R_stop and Theta_side,
-// and capped by what lies within R_wf in the front half (`cap`, from keep_off_the_side(); ClosingCap,
-// wall_following.h): an escape that began with a wall within R_stop at 60-90 degrees (beyond what the
-// search cleared) drove into it while turning away, and one on a heading converging with the wall slid
-// into it (both in the funnel's 120 mm gap).
-float escape_speed_mm_s(float v_vc_mm_s, const Observation& obs, const Params& params,
-                        const ClosingCap& cap) {
-  if (params.escape_at_v_lock != 0u) {
-    return stop_ahead_within_side(obs, params) ? 0.0f : closing_cap_speed_mm_s(cap, params);
-  }
-  return avoid_obstacles(fabsf(v_vc_mm_s), obs, params).v_final_mm_s;
+// (the speed the paper deems safe around tight corners), stopped only within R_stop and Theta_side (the
+// arc the search cleared), and capped by what lies within R_wf in the front half (both
+// closing_speed_cap_mm_s(), `cap_mm_s`): an escape that began with a wall within R_stop at 60-90 degrees
+// (beyond what the search cleared) drove into it while turning away, and one on a heading converging
+// with the wall slid into it (both in the funnel's 120 mm gap).
+float escape_speed_mm_s(float v_vc_mm_s, const Observation& obs, const Params& params, float cap_mm_s) {
+  return params.escape_at_v_lock != 0u ? cap_mm_s
+                                       : avoid_obstacles(fabsf(v_vc_mm_s), obs, params).v_final_mm_s;
 }
 
 // Improved (escape_at_v_lock): an object within R_wf beside the front (beyond Theta_side, within 90
 // degrees) is not in the way the search cleared, but a robot driving at V_lock on a heading that
 // converges with a long wall slides along it in contact (the triangle along the funnel's taper). The
-// remaining turn is bent so that such an object ends up kEscapeSideMarginRad behind abeam. The same
-// objects (within R_wf, in the front half) set the closing-speed cap.
+// remaining turn is bent so that such an object ends up kEscapeSideMarginRad behind abeam
+// (closing_speed_cap_mm_s(), which also sets the closing-speed cap from the same objects).
 constexpr float kEscapeSideMarginRad = 0.1745f;                    // 10 degrees
 constexpr float kBehindAbeamRad = kHalfPi + kEscapeSideMarginRad;  // one constant: one float subtraction
 
-void keep_off_the_side(const Observation& obs, const Params& params, EscapeState* state, ClosingCap* cap) {
+// The margin the closing-speed cap leaves short of contact, per R_stop (escape.h).
+constexpr float kClosingMarginPerRStop = 0.1f;
+
+}  // namespace
+
+float closing_speed_cap_mm_s(const Observation& obs, const Params& params, bool reversing,
+                             float* turn_left_rad) {
+  const float margin_mm = kClosingMarginPerRStop * params.r_stop_mm;
+  float tightest_room_mm = params.r_wf_mm;  // room / off_abeam of the tightest object; with none R_wf / 1
+  float tightest_off_abeam_rad = 1.0f;
+  bool stop = false;
   for (uint8_t i = 0; i < obs.object_count; ++i) {
-    const float bearing_rad = wrap_rad(obs.objects[i].bearing_rad);
+    const float bearing_rad =
+        wrap_rad(reversing ? obs.objects[i].bearing_rad - kPi : obs.objects[i].bearing_rad);
+    // Within R_stop and within Theta_side of the way ahead (the arc the escape search clears): stop.
+    // (Wall following does not engage with anything within R_stop.) R_stop < R_wf (params_validate).
+    stop =
+        stop || (obs.objects[i].range_mm < params.r_stop_mm && !(fabsf(bearing_rad) > params.theta_side_rad));
     if (!(obs.objects[i].range_mm < params.r_wf_mm) || fabsf(bearing_rad) > kHalfPi) {
       continue;
     }
-    if (bearing_rad > 0.0f) {  // on the left: turn no further left than puts it behind abeam
-      state->turn_left_rad = fminf(state->turn_left_rad, bearing_rad - kBehindAbeamRad);
-    } else {
-      state->turn_left_rad = fmaxf(state->turn_left_rad, bearing_rad + kBehindAbeamRad);
+    if (turn_left_rad != nullptr) {
+      if (bearing_rad > 0.0f) {  // on the left: turn no further left than puts it behind abeam
+        *turn_left_rad = fminf(*turn_left_rad, bearing_rad - kBehindAbeamRad);
+      } else {
+        *turn_left_rad = fmaxf(*turn_left_rad, bearing_rad + kBehindAbeamRad);
+      }
     }
-    closing_cap_add(cap, obs.objects[i].range_mm, fabsf(bearing_rad), params);
+    const float off_abeam_rad = kHalfPi - fabsf(bearing_rad);
+    const float room_mm = obs.objects[i].range_mm - margin_mm;
+    if (off_abeam_rad > 0.0f && room_mm * tightest_off_abeam_rad < tightest_room_mm * off_abeam_rad) {
+      tightest_room_mm = room_mm;  // room / off_abeam below the tightest so far (both denominators > 0)
+      tightest_off_abeam_rad = off_abeam_rad;
+    }
   }
+  if (stop || !(tightest_room_mm > 0.0f)) {
+    return 0.0f;
+  }
+  return params.v_lock_mm_s * tightest_room_mm / (params.r_wf_mm * tightest_off_abeam_rad);
 }
+
+namespace {
 
 void escape_command(EscapeState* state, float v_vc_mm_s, const Observation& obs, const Params& params,
                     EscapeStep* step) {
-  ClosingCap cap = closing_cap_none(params);
-  if (params.escape_at_v_lock != 0u) {
-    keep_off_the_side(obs, params, state, &cap);
-  }
+  const float cap_mm_s = params.escape_at_v_lock != 0u
+                             ? closing_speed_cap_mm_s(obs, params, false, &state->turn_left_rad)
+                             : 0.0f;
   const float heading_factor = cosf(state->turn_left_rad);
   step->active = true;
   step->v_mm_s =
-      heading_factor > 0.0f ? escape_speed_mm_s(v_vc_mm_s, obs, params, cap) * heading_factor : 0.0f;
+      heading_factor > 0.0f ? escape_speed_mm_s(v_vc_mm_s, obs, params, cap_mm_s) * heading_factor : 0.0f;
   step->omega_rad_s =
       clamp_magnitude(params.k_omega_per_s * state->turn_left_rad, params.omega_max_out_rad_s);
   state->omega_rad_s = step->omega_rad_s;
@@ -240,24 +243,17 @@ EscapeStep escape_update(EscapeState* state, uint32_t now_ms, float v_vc_mm_s, f
     state->slow = false;
     return step;
   }
-  if (!state->slow) {
-    state->slow = true;
-    state->slow_since_ms = now_ms;
-    state->slow_error_mm = d_error_mm;
-  }
-  if (now_ms - state->slow_since_ms < params.t_trap_ms) {
-    return step;
-  }
   // Improved (trap_needs_no_progress): default run with the leader-speed feed-forward (triangle, eta 0.05,
   // seed 18): a follower standing in the neck while its FP came towards it (the formation squeezing into
   // the line) was declared trapped, escaped into the neck beside the other follower, and both stood there
-  // for T_escape. A robot whose d_error fell by more than V_trap * T_trap over the window is not trapped:
-  // the window starts again from here.
-  if (params.trap_needs_no_progress != 0u &&
-      d_error_mm <
-          state->slow_error_mm - params.v_trap_mm_s * static_cast<float>(params.t_trap_ms) * 0.001f) {
+  // for T_escape. A trap now also needs no progress: each time d_error has fallen by V_trap * T_trap since
+  // the window began (the FP is coming: the robot waits, it is not trapped), the window starts again.
+  if (!state->slow || (params.trap_needs_no_progress != 0u && d_error_mm < state->slow_error_mm)) {
+    state->slow = true;
     state->slow_since_ms = now_ms;
-    state->slow_error_mm = d_error_mm;
+    state->slow_error_mm = d_error_mm - params.v_trap_mm_s * static_cast<float>(params.t_trap_ms) * 0.001f;
+  }
+  if (now_ms - state->slow_since_ms < params.t_trap_ms) {
     return step;
   }
   step.trapped_now = true;

@@ -124,7 +124,8 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
     const int8_t direction = wall_direction(command.v_vc_mm_s, alpha_rad, state->wall_direction, params);
     const float v_direction_mm_s =
         direction > 0 ? fabsf(command.v_vc_mm_s) : -fmaxf(fabsf(command.v_vc_mm_s), 1.0f);
-    const WallFollowResult wall = wall_follow(v_direction_mm_s, d_error_mm, obs, params);
+    const WallFollowResult wall =
+        wall_follow(v_direction_mm_s, d_error_mm, obs, params, state->escape.escaping);
     if (wall.engaged) {
       wall_engaged = true;
       state->wall_direction = direction;

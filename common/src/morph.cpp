@@ -1,5 +1,7 @@
 #include "ebug/core/morph.h"
 
+#include <string.h>
+
 namespace ebug {
 namespace core {
 
@@ -12,17 +14,7 @@ uint16_t bit(uint8_t index) {
 }  // namespace
 
 void morph_init(MorphState* state) {
-  state->evaluating = false;
-  state->round = 0;
-  state->step_in_round = 0;
-  state->invalid_mask = 0;
-  for (uint8_t s = 0; s < kMaxShapes; ++s) {
-    state->report_count[s] = 0;
-    state->total_mm[s] = 0.0f;
-  }
-  state->has_morphed = false;
-  state->last_morph_ms = 0;
-  state->decision_round = 0;
+  memset(state, 0, sizeof(*state));  // every member false / 0: less AVR flash than a store per member
 }
 
 bool morph_timer_allows(const MorphState& state, uint32_t now_ms, const Params& params) {

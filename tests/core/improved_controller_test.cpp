@@ -791,8 +791,9 @@ TEST(ImprovedController, TrapNeedsNoProgressLetsTheRobotWaitForItsFp) {
       trapped_at_ms = t;
     }
   }
-  EXPECT_GE(trapped_at_ms, 3000u + p.t_trap_ms);
-  EXPECT_LE(trapped_at_ms, 3000u + 2u * p.t_trap_ms);
+  // The last restart: within V_trap * T_trap / 30 mm/s (250 ms) of the FP's stop.
+  EXPECT_GE(trapped_at_ms, 3000u - 300u + p.t_trap_ms);
+  EXPECT_LE(trapped_at_ms, 3000u + p.t_trap_ms + 50u);
 }
 
 // Default course with the leader-speed feed-forward (triangle): at the neck the FL left the triangle for

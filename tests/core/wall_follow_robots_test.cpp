@@ -111,8 +111,9 @@ float smallest_clearance_mm(const Params& params, int steps, int delay_steps) {
 
 constexpr int kSteps = 60;  // 3 s: into the neck
 
-// Also without wf_closing_cap: its cap on V_lock alone keeps these two apart at 3 steps (a robot within R_wf
-// beside the way ahead counts for it as a wall does; WfClosingCapAloneKeepsTheFollowersApart).
+// Also without wf_closing_cap: it counts a robot within R_wf beside the way ahead as it counts a wall, and
+// with the rest of the improved set it keeps these two 1.4 mm apart at 3 steps (alone, on the paper's
+// equations, they still touch at 3 steps); the scene is wf_walls_only's.
 Params improved_without_wf_walls_only() {
   Params p = improved_params();
   p.wf_walls_only = 0u;
