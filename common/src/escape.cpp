@@ -243,17 +243,24 @@ EscapeStep escape_update(EscapeState* state, uint32_t now_ms, float v_vc_mm_s, f
     state->slow = false;
     return step;
   }
+  if (!state->slow) {
+    state->slow = true;
+    state->slow_since_ms = now_ms;
+    state->slow_error_mm = d_error_mm;
+  }
+  if (now_ms - state->slow_since_ms < params.t_trap_ms) {
+    return step;
+  }
   // Improved (trap_needs_no_progress): default run with the leader-speed feed-forward (triangle, eta 0.05,
   // seed 18): a follower standing in the neck while its FP came towards it (the formation squeezing into
   // the line) was declared trapped, escaped into the neck beside the other follower, and both stood there
-  // for T_escape. A trap now also needs no progress: each time d_error has fallen by V_trap * T_trap since
-  // the window began (the FP is coming: the robot waits, it is not trapped), the window starts again.
-  if (!state->slow || (params.trap_needs_no_progress != 0u && d_error_mm < state->slow_error_mm)) {
-    state->slow = true;
+  // for T_escape. A window over which d_error fell by more than V_trap * T_trap (the FP is coming: the
+  // robot waits, it is not trapped) is no trap: the next window starts here.
+  if (params.trap_needs_no_progress != 0u &&
+      d_error_mm <
+          state->slow_error_mm - params.v_trap_mm_s * static_cast<float>(params.t_trap_ms) * 0.001f) {
     state->slow_since_ms = now_ms;
-    state->slow_error_mm = d_error_mm - params.v_trap_mm_s * static_cast<float>(params.t_trap_ms) * 0.001f;
-  }
-  if (now_ms - state->slow_since_ms < params.t_trap_ms) {
+    state->slow_error_mm = d_error_mm;
     return step;
   }
   step.trapped_now = true;

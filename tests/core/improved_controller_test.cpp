@@ -269,15 +269,21 @@ void form_line(const Params& params, testing::Swarm* swarm) {
 // obstacle ahead-left (within R_stop, 30 degrees off: in the way to FP 1 of the triangle, not of the line).
 // Returns whether the FL morphed into the line. (Back in the triangle, by the lower error, the scene
 // repeats: in the funnel the robots then move into the line and its error becomes the lower.)
+// The scene: robot 1 held up behind FP 1 of the triangle; returns its index in the swarm.
+int hold_up_behind_fp1(const Params& params, testing::Swarm* swarm) {
+  assign_triangle_of_two_shapes(params, swarm);
+  const int first = swarm->index_of_fp(1);
+  EXPECT_GE(first, 0);
+  swarm->poses[first].x_mm -= 200.0;
+  swarm->obstacles[0] = testing::PointObstacle{static_cast<float>(swarm->poses[first].x_mm) + 54.6f,
+                                               static_cast<float>(swarm->poses[first].y_mm) + 31.5f};
+  swarm->obstacle_count = 1;
+  return first;
+}
+
 bool left_shape_when_blocked(const Params& params) {
   testing::Swarm swarm;
-  assign_triangle_of_two_shapes(params, &swarm);
-  const int first = swarm.index_of_fp(1);
-  EXPECT_GE(first, 0);
-  swarm.poses[first].x_mm -= 200.0;
-  swarm.obstacles[0] = testing::PointObstacle{static_cast<float>(swarm.poses[first].x_mm) + 54.6f,
-                                              static_cast<float>(swarm.poses[first].y_mm) + 31.5f};
-  swarm.obstacle_count = 1;
+  const int first = hold_up_behind_fp1(params, &swarm);
   bool left = false;
   for (int i = 0; i < 25; ++i) {  // 1.25 s, less than T_trap: morph rounds (T_morph 0.5 s)
     swarm.step();
@@ -791,28 +797,22 @@ TEST(ImprovedController, TrapNeedsNoProgressLetsTheRobotWaitForItsFp) {
       trapped_at_ms = t;
     }
   }
-  // The last restart: within V_trap * T_trap / 30 mm/s (250 ms) of the FP's stop.
-  EXPECT_GE(trapped_at_ms, 3000u - 300u + p.t_trap_ms);
-  EXPECT_LE(trapped_at_ms, 3000u + p.t_trap_ms + 50u);
+  // The window running when the FP stopped ends without enough progress, or the next one does.
+  EXPECT_GE(trapped_at_ms, 3000u);
+  EXPECT_LE(trapped_at_ms, 3000u + 2u * p.t_trap_ms);
 }
 
 // Default course with the leader-speed feed-forward (triangle): at the neck the FL left the triangle for
 // the line because a follower's FP lay behind the wall (morph_when_blocked); at the next decision the
 // robots had not moved into the line yet, so the line's error had not fallen (morph_settle did not
 // hold) and the error rule chose the triangle again, which was blocked again: the shape flipped line /
-// triangle in the neck. The scene of left_shape_when_blocked() held for 4 s (the robots do not move, and
-// l_constraint does not shrink: K_scale = 1, so the line's error stays as it is); returns the number of
-// shape switches.
+// triangle in the neck. The scene of left_shape_when_blocked() (hold_up_behind_fp1) held for 4 s (the robots
+// do not move, and l_constraint does not shrink: K_scale = 1, so the line's error stays as it is); returns
+// the number of shape switches.
 int switches_at_a_blocked_shape(Params params) {
   params.k_scale = 1.0f;
   testing::Swarm swarm;
-  assign_triangle_of_two_shapes(params, &swarm);
-  const int first = swarm.index_of_fp(1);
-  EXPECT_GE(first, 0);
-  swarm.poses[first].x_mm -= 200.0;
-  swarm.obstacles[0] = testing::PointObstacle{static_cast<float>(swarm.poses[first].x_mm) + 54.6f,
-                                              static_cast<float>(swarm.poses[first].y_mm) + 31.5f};
-  swarm.obstacle_count = 1;
+  hold_up_behind_fp1(params, &swarm);
   int switches = 0;
   uint8_t shape = swarm.outputs[0].shape_index;
   for (int i = 0; i < 80; ++i) {

@@ -34,7 +34,7 @@ struct EscapeState {
   float theta_escape_rad;  // the angle found when the escape started (robot frame at that time)
   float turn_left_rad;     // remaining turn to theta_escape, dead-reckoned from the commanded omega
   float omega_rad_s;       // omega commanded in the previous step (for the dead reckoning)
-  float slow_error_mm;     // trap_needs_no_progress: d_error at which the slow window starts again
+  float slow_error_mm;     // trap_needs_no_progress: d_error when the slow window began
 };
 
 void escape_init(EscapeState* state);
@@ -71,8 +71,8 @@ float closing_speed_cap_mm_s(const Observation& obs, const Params& params, bool 
 // Trap detection: |v_final| < V_trap held for T_trap while d_error > R_dzone (a robot in its dead zone
 // is where it belongs, not trapped). A zero-radius turn keeps |v_final| near 0 for less than T_trap,
 // so it is not declared a trap; any step with |v_final| >= V_trap restarts the timer. Improved
-// (trap_needs_no_progress): so does a step at which d_error has fallen by more than V_trap * T_trap since
-// the timer started (the FP is coming to the robot: it waits, it is not trapped).
+// (trap_needs_no_progress): so does a T_trap over which d_error fell by more than V_trap * T_trap (the FP
+// is coming to the robot: it waits, it is not trapped).
 // Escape: omega = K_omega * (remaining turn to theta_escape), clamped to omega_max_out; the robot
 // moves forwards at the magnitude of v_final recomputed each step for forward motion (eqs. 9-12 with
 // |v_vc|, so R_stop still stops it), times max(0, cos(remaining turn)) so it does not drive sideways
