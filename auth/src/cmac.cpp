@@ -75,8 +75,12 @@ bool cmac_verify(const CmacKey& key, const uint8_t* message, size_t length, cons
   if (tag_length == 0 || tag_length > kBlockBytes) return false;
   uint8_t mac[kBlockBytes];
   cmac_compute(key, message, length, mac);
+  return tag_equal(mac, tag, tag_length);
+}
+
+bool tag_equal(const uint8_t* mac, const uint8_t* tag, uint8_t length) {
   uint8_t difference = 0;
-  for (uint8_t i = 0; i < tag_length; ++i) {
+  for (uint8_t i = 0; i < length; ++i) {
     difference = static_cast<uint8_t>(difference | (mac[i] ^ tag[i]));
   }
   return difference == 0;

@@ -92,11 +92,7 @@ Verdict message_verify(const uint8_t* message, size_t length, const CmacKey& key
   const uint8_t high_bytes[2] = {static_cast<uint8_t>(*counter >> 16), static_cast<uint8_t>(*counter >> 24)};
   uint8_t mac[kBlockBytes];
   cmac_compute2(key, message, tag_at, high_bytes, sizeof high_bytes, mac);
-  uint8_t difference = 0;  // every byte compared, whatever the first mismatch
-  for (uint8_t i = 0; i < kMessageTagSize; ++i) {
-    difference = static_cast<uint8_t>(difference | (mac[i] ^ message[tag_at + i]));
-  }
-  return difference == 0 ? Verdict::kOk : Verdict::kBad;
+  return tag_equal(mac, message + tag_at, kMessageTagSize) ? Verdict::kOk : Verdict::kBad;
 }
 
 void replay_window_init(ReplayWindow* window, uint32_t floor) {

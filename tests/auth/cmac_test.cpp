@@ -135,6 +135,17 @@ TEST_P(CmacVectors, WrongKeyFails) {
   EXPECT_FALSE(cmac_verify(k, v::kRfcMessage, 40, v::kRfcMacs[2], 4));
 }
 
+TEST(CmacTagEqual, FalseOnADifferenceInAnyByteOfTheComparedLengthOnly) {
+  const std::array<uint8_t, 6> mac{1, 2, 3, 4, 5, 6};
+  for (uint8_t at = 0; at < 6; ++at) {
+    std::array<uint8_t, 6> tag = mac;
+    tag[at] ^= 0x80u;
+    EXPECT_FALSE(tag_equal(mac.data(), tag.data(), 6)) << int{at};
+    EXPECT_EQ(tag_equal(mac.data(), tag.data(), 4), at >= 4) << int{at};
+  }
+  EXPECT_TRUE(tag_equal(mac.data(), mac.data(), 6));
+}
+
 INSTANTIATE_TEST_SUITE_P(Ciphers, CmacVectors, ::testing::Values(false, true),
                          [](const ::testing::TestParamInfo<bool>& param_info) {
                            return param_info.param ? "nettle" : "portable";

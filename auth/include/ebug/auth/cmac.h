@@ -37,6 +37,10 @@ void cmac_compute2(const CmacKey& key, const uint8_t* first, size_t first_length
 bool cmac_verify(const CmacKey& key, const uint8_t* message, size_t length, const uint8_t* tag,
                  uint8_t tag_length);
 
+// True when the first `length` bytes of `mac` and `tag` are equal. Reads every byte whatever the first
+// mismatch, so the time taken does not tell a forger how many leading bytes were right.
+bool tag_equal(const uint8_t* mac, const uint8_t* tag, uint8_t length);
+
 }  // namespace auth
 }  // namespace ebug
 
