@@ -57,7 +57,8 @@ constexpr const char* kColumns[] = {"experiment",
                                     "robots_broken",
                                     "robots_left_arena",
                                     "simulated_s",
-                                    "first_break_s"};
+                                    "first_break_s",
+                                    "options"};
 constexpr size_t kColumnCount = sizeof kColumns / sizeof kColumns[0];
 
 std::string fixed(double value, int decimals) {
@@ -75,6 +76,12 @@ DaemonConfig base_config(const SweepSpec& spec, const SeriesKey& series) {
   config.run.shape = series.shape;
   config.run.controller = series.controller;
   core::params_set_variant(&config.params, series.controller);
+  for (const SweepOption& option : spec.options) {
+    // An option (parse_sweep_option checked it is a B row) takes 0 and 1.
+    if (core::param_set(&config.params, option.id, option.on ? 1.0f : 0.0f) != core::Status::kOk) {
+      throw ConfigError(std::string("option ") + core::param_info(option.id).name + " was refused");
+    }
+  }
   config.run.mode = spec.mode;
   config.run.duration_s = spec.duration_s;
   return config;
@@ -135,16 +142,26 @@ struct CsvFields {
   }
 };
 
-std::vector<std::string> split_csv(const std::string& line) {
+std::vector<std::string> split_list(const std::string& line, char separator) {
   std::vector<std::string> cells;
   size_t start = 0;
   while (true) {
-    const size_t comma = line.find(',', start);
+    const size_t comma = line.find(separator, start);
     cells.push_back(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
   return cells;
+}
+
+// The header trials.csv had before the options column.
+std::string header_without_options() {
+  std::string header;
+  for (size_t i = 0; i < kColumnCount; ++i) {
+    if (std::strcmp(kColumns[i], "options") != 0)
+      header += std::string(header.empty() ? "" : ",") + kColumns[i];
+  }
+  return header;
 }
 
 TrialResult parse_row(const CsvFields& row) {
@@ -182,6 +199,11 @@ TrialResult parse_row(const CsvFields& row) {
   if (result.completed != result.completion_time_s.has_value()) {
     row.fail(8, "must be given exactly when completed is 1");
   }
+  std::string problem;
+  const auto options = parse_sweep_options(
+      row.cell(23).empty() ? std::vector<std::string>{} : split_list(row.cell(23), ';'), &problem);
+  if (!options) row.fail(23, problem);
+  result.options = *options;
   return result;
 }
 
@@ -260,6 +282,10 @@ void check_row_in_spec(const SweepSpec& spec, const std::map<std::tuple<int, int
       value_text(axis_value(axis, row.key.value_index)) != value_text(row.value)) {
     throw ConfigError(where + " is outside this sweep's values or trials");
   }
+  if (!(row.options == spec.options)) {
+    throw ConfigError(where + " ran with options \"" + sweep_options_text(row.options) +
+                      "\", this sweep's are \"" + sweep_options_text(spec.options) + "\"");
+  }
 }
 
 nlohmann::json settings_of(const SweepSpec& spec) {
@@ -285,6 +311,10 @@ nlohmann::json settings_of(const SweepSpec& spec) {
   settings["duration_s"] = spec.duration_s;
   settings["start_jitter_mm"] = spec.start_jitter_mm;
   settings["start_jitter_deg"] = spec.start_jitter_deg;
+  nlohmann::json options = nlohmann::json::object();
+  for (const SweepOption& option : spec.options)
+    options[core::param_info(option.id).name] = option.on ? 1 : 0;
+  settings["options"] = options;
   return settings;
 }
 
@@ -501,6 +531,65 @@ std::vector<SeriesKey> sweep_series(const SweepSpec& spec) {
   return series;
 }
 
+std::string sweep_option_names() {
+  std::string names;
+  for (uint8_t i = 0; i < static_cast<uint8_t>(core::ParamId::kCount); ++i) {
+    const core::ParamInfo info = core::param_info(static_cast<core::ParamId>(i));
+    if (info.option) names += std::string(names.empty() ? "" : ", ") + info.name;
+  }
+  return names;
+}
+
+std::optional<SweepOption> parse_sweep_option(std::string_view text, std::string* problem) {
+  const std::string s(text);
+  const size_t equals = s.find('=');
+  const std::string name = s.substr(0, equals);
+  core::ParamId id{};
+  if (equals == std::string::npos) {
+    *problem = "must be NAME=0 or NAME=1, got '" + s + "' (NAME: " + sweep_option_names() + ")";
+    return std::nullopt;
+  }
+  if (core::param_find(name.c_str(), &id) != core::Status::kOk || !core::param_info(id).option) {
+    *problem =
+        "'" + name + "' is not an option of the improved controller (one of: " + sweep_option_names() + ")";
+    return std::nullopt;
+  }
+  const std::string value = s.substr(equals + 1);
+  if (value != "0" && value != "1") {
+    *problem = "'" + s + "': the value must be 0 (off) or 1 (on)";
+    return std::nullopt;
+  }
+  return SweepOption{id, value == "1"};
+}
+
+std::optional<std::vector<SweepOption>> parse_sweep_options(const std::vector<std::string>& texts,
+                                                            std::string* problem) {
+  std::vector<SweepOption> options;
+  for (const std::string& text : texts) {
+    const std::optional<SweepOption> option = parse_sweep_option(text, problem);
+    if (!option) return std::nullopt;
+    for (const SweepOption& earlier : options) {
+      if (earlier.id == option->id) {
+        *problem = std::string("option ") + core::param_info(option->id).name + " is given twice";
+        return std::nullopt;
+      }
+    }
+    options.push_back(*option);
+  }
+  std::sort(options.begin(), options.end(),
+            [](const SweepOption& a, const SweepOption& b) { return a.id < b.id; });
+  return options;
+}
+
+std::string sweep_options_text(const std::vector<SweepOption>& options, const char* separator) {
+  std::string text;
+  for (const SweepOption& option : options) {
+    text += std::string(text.empty() ? "" : separator) + core::param_info(option.id).name +
+            (option.on ? "=1" : "=0");
+  }
+  return text;
+}
+
 bool trial_failed(const TrialResult& result) {
   return result.breaks > 0 || !result.completed;
 }
@@ -577,6 +666,7 @@ TrialResult run_trial(const SweepSpec& spec, const TrialKey& key) {
   result.robots_left_arena = sim.robots_left_arena();
   result.simulated_s = sim.now_ms() / 1000.0;
   result.first_break_s = formation.first_break_s;
+  result.options = spec.options;
   return result;
 }
 
@@ -610,7 +700,9 @@ void check_same_settings(const std::filesystem::path& sweep_json, const SweepSpe
   for (const auto& [name, value] : ours.items()) {
     if (!theirs.contains(name) || theirs[name] != value) {
       throw ConfigError(sweep_json.string() + ": settings." + name + " is " +
-                        (theirs.contains(name) ? theirs[name].dump() : std::string("missing")) +
+                        (theirs.contains(name)
+                             ? theirs[name].dump()
+                             : std::string("missing (a sweep.json of an older ebug-basestation)")) +
                         ", this sweep's is " + value.dump() +
                         ": the folder holds another sweep (use another --out, or the same settings)");
     }
@@ -642,6 +734,19 @@ SweepSpec spec_from_settings_file(const std::filesystem::path& sweep_json) {
     spec.duration_s = s.at("duration_s").get<double>();
     spec.start_jitter_mm = s.at("start_jitter_mm").get<double>();
     spec.start_jitter_deg = s.at("start_jitter_deg").get<double>();
+    if (!s.contains("options")) {
+      throw ConfigError(sweep_json.string() +
+                        ": settings.options is missing (a sweep.json of an ebug-basestation older than "
+                        "`sweep --option`): rerun that sweep into a new --out");
+    }
+    std::vector<std::string> texts;
+    for (const auto& [name, value] : s.at("options").items()) texts.push_back(name + "=" + value.dump());
+    std::string problem;
+    const auto options = parse_sweep_options(texts, &problem);
+    if (!options) throw ConfigError(sweep_json.string() + ": settings.options: " + problem);
+    spec.options = *options;
+  } catch (const ConfigError&) {
+    throw;
   } catch (const std::exception& error) {
     throw ConfigError(sweep_json.string() + ": bad settings: " + error.what());
   }
@@ -665,7 +770,8 @@ std::string trial_csv_row(const TrialResult& r) {
       << optional_fixed(r.rebuilt_s) << ',' << fixed(r.deviation_mean_mm, 3) << ','
       << fixed(r.deviation_max_mm, 3) << ',' << r.deviation_samples << ',' << r.collisions_robot_obstacle
       << ',' << r.collisions_robot_robot << ',' << r.breaks << ',' << r.robots_broken << ','
-      << r.robots_left_arena << ',' << fixed(r.simulated_s, 3) << ',' << optional_fixed(r.first_break_s);
+      << r.robots_left_arena << ',' << fixed(r.simulated_s, 3) << ',' << optional_fixed(r.first_break_s)
+      << ',' << sweep_options_text(r.options);
   return row.str();
 }
 
@@ -685,12 +791,18 @@ std::vector<TrialResult> read_trials_csv(const std::filesystem::path& path, bool
     }
     const std::string content = text.substr(start, end - start);
     if (line == 1) {
+      if (content == header_without_options()) {
+        throw ConfigError(path.string() +
+                          ":1: a trials.csv without the options column (written by an ebug-basestation "
+                          "older than `sweep --option`): not resumable or mergeable; rerun the sweep into a "
+                          "new --out");
+      }
       if (content != trials_csv_header()) {
         throw ConfigError(path.string() + ":1: not the header of a sweep's trials.csv (expected \"" +
                           trials_csv_header() + "\")");
       }
     } else {
-      CsvFields fields{&path, line, split_csv(content)};
+      CsvFields fields{&path, line, split_list(content, ',')};
       if (fields.cells.size() != kColumnCount) {
         throw ConfigError(path.string() + ":" + std::to_string(line) + ": " +
                           std::to_string(fields.cells.size()) + " fields, expected " +

@@ -296,9 +296,11 @@ std::string plot_sweep(const std::filesystem::path& dir, const SweepSpec& spec,
       return false;
     };
     std::ostringstream body;
+    const std::string options = sweep_options_text(spec.options, ", ");
     body << "set multiplot layout 2," << spec.controllers.size() << " title "
          << hil::gnuplot_quoted(std::string("Sweep: ") + experiment_axis_label(experiment) + ", " +
-                                std::to_string(spec.trials) + " trials per value (mean, error bars 1 std)")
+                                std::to_string(spec.trials) + " trials per value (mean, error bars 1 std)" +
+                                (options.empty() ? "" : "; options: " + options))
          << "\n";
     for (int row = 0; row < 2; ++row) {
       for (core::ControllerVariant c : spec.controllers) {

@@ -28,6 +28,7 @@ struct SweepOptions {
   std::vector<std::string> experiments;
   std::vector<std::string> shapes;
   std::vector<std::string> controllers;
+  std::vector<std::string> options;  // NAME=0|1, checked by parse_sweep_options
   int trials = 30;
   uint64_t first_seed = 1;
   double noise_step = 0.05;
@@ -128,6 +129,10 @@ SweepSpec spec_from_options(const SweepOptions& o) {
   spec.duration_s = o.duration_s;
   spec.start_jitter_mm = o.jitter_mm;
   spec.start_jitter_deg = o.jitter_deg;
+  std::string problem;
+  const std::optional<std::vector<SweepOption>> options = parse_sweep_options(o.options, &problem);
+  if (!options) throw ConfigError("--option " + problem);
+  spec.options = *options;
   return spec;
 }
 
@@ -139,8 +144,9 @@ void report(const std::filesystem::path& dir, const SweepSpec& spec, const std::
     const std::string problem = plot_sweep(dir, spec, rows);
     if (!problem.empty()) spdlog::warn("no sweep plots: {}", problem);
   }
-  std::printf("%zu trials in %s (summary.json%s)\n", rows.size(), dir.c_str(),
-              plots ? ", sweep-*.svg/png" : "");
+  const std::string options = sweep_options_text(spec.options, ", ");
+  std::printf("%zu trials in %s (summary.json%s)%s%s\n", rows.size(), dir.c_str(),
+              plots ? ", sweep-*.svg/png" : "", options.empty() ? "" : ", options: ", options.c_str());
 }
 
 int run_sweep_only(const SweepOptions& o) {
@@ -206,6 +212,14 @@ void add_sweep_command(CLI::App* app) {
   g_sweep->add_option("--controllers", o.controllers, "comma-separated: paper, improved; default both")
       ->delimiter(',')
       ->check(CLI::IsMember({"paper", "improved"}));
+  g_sweep
+      ->add_option("--option", o.options,
+                   "NAME=0|1: set an option of the improved controller off (0) or on (1) on top of each "
+                   "controller's parameters (--controllers) in every trial, e.g. improved with one option "
+                   "off or paper with one on; repeatable, each NAME once; part of the settings (sweep.json, "
+                   "trials.csv's options column, the plots' titles). NAME is one of: " +
+                       sweep_option_names() + "; default none (the stock controllers)")
+      ->type_name("NAME=0|1");
   tools::add_number(g_sweep, "--trials", o.trials,
                     "trials per value, trial t with seed --first-seed + t; default 30", 1, 10000);
   tools::add_number(g_sweep, "--first-seed", o.first_seed,

@@ -1,11 +1,12 @@
 // The §5 sweep (sweep.h, sweep_report.h, `ebug-basestation sweep`): rows of a tiny grid, the stop
 // rule, resuming after an interruption (a torn last row, a killed process), shard + merge against an
-// unsharded run, bad input.
+// unsharded run, the controller options of a variant sweep (--option), bad input.
 #include <gtest/gtest.h>
 #include <signal.h>
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -49,6 +50,19 @@ SweepSpec tiny_spec() {
   spec.noise = SweepAxis{0.0, 0.05, 0.05};
   spec.duration_s = 12.0;
   return spec;
+}
+
+// `row` (a line of trials.csv) with its cell of `column` (a name of the header) replaced by `value`.
+std::string with_cell(const std::string& row, const std::string& column, const std::string& value) {
+  const std::string header = "," + trials_csv_header() + ",";
+  const size_t at = header.find("," + column + ",");
+  EXPECT_NE(at, std::string::npos) << column;
+  const auto index =
+      static_cast<size_t>(std::count(header.begin(), header.begin() + static_cast<long>(at), ','));
+  size_t start = 0;
+  for (size_t i = 0; i < index; ++i) start = row.find(',', start) + 1;
+  const size_t end = std::min(row.find(',', start), row.size());
+  return row.substr(0, start) + value + row.substr(end);
 }
 
 std::string sorted_csv(const SweepSpec& spec, std::vector<TrialResult> rows) {
@@ -188,10 +202,10 @@ TEST_F(SweepTest, ShardsMergedEqualTheUnshardedRun) {
   other.trials = 3;
   EXPECT_THROW(check_same_settings(shards[0] / "sweep.json", other), ConfigError);
   std::string text = read_text(shards[1] / "trials.csv");
-  // The last row's simulated_s (the column before the last, first_break_s) becomes 1.000.
-  const size_t last_comma = text.rfind(',', text.size() - 2);
-  const size_t simulated_comma = text.rfind(',', last_comma - 1);
-  text.replace(simulated_comma + 1, last_comma - simulated_comma - 1, "1.000");
+  // The last row's simulated_s becomes 1.000.
+  const size_t last_row = text.rfind('\n', text.size() - 2) + 1;
+  text = text.substr(0, last_row) +
+         with_cell(text.substr(last_row, text.size() - 1 - last_row), "simulated_s", "1.000") + "\n";
   const fs::path copy = fresh_dir("shard-copy");
   fs::create_directories(copy);
   fs::copy_file(shards[1] / "sweep.json", copy / "sweep.json");
@@ -338,6 +352,332 @@ TEST(Sweep, BadTrialsCsvIsRefusedWithFileLineAndField) {
   fs::remove_all(dir);
 }
 
+// --- controller options (--option NAME=0|1) --------------------------------------------------------
+
+// The options of the parameter table (its B rows), in table order: the tests take the names from it.
+std::vector<core::ParamId> table_options() {
+  std::vector<core::ParamId> ids;
+  for (uint8_t i = 0; i < static_cast<uint8_t>(core::ParamId::kCount); ++i) {
+    if (core::param_info(static_cast<core::ParamId>(i)).option) ids.push_back(static_cast<core::ParamId>(i));
+  }
+  return ids;
+}
+std::string option_name(core::ParamId id) {
+  return core::param_info(id).name;
+}
+float param_value(const core::Params& params, core::ParamId id) {
+  float value = -1.0f;
+  EXPECT_EQ(core::param_get(params, id, &value), core::Status::kOk);
+  return value;
+}
+
+// A trial without a simulation: what run_sweep does with the rows, whatever the controller does.
+TrialResult bookkeeping_trial(const SweepSpec& s, const TrialKey& key) {
+  TrialResult result;
+  result.key = key;
+  result.value = axis_value(spec_axis(s, key.series.experiment), key.value_index);
+  result.seed = s.first_seed + static_cast<uint64_t>(key.trial);
+  result.simulated_s = 1.0;
+  result.options = s.options;
+  return result;
+}
+
+SweepSpec spec_with_options(const std::vector<std::string>& texts) {
+  SweepSpec spec = tiny_spec();
+  std::string problem;
+  const auto options = parse_sweep_options(texts, &problem);
+  EXPECT_TRUE(options.has_value()) << problem;
+  spec.options = options.value_or(std::vector<SweepOption>{});
+  return spec;
+}
+
+TEST(SweepOptions, TheNamesAreTheParameterTablesOptions) {
+  const std::vector<core::ParamId> ids = table_options();
+  ASSERT_GE(ids.size(), 2u);
+  const std::string names = sweep_option_names();
+  std::string problem;
+  for (uint8_t i = 0; i < static_cast<uint8_t>(core::ParamId::kCount); ++i) {
+    const core::ParamInfo info = core::param_info(static_cast<core::ParamId>(i));
+    const bool listed = (", " + names + ", ").find(", " + std::string(info.name) + ", ") != std::string::npos;
+    EXPECT_EQ(listed, info.option) << info.name;
+    for (const char* value : {"0", "1"}) {
+      const auto option = parse_sweep_option(std::string(info.name) + "=" + value, &problem);
+      ASSERT_EQ(option.has_value(), info.option) << info.name;
+      if (option) {
+        EXPECT_EQ(option->id, static_cast<core::ParamId>(i));
+        EXPECT_EQ(option->on, value[0] == '1');
+      } else {
+        EXPECT_NE(problem.find(names), std::string::npos) << problem;  // a parameter, not an option
+      }
+    }
+  }
+}
+
+TEST(SweepOptions, BadTextIsRefusedNamingTheValidNames) {
+  const std::string a = option_name(table_options()[0]);
+  const std::string b = option_name(table_options()[1]);
+  const std::string names = sweep_option_names();
+  struct Case {
+    std::string text;
+    std::string message;
+  };
+  for (const Case& c : std::vector<Case>{{"no_such_option=1", names},
+                                         {"=1", names},
+                                         {a, names},
+                                         {"", names},
+                                         {a + "=2", "0 (off) or 1 (on)"},
+                                         {a + "=", "0 (off) or 1 (on)"},
+                                         {a + "=on", "0 (off) or 1 (on)"},
+                                         {a + "=0.5", "0 (off) or 1 (on)"},
+                                         {a + "=1=1", "0 (off) or 1 (on)"},
+                                         {a + " =1", names}}) {
+    std::string problem;
+    EXPECT_FALSE(parse_sweep_option(c.text, &problem)) << c.text;
+    EXPECT_NE(problem.find(c.message), std::string::npos) << c.text << ": " << problem;
+  }
+  std::string problem;
+  for (const std::vector<std::string>& twice :
+       std::vector<std::vector<std::string>>{{a + "=1", a + "=0"}, {a + "=1", b + "=0", a + "=1"}}) {
+    EXPECT_FALSE(parse_sweep_options(twice, &problem));
+    EXPECT_NE(problem.find(a + " is given twice"), std::string::npos) << problem;
+  }
+  // The order given does not matter: table order, the same settings either way.
+  const auto options = parse_sweep_options({b + "=1", a + "=0"}, &problem);
+  ASSERT_TRUE(options) << problem;
+  EXPECT_EQ(sweep_options_text(*options), a + "=0;" + b + "=1");
+  EXPECT_EQ(sweep_settings_json(spec_with_options({b + "=1", a + "=0"})),
+            sweep_settings_json(spec_with_options({a + "=0", b + "=1"})));
+  EXPECT_NE(sweep_settings_json(spec_with_options({a + "=1"})), sweep_settings_json(spec_with_options({})));
+}
+
+TEST(SweepOptions, EveryTrialsParametersCarryTheOptions) {
+  SweepSpec stock = tiny_spec();
+  stock.controllers = {core::ControllerVariant::kPaper, core::ControllerVariant::kImproved};
+  for (const core::ParamId id : table_options()) {
+    for (const bool on : {false, true}) {
+      SweepSpec spec = stock;
+      spec.options = {SweepOption{id, on}};
+      for (const core::ControllerVariant controller : spec.controllers) {
+        for (const int trial : {0, 1}) {
+          const TrialKey key{SeriesKey{Experiment::kNoise, controller, core::ShapeKind::kLine}, 1, trial};
+          const core::Params with = trial_config(spec, key).params;
+          const core::Params without = trial_config(stock, key).params;
+          for (uint8_t i = 0; i < static_cast<uint8_t>(core::ParamId::kCount); ++i) {
+            const auto other = static_cast<core::ParamId>(i);
+            EXPECT_EQ(param_value(with, other),
+                      other == id ? (on ? 1.0f : 0.0f) : param_value(without, other))
+                << option_name(id) << "=" << on << " " << controller_option_name(controller) << ": "
+                << core::param_info(other).name;
+          }
+        }
+      }
+    }
+  }
+}
+
+// The options are what makes the two controllers differ: the improved controller with every option off
+// runs as the paper controller, the paper controller with the improved set of options as the improved one
+// (a real SIL trial each, 12 simulated seconds).
+TEST(SweepOptions, AVariantIsTheOtherControllerWhenItsOptionsMatch) {
+  SweepSpec stock = tiny_spec();
+  stock.trials = 1;
+  stock.noise = SweepAxis{0.0, 0.05, 0.0};
+  const TrialKey paper{SeriesKey{Experiment::kNoise, core::ControllerVariant::kPaper, core::ShapeKind::kLine},
+                       0, 0};
+  TrialKey improved = paper;
+  improved.series.controller = core::ControllerVariant::kImproved;
+  SweepSpec all_off = stock, improved_set = stock;
+  for (const core::ParamId id : table_options()) {
+    all_off.options.push_back(SweepOption{id, false});
+    improved_set.options.push_back(SweepOption{id, param_value(core::improved_params(), id) == 1.0f});
+  }
+  const TrialResult paper_row = run_trial(stock, paper);
+  const TrialResult improved_row = run_trial(stock, improved);
+  TrialResult paper_as_improved = paper_row;
+  paper_as_improved.key = improved;
+  EXPECT_NE(trial_csv_row(paper_as_improved), trial_csv_row(improved_row))
+      << "the stock controllers ran alike: this test could not tell an option applied from one ignored";
+  // As the other controller, but for the key and the options columns.
+  auto as = [](TrialResult row, const TrialResult& other) {
+    row.key = other.key;
+    row.options = other.options;
+    return trial_csv_row(row);
+  };
+  const TrialResult improved_all_off = run_trial(all_off, improved);
+  EXPECT_EQ(improved_all_off.options, all_off.options);
+  EXPECT_EQ(as(improved_all_off, paper_row), trial_csv_row(paper_row));
+  const TrialResult paper_improved_set = run_trial(improved_set, paper);
+  EXPECT_EQ(as(paper_improved_set, improved_row), trial_csv_row(improved_row));
+}
+
+TEST(SweepOptions, RowsSummaryAndPlotsNameTheOptions) {
+  const std::string a = option_name(table_options()[0]);
+  const std::string b = option_name(table_options()[1]);
+  const SweepSpec spec = spec_with_options({b + "=1", a + "=0"});
+  SweepRunOptions options;
+  options.trial_runner = bookkeeping_trial;
+  const fs::path dir = fresh_dir("options-rows");
+  const std::vector<TrialResult> rows = run_sweep(spec, dir, options);
+  ASSERT_EQ(rows.size(), 8u);
+  const std::string text = read_text(dir / "trials.csv");
+  EXPECT_EQ(text.substr(0, text.find('\n')), trials_csv_header());
+  EXPECT_EQ(trials_csv_header().substr(trials_csv_header().rfind(',')), ",options");
+  const std::string cell = "," + a + "=0;" + b + "=1\n";
+  size_t lines = 0;
+  for (size_t at = text.find('\n') + 1; at < text.size(); at = text.find('\n', at) + 1) {
+    const size_t end = text.find('\n', at) + 1;
+    EXPECT_EQ(text.compare(end - cell.size(), cell.size(), cell), 0) << text.substr(at, end - at);
+    ++lines;
+  }
+  EXPECT_EQ(lines, 8u);
+  for (const TrialResult& row : read_trials_csv(dir / "trials.csv")) EXPECT_EQ(row.options, spec.options);
+
+  const nlohmann::json summary = nlohmann::json::parse(sweep_summary_json(spec, rows));
+  ASSERT_TRUE(summary["settings"].contains("options")) << summary.dump();
+  EXPECT_EQ(summary["settings"]["options"], (nlohmann::json{{a, 0}, {b, 1}}));
+  EXPECT_EQ(nlohmann::json::parse(read_text(dir / "sweep.json"))["settings"]["options"],
+            (nlohmann::json{{a, 0}, {b, 1}}));
+  const std::string problem = plot_sweep(dir, spec, rows);
+  if (problem.find("not installed") == std::string::npos) {
+    ASSERT_EQ(problem, "");
+    EXPECT_NE(read_text(dir / "sweep-noise-body.gp").find("; options: " + a + "=0, " + b + "=1"),
+              std::string::npos);
+  }
+  // A stock sweep says so by an empty options column and object.
+  EXPECT_EQ(trial_csv_row(bookkeeping_trial(tiny_spec(), rows[0].key)).back(), ',');
+  EXPECT_EQ(nlohmann::json::parse(sweep_settings_json(tiny_spec()))["options"], nlohmann::json::object());
+  fs::remove_all(dir);
+}
+
+TEST(SweepOptions, AFolderOrShardOfOtherOptionsIsRefused) {
+  const std::string a = option_name(table_options()[0]);
+  const SweepSpec on = spec_with_options({a + "=1"});
+  const SweepSpec off = spec_with_options({a + "=0"});
+  SweepRunOptions options;
+  options.trial_runner = bookkeeping_trial;
+  const fs::path dir = fresh_dir("options-resume");
+  ASSERT_EQ(run_sweep(on, dir, options).size(), 8u);
+  for (const SweepSpec& other : {off, tiny_spec()}) {
+    try {
+      run_sweep(other, dir, options);
+      ADD_FAILURE() << "a folder of other options was resumed";
+    } catch (const ConfigError& error) {
+      EXPECT_NE(std::string(error.what()).find("settings.options is {\"" + a + "\":1}"), std::string::npos)
+          << error.what();
+    }
+  }
+  SweepProgress last;
+  options.progress = [&last](const SweepProgress& p) { last = p; };
+  EXPECT_EQ(run_sweep(on, dir, options).size(), 8u);  // the same options resume (nothing left to run)
+  EXPECT_EQ(last.resumed, 8);
+  EXPECT_EQ(last.finished, 0);
+
+  // Rows of other options under this sweep's sweep.json: refused by row.
+  const fs::path mixed = fresh_dir("options-mixed");
+  ASSERT_EQ(run_sweep(off, mixed, options).size(), 8u);
+  fs::copy_file(dir / "sweep.json", mixed / "sweep.json", fs::copy_options::overwrite_existing);
+  try {
+    run_sweep(on, mixed, options);
+    ADD_FAILURE() << "rows of other options were resumed";
+  } catch (const ConfigError& error) {
+    EXPECT_NE(
+        std::string(error.what()).find("ran with options \"" + a + "=0\", this sweep's are \"" + a + "=1\""),
+        std::string::npos)
+        << error.what();
+  }
+
+  // Merge: the shards of one sweep must have the same options.
+  std::vector<fs::path> shards;
+  for (int k = 1; k <= 2; ++k) {
+    shards.push_back(fresh_dir("options-shard" + std::to_string(k)));
+    SweepRunOptions shard = options;
+    shard.shard = Shard{k, 2};
+    run_sweep(k == 1 ? on : off, shards.back(), shard);
+  }
+  SweepSpec read_back;
+  try {
+    merge_sweeps(shards, fresh_dir("options-merged-bad"), &read_back);
+    ADD_FAILURE() << "shards of other options were merged";
+  } catch (const ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("settings.options is {\"" + a + "\":0}"), std::string::npos)
+        << error.what();
+  }
+  EXPECT_FALSE(fs::exists(fresh_dir("options-merged-bad")));
+  fs::remove_all(shards[1]);
+  SweepRunOptions shard = options;
+  shard.shard = Shard{2, 2};
+  run_sweep(on, shards[1], shard);
+  const fs::path merged = fresh_dir("options-merged");
+  EXPECT_EQ(merge_sweeps(shards, merged, &read_back).size(), 8u);
+  EXPECT_EQ(read_back.options, on.options);
+  EXPECT_EQ(sweep_settings_json(read_back), sweep_settings_json(on));
+  for (const fs::path& d : {dir, mixed, shards[0], shards[1], merged}) fs::remove_all(d);
+}
+
+// Files written before sweeps had options (no options column, no settings.options) are refused with a
+// message that says so, not read as a stock sweep.
+TEST(SweepOptions, FilesOfASweepWithoutOptionsAreRefusedAsSuch) {
+  const fs::path dir = fresh_dir("options-old");
+  fs::create_directories(dir);
+  const SweepSpec spec = tiny_spec();
+  TrialResult row = bookkeeping_trial(spec, TrialKey{sweep_series(spec)[0], 0, 0});
+  const std::string header = trials_csv_header();
+  const std::string line = trial_csv_row(row);
+  std::ofstream(dir / "trials.csv") << header.substr(0, header.rfind(',')) << "\n"
+                                    << line.substr(0, line.rfind(',')) << "\n";
+  try {
+    read_trials_csv(dir / "trials.csv");
+    ADD_FAILURE() << "a trials.csv without the options column was read";
+  } catch (const ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("trials.csv:1: a trials.csv without the options column"),
+              std::string::npos)
+        << error.what();
+  }
+  nlohmann::json settings = nlohmann::json::parse(sweep_settings_json(spec));
+  settings.erase("options");
+  std::ofstream(dir / "sweep.json") << nlohmann::json{{"settings", settings}, {"shard", "1/1"}}.dump(2);
+  try {
+    check_same_settings(dir / "sweep.json", spec);
+    ADD_FAILURE() << "a sweep.json without options was taken for a stock sweep";
+  } catch (const ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("settings.options is missing (a sweep.json of an older"),
+              std::string::npos)
+        << error.what();
+  }
+  try {
+    spec_from_settings_file(dir / "sweep.json");
+    ADD_FAILURE() << "a sweep.json without options was merged";
+  } catch (const ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("settings.options is missing"), std::string::npos)
+        << error.what();
+  }
+  // A settings.options that is not one: its problem, by name.
+  settings["options"] = nlohmann::json{{"r_avoid_mm", 1}};
+  std::ofstream(dir / "sweep.json") << nlohmann::json{{"settings", settings}}.dump(2);
+  EXPECT_THROW(spec_from_settings_file(dir / "sweep.json"), ConfigError);
+  settings["options"] = nlohmann::json{{option_name(table_options()[0]), true}};
+  std::ofstream(dir / "sweep.json") << nlohmann::json{{"settings", settings}}.dump(2);
+  try {
+    spec_from_settings_file(dir / "sweep.json");
+    ADD_FAILURE() << "an option set to true was read";
+  } catch (const ConfigError& error) {
+    EXPECT_NE(
+        std::string(error.what()).find("settings.options: '" + option_name(table_options()[0]) + "=true'"),
+        std::string::npos)
+        << error.what();
+  }
+  // A row whose options cell is not one: file, line and field.
+  std::ofstream(dir / "trials.csv") << header << "\n" << line << "no_such_option=1\n";
+  try {
+    read_trials_csv(dir / "trials.csv");
+    ADD_FAILURE() << "a bad options cell was read";
+  } catch (const ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find("trials.csv:2: options: 'no_such_option'"), std::string::npos)
+        << error.what();
+  }
+  fs::remove_all(dir);
+}
+
 // --- the command line ---------------------------------------------------------------------------
 
 int run_tool(const std::vector<std::string>& arguments, std::string* stderr_text = nullptr) {
@@ -367,6 +707,12 @@ TEST(SweepCli, BadOptionsAreRefusedWithTheirRange) {
       {{"sweep", "--controllers", "best"}, "best"},
       {{"sweep", "--shard", "3/2", "--out", fresh_dir("shard-bad").string()}, "K in [1 .. N]"},
       {{"sweep", "merge"}, "folders"},
+      {{"sweep", "--option", "no_such_option=1"}, sweep_option_names()},
+      {{"sweep", "--option", "r_avoid_mm=1"}, sweep_option_names()},
+      {{"sweep", "--option", option_name(table_options()[0]) + "=2"}, "0 (off) or 1 (on)"},
+      {{"sweep", "--option", option_name(table_options()[0]) + "=1", "--option",
+        option_name(table_options()[0]) + "=0"},
+       "given twice"},
   };
   for (const Case& c : cases) {
     std::string text;
@@ -378,6 +724,8 @@ TEST(SweepCli, BadOptionsAreRefusedWithTheirRange) {
   for (const char* range : {"[1 .. 10000]", "[0 .. 1]", "[1 .. 240]", "[70 .. 5000]", "[1 .. 256]"}) {
     EXPECT_NE(help.find(range), std::string::npos) << range;
   }
+  EXPECT_NE(help.find("--option NAME=0|1"), std::string::npos) << help;
+  for (const core::ParamId id : table_options()) EXPECT_NE(help.find(option_name(id)), std::string::npos);
 }
 
 TEST(SweepCli, UnwritableOutputIsAFailure) {
@@ -398,6 +746,10 @@ TEST(SweepCli, AFolderOfAnotherSweepIsRefused) {
   std::string text;
   EXPECT_EQ(run_tool(other, &text), 2);
   EXPECT_NE(text.find("settings.trials"), std::string::npos) << text;
+  other = base;
+  other.insert(other.end(), {"--option", option_name(table_options()[0]) + "=1"});
+  EXPECT_EQ(run_tool(other, &text), 2);
+  EXPECT_NE(text.find("settings.options is {}"), std::string::npos) << text;
   fs::remove_all(dir);
 }
 

@@ -11,6 +11,11 @@
 // jitter of every robot's start pose (the SIL world is otherwise deterministic, so without the jitter the
 // trials of a noise-free setting would be copies).
 //
+// Options (`--option NAME=0|1`): options of the improved controller (the B rows of the core's parameter
+// table, core/params.h) set on or off on top of each controller's parameters in every trial, so that a
+// variant (improved with one option off, paper with one on) is swept from the command line. They are
+// part of the settings: a folder of a sweep with other options is neither resumed nor merged.
+//
 // Output folder: sweep.json (the settings; a resumed run must match them), trials.csv (one row per
 // finished trial, appended and flushed to the disk row by row, so an interrupted sweep resumes without
 // redoing finished trials; a torn last row is dropped), summary.json (means, standard deviations and
@@ -48,6 +53,24 @@ struct SweepAxis {
 int axis_steps(const SweepAxis& axis);
 double axis_value(const SweepAxis& axis, int index);
 
+// One option set on or off.
+struct SweepOption {
+  core::ParamId id{};
+  bool on = false;
+  bool operator==(const SweepOption& other) const { return id == other.id && on == other.on; }
+};
+// The names an option can take, from the parameter table (its B rows, in table order): "a, b, c".
+std::string sweep_option_names();
+// "NAME=0" or "NAME=1" with NAME one of sweep_option_names(); otherwise empty and *problem says why
+// (naming the valid names).
+std::optional<SweepOption> parse_sweep_option(std::string_view text, std::string* problem);
+// Several: each name at most once; the result in table order (the order they are given does not matter).
+std::optional<std::vector<SweepOption>> parse_sweep_options(const std::vector<std::string>& texts,
+                                                            std::string* problem);
+// "a=1;b=0" in table order, "" for none (trials.csv's options column; parse_sweep_options reads it back
+// split at the separator).
+std::string sweep_options_text(const std::vector<SweepOption>& options, const char* separator = ";");
+
 struct SweepSpec {
   std::vector<Experiment> experiments{Experiment::kNoise, Experiment::kWidth, Experiment::kSpeed};
   std::vector<core::ShapeKind> shapes{core::ShapeKind::kLine, core::ShapeKind::kWedge,
@@ -63,6 +86,9 @@ struct SweepSpec {
   double duration_s = 90.0;       // simulated time limit of each trial
   double start_jitter_mm = 10.0;  // each start coordinate moves by up to this much
   double start_jitter_deg = 5.0;  // and each start heading
+  // Set on top of each controller's parameters in every trial; table order, each id once
+  // (parse_sweep_options). Empty: the stock controllers.
+  std::vector<SweepOption> options;
 };
 const SweepAxis& spec_axis(const SweepSpec& spec, Experiment experiment);
 
@@ -105,6 +131,7 @@ struct TrialResult {
   int robots_left_arena = 0;
   double simulated_s = 0.0;
   std::optional<double> first_break_s;  // when the first break began
+  std::vector<SweepOption> options;     // the sweep's options the trial ran with (trials.csv's last column)
 };
 // Broke (the paper's break) or did not complete.
 bool trial_failed(const TrialResult& result);
@@ -114,7 +141,8 @@ bool trial_broke(const TrialResult& result);
 // course; still a break: the completion includes the rebuild).
 bool broke_past_exit(const TrialResult& result);
 
-// The run's configuration for one trial (finalized, start poses jittered). Throws ConfigError.
+// The run's configuration for one trial (finalized, start poses jittered, the spec's options set on the
+// controller's parameters). Throws ConfigError.
 DaemonConfig trial_config(const SweepSpec& spec, const TrialKey& key);
 // Runs one trial to its end (rebuilt or the time limit), without per-step output.
 TrialResult run_trial(const SweepSpec& spec, const TrialKey& key);
@@ -139,7 +167,8 @@ std::string trials_csv_header();
 std::string trial_csv_row(const TrialResult& result);
 // The finished trials in the file, in file order. A last line without its newline (a row being written
 // when the sweep stopped) is left out and *torn is set. Throws ConfigError naming the file, line and
-// field of any other bad row, or a header that is not trials_csv_header().
+// field of any other bad row, or a header that is not trials_csv_header() (one without the options
+// column, written before sweeps had options, is refused as such: rerun the sweep into a new folder).
 std::vector<TrialResult> read_trials_csv(const std::filesystem::path& path, bool* torn = nullptr);
 // The rows in canonical order (series order of `spec`, value, trial).
 void sort_trials(const SweepSpec& spec, std::vector<TrialResult>* rows);
