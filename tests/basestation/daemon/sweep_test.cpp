@@ -10,6 +10,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -371,6 +372,16 @@ float param_value(const core::Params& params, core::ParamId id) {
   return value;
 }
 
+// Runs `action`, which must throw a ConfigError whose message holds `message`; `what` names the case.
+void expect_config_error(const std::function<void()>& action, const std::string& message, const char* what) {
+  try {
+    action();
+    ADD_FAILURE() << what;
+  } catch (const ConfigError& error) {
+    EXPECT_NE(std::string(error.what()).find(message), std::string::npos) << error.what();
+  }
+}
+
 // A trial without a simulation: what run_sweep does with the rows, whatever the controller does.
 TrialResult bookkeeping_trial(const SweepSpec& s, const TrialKey& key) {
   TrialResult result;
@@ -558,13 +569,8 @@ TEST(SweepOptions, AFolderOrShardOfOtherOptionsIsRefused) {
   const fs::path dir = fresh_dir("options-resume");
   ASSERT_EQ(run_sweep(on, dir, options).size(), 8u);
   for (const SweepSpec& other : {off, tiny_spec()}) {
-    try {
-      run_sweep(other, dir, options);
-      ADD_FAILURE() << "a folder of other options was resumed";
-    } catch (const ConfigError& error) {
-      EXPECT_NE(std::string(error.what()).find("settings.options is {\"" + a + "\":1}"), std::string::npos)
-          << error.what();
-    }
+    expect_config_error([&] { run_sweep(other, dir, options); }, "settings.options is {\"" + a + "\":1}",
+                        "a folder of other options was resumed");
   }
   SweepProgress last;
   options.progress = [&last](const SweepProgress& p) { last = p; };
@@ -576,15 +582,9 @@ TEST(SweepOptions, AFolderOrShardOfOtherOptionsIsRefused) {
   const fs::path mixed = fresh_dir("options-mixed");
   ASSERT_EQ(run_sweep(off, mixed, options).size(), 8u);
   fs::copy_file(dir / "sweep.json", mixed / "sweep.json", fs::copy_options::overwrite_existing);
-  try {
-    run_sweep(on, mixed, options);
-    ADD_FAILURE() << "rows of other options were resumed";
-  } catch (const ConfigError& error) {
-    EXPECT_NE(
-        std::string(error.what()).find("ran with options \"" + a + "=0\", this sweep's are \"" + a + "=1\""),
-        std::string::npos)
-        << error.what();
-  }
+  expect_config_error([&] { run_sweep(on, mixed, options); },
+                      "ran with options \"" + a + "=0\", this sweep's are \"" + a + "=1\"",
+                      "rows of other options were resumed");
 
   // Merge: the shards of one sweep must have the same options.
   std::vector<fs::path> shards;
@@ -595,13 +595,8 @@ TEST(SweepOptions, AFolderOrShardOfOtherOptionsIsRefused) {
     run_sweep(k == 1 ? on : off, shards.back(), shard);
   }
   SweepSpec read_back;
-  try {
-    merge_sweeps(shards, fresh_dir("options-merged-bad"), &read_back);
-    ADD_FAILURE() << "shards of other options were merged";
-  } catch (const ConfigError& error) {
-    EXPECT_NE(std::string(error.what()).find("settings.options is {\"" + a + "\":0}"), std::string::npos)
-        << error.what();
-  }
+  expect_config_error([&] { merge_sweeps(shards, fresh_dir("options-merged-bad"), &read_back); },
+                      "settings.options is {\"" + a + "\":0}", "shards of other options were merged");
   EXPECT_FALSE(fs::exists(fresh_dir("options-merged-bad")));
   fs::remove_all(shards[1]);
   SweepRunOptions shard = options;
@@ -625,56 +620,31 @@ TEST(SweepOptions, FilesOfASweepWithoutOptionsAreRefusedAsSuch) {
   const std::string line = trial_csv_row(row);
   std::ofstream(dir / "trials.csv") << header.substr(0, header.rfind(',')) << "\n"
                                     << line.substr(0, line.rfind(',')) << "\n";
-  try {
-    read_trials_csv(dir / "trials.csv");
-    ADD_FAILURE() << "a trials.csv without the options column was read";
-  } catch (const ConfigError& error) {
-    EXPECT_NE(std::string(error.what()).find("trials.csv:1: a trials.csv without the options column"),
-              std::string::npos)
-        << error.what();
-  }
+  expect_config_error([&] { read_trials_csv(dir / "trials.csv"); },
+                      "trials.csv:1: a trials.csv without the options column",
+                      "a trials.csv without the options column was read");
   nlohmann::json settings = nlohmann::json::parse(sweep_settings_json(spec));
   settings.erase("options");
   std::ofstream(dir / "sweep.json") << nlohmann::json{{"settings", settings}, {"shard", "1/1"}}.dump(2);
-  try {
-    check_same_settings(dir / "sweep.json", spec);
-    ADD_FAILURE() << "a sweep.json without options was taken for a stock sweep";
-  } catch (const ConfigError& error) {
-    EXPECT_NE(std::string(error.what()).find("settings.options is missing (a sweep.json of an older"),
-              std::string::npos)
-        << error.what();
-  }
-  try {
-    spec_from_settings_file(dir / "sweep.json");
-    ADD_FAILURE() << "a sweep.json without options was merged";
-  } catch (const ConfigError& error) {
-    EXPECT_NE(std::string(error.what()).find("settings.options is missing"), std::string::npos)
-        << error.what();
-  }
+  expect_config_error([&] { check_same_settings(dir / "sweep.json", spec); },
+                      "settings.options is missing (a sweep.json of an older",
+                      "a sweep.json without options was taken for a stock sweep");
+  expect_config_error([&] { spec_from_settings_file(dir / "sweep.json"); }, "settings.options is missing",
+                      "a sweep.json without options was merged");
   // A settings.options that is not one: its problem, by name.
   settings["options"] = nlohmann::json{{"r_avoid_mm", 1}};
   std::ofstream(dir / "sweep.json") << nlohmann::json{{"settings", settings}}.dump(2);
-  EXPECT_THROW(spec_from_settings_file(dir / "sweep.json"), ConfigError);
+  expect_config_error([&] { spec_from_settings_file(dir / "sweep.json"); },
+                      "settings.options: 'r_avoid_mm' is not an option", "a parameter was read as an option");
   settings["options"] = nlohmann::json{{option_name(table_options()[0]), true}};
   std::ofstream(dir / "sweep.json") << nlohmann::json{{"settings", settings}}.dump(2);
-  try {
-    spec_from_settings_file(dir / "sweep.json");
-    ADD_FAILURE() << "an option set to true was read";
-  } catch (const ConfigError& error) {
-    EXPECT_NE(
-        std::string(error.what()).find("settings.options: '" + option_name(table_options()[0]) + "=true'"),
-        std::string::npos)
-        << error.what();
-  }
+  expect_config_error([&] { spec_from_settings_file(dir / "sweep.json"); },
+                      "settings.options: '" + option_name(table_options()[0]) + "=true'",
+                      "an option set to true was read");
   // A row whose options cell is not one: file, line and field.
   std::ofstream(dir / "trials.csv") << header << "\n" << line << "no_such_option=1\n";
-  try {
-    read_trials_csv(dir / "trials.csv");
-    ADD_FAILURE() << "a bad options cell was read";
-  } catch (const ConfigError& error) {
-    EXPECT_NE(std::string(error.what()).find("trials.csv:2: options: 'no_such_option'"), std::string::npos)
-        << error.what();
-  }
+  expect_config_error([&] { read_trials_csv(dir / "trials.csv"); }, "trials.csv:2: options: 'no_such_option'",
+                      "a bad options cell was read");
   fs::remove_all(dir);
 }
 
