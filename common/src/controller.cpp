@@ -206,9 +206,9 @@ void leader_motion(const LeaderCommand& command, const Observation& obs, const P
       }
       break;
   }
-  // Every robot avoids obstacles by itself (§3), the FL too.
+  // Every robot avoids obstacles by itself (§3), the FL too: eqs. 9-15 while an object blocks it.
   const AvoidanceResult avoidance = avoid_obstacles(v_mm_s, obs, params);
-  if (avoidance.active) {
+  if (avoidance.blocked) {
     v_mm_s = avoidance.v_final_mm_s;
     omega_rad_s = avoidance.omega_final_rad_s;
   }

@@ -105,17 +105,23 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
   float v_mm_s = command.v_vc_mm_s;
   float omega_rad_s = avc_omega_rad_s(alpha_rad, beta_rad, d_error_mm, params);
 
-  // §3.1: within R_avoid the avoidance output replaces the AVC and scales the VC.
+  // §3.1: while an object blocks (within R_avoid, forward arc) eq. 15 replaces the AVC, summed over every
+  // object within R_avoid, and eqs. 9-12 scale the VC (unchanged when nothing blocks).
   const AvoidanceResult avoidance = avoid_obstacles(command.v_vc_mm_s, obs, params);
   command.object_in_avoid = avoidance.active;
   const uint8_t in_the_way = avoidance.active ? in_the_way_to_fp(alpha_rad, obs, params) : 0u;
   command.fp_blocked = (in_the_way & kObstacleInTheWay) != 0u;
   if (avoidance.active) {
     v_mm_s = avoidance.v_final_mm_s;
-    if (params.avc_when_clear == 0u || (in_the_way & kSomethingInTheWay) != 0u) {
+    // Improved (avc_when_clear): eq. 15 steers while something within R_avoid is on the way to the FP.
+    const bool eq15_steers =
+        params.avc_when_clear == 0u ? avoidance.blocked : (in_the_way & kSomethingInTheWay) != 0u;
+    if (eq15_steers) {
       omega_rad_s = avoidance.omega_final_rad_s;
     }
-    command.mode = avoidance.stopped ? MotionMode::kStopped : MotionMode::kAvoiding;
+    if (eq15_steers || avoidance.blocked) {
+      command.mode = avoidance.stopped ? MotionMode::kStopped : MotionMode::kAvoiding;
+    }
   }
   // §3.4: a wall beside an open way ahead forces V_lock; the steering stays eq. 15. R_wf < R_avoid
   // (params_validate), so with nothing within R_avoid there is no wall to follow and no second pass.

@@ -112,6 +112,38 @@ TEST(ImprovedController, AvcWhenClearStillAvoidsAnObjectOnTheWayToTheFp) {
               1e-4f);
 }
 
+// Default run (triangle, 240 mm gap, eta 0, seed 1), robot 1 just past the exit: the lower wall's end
+// 24-31 mm away just behind abeam on the right (-93 to -100 degrees), its FP 60-70 degrees to the left.
+// Eq. 15 used to replace the AVC for any object within R_avoid: turning to keep the wall's end abeam took
+// the robot away from its FP, eq. 5's cosine fell to 0 and it stood there until the leader left its
+// R_scan (24.3 s, a break). §3.1 avoids an object that blocks (within R_avoid and in the forward arc):
+// with the wall's end behind abeam the AVC steers, and the robot turns to its FP and drives on.
+TEST(ImprovedController, PaperFollowerLeavesAWallEndBehindAbeamToTheAvc) {
+  const Params paper = default_params();
+  const SensedObject wall_end[] = {obstacle(25.0f, -95.0f)};
+  ASSERT_FALSE(avoid_obstacles(30.0f, testing::observe({wall_end[0]}), paper).blocked);
+  Follower robot(paper);
+  const float e_forward_mm = 430.0f * std::cos(deg_to_rad(60.0f));  // FP 430 mm away, 60 degrees left
+  const float e_normal_mm = 430.0f * std::sin(deg_to_rad(60.0f));
+  const MotionCommand first = robot.step(e_forward_mm, e_normal_mm, wall_end, 1);
+  EXPECT_EQ(first.mode, MotionMode::kFormation);
+  EXPECT_TRUE(first.object_in_avoid);  // still the morph trigger of §3.3
+  EXPECT_NEAR(first.omega_rad_s, paper.k_omega_per_s * deg_to_rad(60.0f), 1e-3f);  // eq. 6
+  MotionCommand c = first;
+  for (int i = 0; i < 40; ++i) {  // 2 s
+    c = robot.step(e_forward_mm, e_normal_mm, wall_end, 1);
+  }
+  EXPECT_GT(robot.turned_rad(), deg_to_rad(45.0f));  // towards the FP, the wall's end further behind
+  EXPECT_GT(c.v_vc_mm_s, 60.0f);                     // eq. 5's cosine no longer holds it
+  // The same wall's end ahead of abeam blocks, and eq. 15 turns the robot away from it (to the left).
+  const SensedObject ahead[] = {obstacle(25.0f, -60.0f)};
+  Follower blocked(paper);
+  const MotionCommand avoiding = blocked.step(e_forward_mm, e_normal_mm, ahead, 1);
+  EXPECT_EQ(avoiding.mode, MotionMode::kAvoiding);
+  EXPECT_NEAR(avoiding.omega_rad_s,
+              avoid_obstacles(0.0f, testing::observe({ahead[0]}), paper).omega_final_rad_s, 1e-4f);
+}
+
 // Default run, paper: the trapped follower's escape recomputed v_final from |v_vc| ~ 0 and stood
 // still for T_escape. An object inside R_stop at 75 degrees (beyond Theta_side, inside the +-90
 // degree arc) also stopped it, though the theta_escape search had cleared +-Theta_side only.
@@ -630,10 +662,14 @@ float leader_drift_mm(const Params& params, float offset_range_mm, float offset_
   return drift_mm;
 }
 
-TEST(ImprovedController, PaperLeaderSwervesFromAFollowerKeepingUpBehindIt) {
+TEST(ImprovedController, PaperLeaderAvoidsAFollowerAheadOfAbeamOnly) {
+  // The FL avoids what blocks it (§3.1: within R_avoid, in the forward arc). The follower behind it
+  // (-111 degrees) turned it off its line when eq. 15 counted every object within R_avoid; now it does not.
   float slowest_mm_s = 0.0f;
-  EXPECT_GT(leader_drift_mm(default_params(), 95.0f, -111.0f, &slowest_mm_s), 20.0f);
-  EXPECT_FLOAT_EQ(slowest_mm_s, 70.0f);  // eqs. 9-12 never slow it for an object behind; eq. 15 turns it
+  EXPECT_LT(leader_drift_mm(default_params(), 95.0f, -111.0f, &slowest_mm_s), 0.01f);
+  EXPECT_FLOAT_EQ(slowest_mm_s, 70.0f);
+  EXPECT_GT(leader_drift_mm(default_params(), 95.0f, -69.0f, &slowest_mm_s), 20.0f);
+  EXPECT_LT(slowest_mm_s, 70.0f);
 }
 
 TEST(ImprovedController, AvoidIgnoreRobotsBehindKeepsTheLeaderOnItsLine) {

@@ -80,35 +80,38 @@ std::unique_ptr<ArenaSim> paper_funnel_run(core::ShapeKind shape, double duratio
 }
 
 TEST(ExperimentDefinition, PaperControllerNeverRebuildsTheTriangle) {
-  // The paper's equations on the default course: the triangle is squeezed into a line by the neck and
-  // morphing (triggered only by an object within R_avoid) never brings it back; a follower left in the
-  // neck loses the leader (a break). Completion is null, not a time.
+  // The paper's equations on the default course: robot 1 gets through the neck, but robot 2 reaches the
+  // neck's entrance beside it and stops between robot 1 and the taper (eq. 15's two turn demands cancel,
+  // eqs. 9-12 hold it); its escape (§3.5) heads across the neck for T_escape and both its LLs drive out
+  // of its R_scan (docs/experiments.md). Completion is null, not a time.
   const auto sim_run = paper_funnel_run(core::ShapeKind::kWedge, 40.0);
   const FormationSummary& f = sim_run->formation();
   EXPECT_FALSE(f.rebuilt_s.has_value());
   EXPECT_FALSE(f.completion_time_s.has_value());
   EXPECT_GT(f.breaks, 0);
   EXPECT_EQ(sim_run->robots_left_arena(), 0);
-  // The first break is in the course: robot 1 stalls just past the exit while robot 2 is still at the
-  // neck's entrance, and the leader drives out of its R_scan (docs/experiments.md).
+  // The first break is in the course, robot 2 still short of the exit.
   ASSERT_TRUE(f.first_break_s.has_value());
-  EXPECT_GT(*f.first_break_s, 20.0);
-  EXPECT_LT(*f.first_break_s, 28.0);
+  EXPECT_GT(*f.first_break_s, 26.0);
+  EXPECT_LT(*f.first_break_s, 34.0);
   EXPECT_FALSE(f.all_past_exit_s.has_value());
 }
 
-TEST(ExperimentDefinition, PaperControllerLineBreaksWhileRebuildingPastTheExit) {
-  // The paper's equations, line: every body gets past the exit, then the two followers circle each other
-  // at the leader's stop and robot 2 hides the leader from robot 1 (the pseudo-laser sees the nearest
-  // body): a break, counted although the course itself was passed (the completion includes the rebuild).
+TEST(ExperimentDefinition, PaperControllerLineRebuildsPastTheExitWithoutABreak) {
+  // The paper's equations, line. Eq. 15 used to replace the AVC for any object within R_avoid, behind
+  // the robot too: robot 2 overtook robot 1 past the exit, the two circled each other at the leader's
+  // stop and robot 2 hid the leader from robot 1 (a break at about 55 s, no completion). §3.1 avoids
+  // what blocks (within R_avoid and in the forward arc): the line rebuilds behind the leader.
   const auto sim_run = paper_funnel_run(core::ShapeKind::kLine, 58.0);
   const FormationSummary& f = sim_run->formation();
-  EXPECT_FALSE(f.rebuilt_s.has_value());
   ASSERT_TRUE(f.all_past_exit_s.has_value());
   EXPECT_LT(*f.all_past_exit_s, 25.0);
-  ASSERT_TRUE(f.first_break_s.has_value());
-  EXPECT_GT(*f.first_break_s, *f.all_past_exit_s + 20.0);
-  EXPECT_GT(f.breaks, 0);
+  ASSERT_TRUE(f.rebuilt_s.has_value());
+  ASSERT_TRUE(f.completion_time_s.has_value());
+  EXPECT_LT(*f.completion_time_s, 35.0);
+  EXPECT_EQ(f.breaks, 0);
+  EXPECT_FALSE(f.first_break_s.has_value());
+  EXPECT_EQ(sim_run->collisions().robot_obstacle() + sim_run->collisions().robot_robot(), 0);
 }
 
 TEST(ArenaSim, OpenArenaKeepsTheTriangleAtTheSteadyLag) {

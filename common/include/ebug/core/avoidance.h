@@ -45,8 +45,8 @@ float omega_avoid_rad(float theta_object_rad);
 float omega_multiplier_per_s(float d_object_mm, const Params& params);
 
 struct AvoidanceResult {
-  bool active;              // some object within R_avoid: omega_final replaces the AVC output (§3.1)
-  bool blocked;             // some object within R_avoid in the forward 180-degree arc
+  bool active;              // some object within R_avoid that counts (the morph trigger, §3.3)
+  bool blocked;             // one of them in the forward 180-degree arc: omega_final replaces the AVC (§3.1)
   bool stopped;             // a blocking object within R_stop: v_final is 0 (§3 zone R_stop)
   uint8_t closest_index;    // index in the observation of the closest blocking object, or kNoObject
   uint8_t object_count;     // objects within R_avoid (all around) that count

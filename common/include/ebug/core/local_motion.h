@@ -30,8 +30,8 @@ struct MotionInput {
 };
 
 enum class MotionMode : uint8_t {
-  kFormation = 0,      // VC + AVC only
-  kAvoiding = 1,       // an object within R_avoid: eqs. 9-15
+  kFormation = 0,      // VC + AVC only (objects within R_avoid, none blocking, are left to the AVC)
+  kAvoiding = 1,       // an object blocks (or, avc_when_clear, is on the way to the FP): eqs. 9-15
   kStopped = 2,        // a blocking object within R_stop: v = 0, still turning away
   kWallFollowing = 3,  // v forced to +-V_lock (§3.4), omega from eq. 15
   kEscaping = 4,       // forced escape motion (§3.5)
