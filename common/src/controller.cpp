@@ -265,7 +265,14 @@ __attribute__((noinline)) void follower_motion(const ControllerInput& in, const 
   for (uint8_t i = 0; i < s->links.count; ++i) {
     const SensedObject* leader = visible_robot(*in.obs, s->links.leader_id[i], params);
     if (leader != nullptr) {
-      errors[seen++] = error_components_to_leader(s->links.target[i], s->scaling.l_mm, *leader, params);
+      // Improved (common_ll_heading): the second LL's target in the first's heading (the FL's, or nearer
+      // it): eqs. 2-3 swing the target by the LL's heading error times l_constraint (FP 2 of the right
+      // triangle: 509 mm), and an LL parked within R_dzone may stand tens of degrees off the formation.
+      SensedObject ll = *leader;
+      if (seen != 0 && params.common_ll_heading != 0u) {
+        ll.relative_heading_rad = errors[0].heading_bearing_rad;
+      }
+      errors[seen++] = error_components_to_leader(s->links.target[i], s->scaling.l_mm, ll, params);
     }
   }
   if (seen == 0) {        // (fp_blocked may stay set: without an LL in view no shape is eligible anyway)

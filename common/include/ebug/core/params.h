@@ -82,7 +82,10 @@ namespace core {
   /* be hit driving that way and avoid this robot themselves): an FL no longer swerves from a follower  */ \
   P(kAvoidIgnoreRobotsBehind, avoid_ignore_robots_behind, B, 0, 0.0f, 1.0f, "")                            \
   /* improved: the FL keeps the shape while its total error falls (the robots are still moving into it) */ \
-  P(kMorphSettle, morph_settle, B, 0, 0.0f, 1.0f, "")
+  P(kMorphSettle, morph_settle, B, 0, 0.0f, 1.0f, "")                                                      \
+  /* improved: a follower seeing both LLs measures both targets in the heading of the first (the one   */  \
+  /* nearer the FL): an LL standing skewed beside its FP no longer swings the target by its lever arm  */  \
+  P(kCommonLlHeading, common_ll_heading, B, 0, 0.0f, 1.0f, "")
 
 // The C++ type of a parameter of kind F or Ms.
 typedef float ParamTypeF;
