@@ -265,11 +265,12 @@ __attribute__((noinline)) void follower_motion(const ControllerInput& in, const 
   for (uint8_t i = 0; i < s->links.count; ++i) {
     const SensedObject* leader = visible_robot(*in.obs, s->links.leader_id[i], params);
     if (leader != nullptr) {
-      // Improved (common_ll_heading): the second LL's target in the first's heading (the FL's, or nearer
-      // it): eqs. 2-3 swing the target by the LL's heading error times l_constraint (FP 2 of the right
-      // triangle: 509 mm), and an LL parked within R_dzone may stand tens of degrees off the formation.
+      // Improved (common_ll_heading): in the open, the second LL's target in the first's heading (the FL's,
+      // or nearer it): eqs. 2-3 swing the target by the LL's heading error times l_constraint (FP 2 of the
+      // right triangle: 509 mm), and an LL parked within R_dzone may stand tens of degrees off the
+      // formation. Among obstacles each LL's heading follows the walls beside it, and its own frame is kept.
       SensedObject ll = *leader;
-      if (seen != 0 && params.common_ll_heading != 0u) {
+      if (seen != 0 && params.common_ll_heading != 0u && !obstacle_within_scan(*in.obs, params)) {
         ll.relative_heading_rad = errors[0].heading_bearing_rad;
       }
       errors[seen++] = error_components_to_leader(s->links.target[i], s->scaling.l_mm, ll, params);

@@ -83,8 +83,8 @@ namespace core {
   P(kAvoidIgnoreRobotsBehind, avoid_ignore_robots_behind, B, 0, 0.0f, 1.0f, "")                            \
   /* improved: the FL keeps the shape while its total error falls (the robots are still moving into it) */ \
   P(kMorphSettle, morph_settle, B, 0, 0.0f, 1.0f, "")                                                      \
-  /* improved: a follower seeing both LLs measures both targets in the heading of the first (the one   */  \
-  /* nearer the FL): an LL standing skewed beside its FP no longer swings the target by its lever arm  */  \
+  /* improved: with no obstacle within R_scan, a follower seeing both LLs measures both targets in the */  \
+  /* heading of the first (nearer the FL): an LL parked askew by its FP no longer swings the target    */  \
   P(kCommonLlHeading, common_ll_heading, B, 0, 0.0f, 1.0f, "")
 
 // The C++ type of a parameter of kind F or Ms.
