@@ -489,6 +489,51 @@ TEST(ImprovedController, LeaderSpeedFeedForwardRemovesTheSteadyLag) {
   EXPECT_FALSE(lost);
 }
 
+// Speed sweep without the feed-forward: every trial of every shape broke at 110 mm/s (the triangles at
+// 90): eq. 5 gives a follower 77 mm/s where its LL leaves R_scan, so a faster FL outran it.
+TEST(ImprovedController, WithoutVcCatchUpTheFollowersLoseAnFlFasterThanEq5AtRScan) {
+  Params p = improved_params();
+  p.vc_catch_up = 0u;
+  bool lost = false;
+  steady_fp_error_mm(p, 110.0f, &lost);
+  EXPECT_TRUE(lost);
+}
+
+TEST(ImprovedController, VcCatchUpKeepsUpWithTheFlWithinRScan) {
+  Params p = improved_params();
+  p.vc_catch_up = 1u;
+  const float e_lost_mm = p.r_scan_mm + p.body_diameter_mm - p.l_constraint0_mm;
+  for (const float speed_mm_s : {110.0f, 150.0f, 250.0f}) {
+    bool lost = true;
+    // FP 2 lags FP 1 by its own steady error: at most twice one follower's.
+    EXPECT_LT(steady_fp_error_mm(p, speed_mm_s, &lost), 2.0f * e_lost_mm * speed_mm_s / p.v_max_mm_s + 40.0f)
+        << speed_mm_s;
+    EXPECT_FALSE(lost) << speed_mm_s;
+  }
+}
+
+TEST(ImprovedController, VcCatchUpLeavesTheFeedForwardsSpeedAlone) {
+  Params p = improved_params();
+  p.leader_speed_feed_forward = 1u;
+  Observation obs;
+  observation_clear(&obs, 0);
+  const MotionInput in{0, 300.0f, 0.0f, formation_frame_heading_rad(0.0f), &obs, 100.0f, false, 0.0f};
+  MotionState with{};
+  MotionState without{};
+  motion_init(&with);
+  motion_init(&without);
+  p.vc_catch_up = 1u;
+  const float with_mm_s = motion_step(in, &with, p).v_mm_s;
+  p.vc_catch_up = 0u;
+  EXPECT_FLOAT_EQ(with_mm_s, motion_step(in, &without, p).v_mm_s);
+  p.leader_speed_feed_forward = 0u;
+  p.vc_catch_up = 1u;
+  MotionState alone{};
+  motion_init(&alone);
+  // Without the feed-forward: v_max * 300 / 360 = 250 mm/s, where eq. 5 gives 74.
+  EXPECT_NEAR(motion_step(in, &alone, p).v_mm_s, p.v_max_mm_s * 300.0f / 360.0f, 1.0f);
+}
+
 TEST(ImprovedController, LeaderSpeedIsTakenFromTheFlOnlyAndAgesOut) {
   Params p = default_params();
   p.leader_speed_feed_forward = 1u;
@@ -861,11 +906,12 @@ TEST(ImprovedController, VariantsSetEveryOptionAndNothingElse) {
   EXPECT_EQ(p.avoid_ignore_robots_behind, 1u);
   EXPECT_EQ(p.morph_settle, 1u);
   EXPECT_EQ(p.common_ll_heading, 1u);
+  EXPECT_EQ(p.vc_catch_up, 1u);
   params_set_variant(&p, ControllerVariant::kPaper);
   EXPECT_EQ(p.avc_when_clear + p.escape_at_v_lock + p.wf_hold_direction + p.scale_ahead_only +
                 p.morph_back_to_start + p.leader_speed_feed_forward + p.vc_sign_hold + p.trap_from_motion +
                 p.morph_when_blocked + p.wf_walls_only + p.avoid_ignore_robots_behind + p.morph_settle +
-                p.common_ll_heading,
+                p.common_ll_heading + p.vc_catch_up,
             0);
   EXPECT_EQ(params_validate(improved_params()), Status::kOk);
 }

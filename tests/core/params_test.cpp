@@ -83,7 +83,8 @@ TEST(Params, KeysKeepTheirPublishedOrder) {
                                    "wf_walls_only",
                                    "avoid_ignore_robots_behind",
                                    "morph_settle",
-                                   "common_ll_heading"};
+                                   "common_ll_heading",
+                                   "vc_catch_up"};
   ASSERT_EQ(std::size(published), static_cast<size_t>(ParamId::kCount));
   for (uint8_t i = 0; i < static_cast<uint8_t>(ParamId::kCount); ++i) {
     EXPECT_STREQ(param_info(static_cast<ParamId>(i)).name, published[i]) << "key " << int{i};

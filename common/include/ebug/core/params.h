@@ -85,7 +85,10 @@ namespace core {
   P(kMorphSettle, morph_settle, B, 0, 0.0f, 1.0f, "")                                                      \
   /* improved: with no obstacle within R_scan, a follower seeing both LLs measures both targets in the */  \
   /* heading of the first (nearer the FL): an LL parked askew by its FP no longer swings the target    */  \
-  P(kCommonLlHeading, common_ll_heading, B, 0, 0.0f, 1.0f, "")
+  P(kCommonLlHeading, common_ll_heading, B, 0, 0.0f, 1.0f, "")                                             \
+  /* improved, without the feed-forward: eq. 5 gives at least v_max e_forward / (R_scan + body - l(0)), */ \
+  /* the drive's top speed before an LL leaves R_scan (eq. 5 alone: 77 mm/s there)                     */  \
+  P(kVcCatchUp, vc_catch_up, B, 0, 0.0f, 1.0f, "")
 
 // The C++ type of a parameter of kind F or Ms.
 typedef float ParamTypeF;
