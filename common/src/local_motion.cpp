@@ -66,20 +66,6 @@ float feed_forward_mm_s(float v_leader_mm_s, float e_forward_mm, float beta_rad,
   return ahead_factor > 0.0f ? v_leader_mm_s * ahead_factor * cos_rad(beta_rad) : 0.0f;
 }
 
-// Improved (vc_catch_up), without the feed-forward: eq. 5 gives at least v_max * e_forward / e_lost,
-// e_lost = R_scan + body - l_constraint(0) being the lag at which an LL straight ahead leaves R_scan (a
-// break). Eq. 5's logarithm alone gives 77 mm/s there, so an FL faster than that always broke the
-// formation. With the feed-forward the FL's speed is known and added instead (both together overshot
-// into contacts).
-float catch_up_mm_s(float v_vc_mm_s, float e_forward_mm, float alpha_rad, const Params& params) {
-  const float e_lost_mm = params.r_scan_mm + params.body_diameter_mm - params.l_constraint0_mm;
-  if (!(e_forward_mm > 0.0f && e_lost_mm > 0.0f)) {
-    return v_vc_mm_s;
-  }
-  const float reach_mm_s = params.v_max_mm_s * e_forward_mm / e_lost_mm * cos_rad(alpha_rad);
-  return fabsf(reach_mm_s) > fabsf(v_vc_mm_s) ? reach_mm_s : v_vc_mm_s;  // the same sign: both cos(alpha)
-}
-
 }  // namespace
 
 void motion_init(MotionState* state) {
@@ -102,8 +88,6 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
   command.v_vc_mm_s = vc_velocity_mm_s(input.e_forward_mm, alpha_rad, params);
   if (params.leader_speed_feed_forward != 0u) {
     command.v_vc_mm_s += feed_forward_mm_s(input.v_feed_forward_mm_s, input.e_forward_mm, beta_rad, params);
-  } else if (params.vc_catch_up != 0u) {
-    command.v_vc_mm_s = catch_up_mm_s(command.v_vc_mm_s, input.e_forward_mm, alpha_rad, params);
   }
   // Improved (vc_sign_hold): with the FP near abeam eq. 5's cosine changes sign with every small change
   // of the error, and with it the direction of travel and the arc avoidance blocks. The sign now flips

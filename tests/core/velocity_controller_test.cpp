@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "ebug/core/angle.h"
 #include "ebug/core/angular_controller.h"
 
@@ -48,6 +50,26 @@ TEST(VelocityController, RobotHeadingWithFormationBacksUpToAnFpBehindIt) {
   const float fp_ahead = formation_frame_fp_angle_rad(99.0f, 0.0f);
   EXPECT_NEAR(vc_velocity_mm_s(-99.0f, avc_alpha_rad(fp_behind, theta_heading), p), -60.0f, kTol);
   EXPECT_NEAR(vc_velocity_mm_s(99.0f, avc_alpha_rad(fp_ahead, theta_heading), p), 60.0f, kTol);
+}
+
+// vc_catch_up (docs/algorithm.md): eq. 5 or v_max * e_forward / (R_scan + body - l(0)), whichever is faster,
+// in eq. 5's direction; an FP behind and the feed-forward leave eq. 5 alone.
+TEST(VelocityController, VcCatchUpReachesTheTopSpeedWhereTheLlLeavesRScan) {
+  Params p = default_params();
+  p.vc_catch_up = 1u;
+  const float e_lost_mm = p.r_scan_mm + p.body_diameter_mm - p.l_constraint0_mm;  // 360 mm
+  EXPECT_NEAR(vc_velocity_mm_s(e_lost_mm, 0.0f, p), p.v_max_mm_s, kTol);
+  EXPECT_NEAR(vc_velocity_mm_s(180.0f, deg_to_rad(60.0f), p), 0.5f * 150.0f, kTol);
+  EXPECT_NEAR(vc_velocity_mm_s(9.0f, 0.0f, p), 30.0f, kTol);  // eq. 5 is faster near the FP
+  EXPECT_NEAR(vc_velocity_mm_s(-180.0f, 0.0f, p), 30.0f * std::log10(181.0f), 1e-3f);  // FP behind
+  p.leader_speed_feed_forward = 1u;
+  EXPECT_NEAR(vc_velocity_mm_s(e_lost_mm, 0.0f, p), 30.0f * std::log10(e_lost_mm + 1.0f), 1e-3f);
+  // An FP beyond R_scan (e_lost <= 0) counts as e_lost = 1 mm: finite, and motion_step clamps to v_max.
+  p.leader_speed_feed_forward = 0u;
+  p.l_constraint0_mm = 2000.0f;
+  const float v_mm_s = vc_velocity_mm_s(10.0f, 0.0f, p);
+  EXPECT_TRUE(std::isfinite(v_mm_s));
+  EXPECT_NEAR(v_mm_s, 10.0f * p.v_max_mm_s, 1e-2f);
 }
 
 }  // namespace
