@@ -116,7 +116,7 @@ TEST(AppParams, BlockSetsEveryCoreParameter) {
   block.params.k_omega_per_s = 2.0f;
   block.params.v_max_mm_s = 150.0f;
   h.send_fragmented(block);  // more than one unicast frame carries
-  h.run_ms(2);
+  h.run_ms(10);              // a frame per loop: 3 fragments since the block has 39 parameters
   EXPECT_FLOAT_EQ(h.app().settings.core.k_omega_per_s, 2.0f);
   const auto replies = h.sent_of(MessageType::kParamBlock);
   ASSERT_EQ(replies.size(), 1u);
