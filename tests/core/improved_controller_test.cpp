@@ -906,7 +906,7 @@ TEST(ImprovedController, VariantsSetEveryOptionAndNothingElse) {
   EXPECT_EQ(p.avoid_ignore_robots_behind, 1u);
   EXPECT_EQ(p.morph_settle, 1u);
   EXPECT_EQ(p.common_ll_heading, 1u);
-  EXPECT_EQ(p.vc_catch_up, 1u);
+  EXPECT_EQ(p.vc_catch_up, 0u);  // not in the improved set yet (docs/algorithm.md)
   params_set_variant(&p, ControllerVariant::kPaper);
   EXPECT_EQ(p.avc_when_clear + p.escape_at_v_lock + p.wf_hold_direction + p.scale_ahead_only +
                 p.morph_back_to_start + p.leader_speed_feed_forward + p.vc_sign_hold + p.trap_from_motion +
