@@ -6,6 +6,8 @@ ebug_portable_library(ebug_core
   SOURCES ${EBUG_CORE_SOURCES}
   # AVR: compact code (toolchains/cmake/EbugPortable.cmake) but for what motion_step runs every step,
   # which keeps its own prologues: motion_step's cycle budget (tests/avr/core.cmake) is nearly spent.
+  # escape.cpp is compact although motion_step calls it every step: it saves 328 B of flash for about
+  # 55 cycles of the step in the taper (motion bench segment 4) and 85 of the escaping step (segment 8).
   AVR_COMPACT AVR_FAST
-    src/angle.cpp src/angular_controller.cpp src/avoidance.cpp src/escape.cpp src/fast_log.cpp
+    src/angle.cpp src/angular_controller.cpp src/avoidance.cpp src/fast_log.cpp
     src/formation_error.cpp src/local_motion.cpp src/velocity_controller.cpp src/wall_following.cpp)

@@ -85,7 +85,9 @@ TEST(Params, KeysKeepTheirPublishedOrder) {
                                    "morph_settle",
                                    "trap_needs_no_progress",
                                    "morph_no_return_to_blocked",
-                                   "wf_closing_cap"};
+                                   "wf_closing_cap",
+                                   "common_ll_heading",
+                                   "vc_catch_up"};
   ASSERT_EQ(std::size(published), static_cast<size_t>(ParamId::kCount));
   for (uint8_t i = 0; i < static_cast<uint8_t>(ParamId::kCount); ++i) {
     EXPECT_STREQ(param_info(static_cast<ParamId>(i)).name, published[i]) << "key " << int{i};
