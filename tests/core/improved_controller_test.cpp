@@ -992,106 +992,108 @@ TEST(ImprovedController, WfClosingCapKeepsAWallFollowerOffAConvergingWall) {
   // Reversing, the cap is measured from the back and keeps the sign.
   const Observation behind = testing::observe({obstacle(6.0f, -114.0f)});
   EXPECT_FLOAT_EQ(wall_follow(-10.0f, 300.0f, behind, p).v_mm_s, -slowed.v_mm_s);
-  // Speed sweep with the feed-forward, right-angled triangle at 150 mm/s (23 of 30 trials never rebuilt;
-  // seed 1 without the start jitter): past the course the FL stood at its destination, the robot on FP 1
-  // stood 41 mm from its FP and 55 degrees off the formation's heading (inside R_dzone eq. 6 blends the two
-  // turns to about 0, and 8 mm/s is below the drive's slowest step rate), and the robot on FP 2 stood 200 mm
-  // ahead of and 104 mm beside its FP. Seen in FP 1's heading FP 2's target swung by about 470 mm, and the
-  // mean of the two LLs' estimates lay 45 mm from the robot: it stood there for the rest of the run. Returns
-  // the error the robot on FP 2 measures and, in `true_mm`, its distance from its FP; `wall_in_scan` adds an
-  // obstacle 400 mm to its left (within R_scan, not within R_avoid).
-  float fp2_error_behind_a_skewed_ll_mm(const Params& params, bool wall_in_scan, float* true_mm) {
-    testing::Swarm swarm;
-    swarm.params = params;
-    swarm.shapes.count = 1;
-    swarm.shapes.shapes[0] = shape_right_angled_triangle();
-    const uint8_t ids[] = {1, 2, 3};
-    testing::form_still(&swarm, swarm.shapes.shapes[0], ids, 3, 3);
-    swarm.poses[1] = PlanarPose{swarm.poses[1].x_mm + 29.5, swarm.poses[1].y_mm + 29.4, -0.966};
-    swarm.poses[2] = PlanarPose{swarm.poses[2].x_mm + 199.5, swarm.poses[2].y_mm + 104.3, 0.989};
-    if (wall_in_scan) {
-      swarm.obstacles[0] = testing::PointObstacle{static_cast<float>(swarm.poses[2].x_mm),
-                                                  static_cast<float>(swarm.poses[2].y_mm) + 400.0f};
-      swarm.obstacle_count = 1;
-    }
-    swarm.step();
-    EXPECT_EQ(swarm.outputs[2].fp_index, 2);
-    EXPECT_FALSE(swarm.outputs[2].ll_lost);
-    *true_mm = swarm.true_fp_error_mm(2);
-    return swarm.outputs[2].error.d_error_mm;
-  }
+}
 
-  TEST(ImprovedController, PaperFollowerTakesASkewedLlsSwingForItsFp) {
-    Params p = improved_params();
-    p.common_ll_heading = 0u;
-    float true_mm = 0.0f;
-    const float seen_mm = fp2_error_behind_a_skewed_ll_mm(p, false, &true_mm);
-    EXPECT_GT(true_mm, 200.0f);
-    EXPECT_LT(seen_mm, 0.5f * p.r_dzone_mm);  // "at the FP": it stands
+// Speed sweep with the feed-forward, right-angled triangle at 150 mm/s (23 of 30 trials never rebuilt;
+// seed 1 without the start jitter): past the course the FL stood at its destination, the robot on FP 1
+// stood 41 mm from its FP and 55 degrees off the formation's heading (inside R_dzone eq. 6 blends the two
+// turns to about 0, and 8 mm/s is below the drive's slowest step rate), and the robot on FP 2 stood 200 mm
+// ahead of and 104 mm beside its FP. Seen in FP 1's heading FP 2's target swung by about 470 mm, and the
+// mean of the two LLs' estimates lay 45 mm from the robot: it stood there for the rest of the run. Returns
+// the error the robot on FP 2 measures and, in `true_mm`, its distance from its FP; `wall_in_scan` adds an
+// obstacle 400 mm to its left (within R_scan, not within R_avoid).
+float fp2_error_behind_a_skewed_ll_mm(const Params& params, bool wall_in_scan, float* true_mm) {
+  testing::Swarm swarm;
+  swarm.params = params;
+  swarm.shapes.count = 1;
+  swarm.shapes.shapes[0] = shape_right_angled_triangle();
+  const uint8_t ids[] = {1, 2, 3};
+  testing::form_still(&swarm, swarm.shapes.shapes[0], ids, 3, 3);
+  swarm.poses[1] = PlanarPose{swarm.poses[1].x_mm + 29.5, swarm.poses[1].y_mm + 29.4, -0.966};
+  swarm.poses[2] = PlanarPose{swarm.poses[2].x_mm + 199.5, swarm.poses[2].y_mm + 104.3, 0.989};
+  if (wall_in_scan) {
+    swarm.obstacles[0] = testing::PointObstacle{static_cast<float>(swarm.poses[2].x_mm),
+                                                static_cast<float>(swarm.poses[2].y_mm) + 400.0f};
+    swarm.obstacle_count = 1;
   }
+  swarm.step();
+  EXPECT_EQ(swarm.outputs[2].fp_index, 2);
+  EXPECT_FALSE(swarm.outputs[2].ll_lost);
+  *true_mm = swarm.true_fp_error_mm(2);
+  return swarm.outputs[2].error.d_error_mm;
+}
 
-  TEST(ImprovedController, CommonLlHeadingMeasuresTheFpBehindASkewedLl) {
-    Params p = improved_params();
-    p.common_ll_heading = 1u;
-    float true_mm = 0.0f;
-    const float seen_mm = fp2_error_behind_a_skewed_ll_mm(p, false, &true_mm);
-    // Off by half of FP 1's own 41 mm at most (the mean of an exact estimate and one shifted by it).
-    EXPECT_NEAR(seen_mm, true_mm, 25.0f);
-    EXPECT_GT(seen_mm, p.r_dzone_mm);
-  }
+TEST(ImprovedController, PaperFollowerTakesASkewedLlsSwingForItsFp) {
+  Params p = improved_params();
+  p.common_ll_heading = 0u;
+  float true_mm = 0.0f;
+  const float seen_mm = fp2_error_behind_a_skewed_ll_mm(p, false, &true_mm);
+  EXPECT_GT(true_mm, 200.0f);
+  EXPECT_LT(seen_mm, 0.5f * p.r_dzone_mm);  // "at the FP": it stands
+}
 
-  TEST(ImprovedController, CommonLlHeadingKeepsEachLlsFrameAmongObstacles) {
-    Params p = improved_params();
-    p.common_ll_heading = 1u;
-    float true_mm = 0.0f;
-    const float among_mm = fp2_error_behind_a_skewed_ll_mm(p, true, &true_mm);
-    EXPECT_LT(among_mm, 0.5f * p.r_dzone_mm);
-    p.common_ll_heading = 0u;
-    EXPECT_FLOAT_EQ(among_mm, fp2_error_behind_a_skewed_ll_mm(p, true, &true_mm));
-  }
+TEST(ImprovedController, CommonLlHeadingMeasuresTheFpBehindASkewedLl) {
+  Params p = improved_params();
+  p.common_ll_heading = 1u;
+  float true_mm = 0.0f;
+  const float seen_mm = fp2_error_behind_a_skewed_ll_mm(p, false, &true_mm);
+  // Off by half of FP 1's own 41 mm at most (the mean of an exact estimate and one shifted by it).
+  EXPECT_NEAR(seen_mm, true_mm, 25.0f);
+  EXPECT_GT(seen_mm, p.r_dzone_mm);
+}
 
-  TEST(ImprovedController, VariantsSetEveryOptionAndNothingElse) {
-    Params p = default_params();
-    p.r_avoid_mm = 123.0f;
-    params_set_variant(&p, ControllerVariant::kImproved);
-    EXPECT_FLOAT_EQ(p.r_avoid_mm, 123.0f);
-    EXPECT_EQ(p.avc_when_clear, 1u);
-    EXPECT_EQ(p.escape_at_v_lock, 1u);
-    EXPECT_EQ(p.wf_hold_direction, 1u);
-    EXPECT_EQ(p.scale_ahead_only, 1u);
-    EXPECT_EQ(p.morph_back_to_start, 1u);
-    EXPECT_EQ(p.leader_speed_feed_forward, 0u);  // not in the improved set yet (docs/algorithm.md)
-    EXPECT_EQ(p.vc_sign_hold, 1u);
-    EXPECT_EQ(p.trap_from_motion, 1u);
-    EXPECT_EQ(p.morph_when_blocked, 1u);
-    EXPECT_EQ(p.wf_walls_only, 1u);
-    EXPECT_EQ(p.avoid_ignore_robots_behind, 1u);
-    EXPECT_EQ(p.morph_settle, 1u);
-    EXPECT_EQ(p.trap_needs_no_progress, 1u);
-    EXPECT_EQ(p.morph_no_return_to_blocked, 1u);
-    EXPECT_EQ(p.wf_closing_cap, 1u);
-    EXPECT_EQ(p.common_ll_heading, 1u);
-    EXPECT_EQ(p.vc_catch_up, 0u);  // not in the improved set yet (docs/algorithm.md)
-    params_set_variant(&p, ControllerVariant::kPaper);
-    EXPECT_EQ(p.avc_when_clear + p.escape_at_v_lock + p.wf_hold_direction + p.scale_ahead_only +
-                  p.morph_back_to_start + p.leader_speed_feed_forward + p.vc_sign_hold + p.trap_from_motion +
-                  p.morph_when_blocked + p.wf_walls_only + p.avoid_ignore_robots_behind + p.morph_settle +
-                  p.trap_needs_no_progress + p.morph_no_return_to_blocked + p.wf_closing_cap +
-                  p.common_ll_heading + p.vc_catch_up,
-              0);
-    EXPECT_EQ(params_validate(improved_params()), Status::kOk);
-  }
+TEST(ImprovedController, CommonLlHeadingKeepsEachLlsFrameAmongObstacles) {
+  Params p = improved_params();
+  p.common_ll_heading = 1u;
+  float true_mm = 0.0f;
+  const float among_mm = fp2_error_behind_a_skewed_ll_mm(p, true, &true_mm);
+  EXPECT_LT(among_mm, 0.5f * p.r_dzone_mm);
+  p.common_ll_heading = 0u;
+  EXPECT_FLOAT_EQ(among_mm, fp2_error_behind_a_skewed_ll_mm(p, true, &true_mm));
+}
 
-  TEST(ImprovedController, AnOptionIsOnOrOff) {
-    Params p = default_params();
-    EXPECT_EQ(param_set(&p, ParamId::kAvcWhenClear, 0.5f), Status::kInvalidArgument);
-    EXPECT_EQ(param_set(&p, ParamId::kAvcWhenClear, 2.0f), Status::kInvalidArgument);
-    EXPECT_EQ(p.avc_when_clear, 0u);
-    EXPECT_EQ(param_set(&p, ParamId::kAvcWhenClear, 1.0f), Status::kOk);
-    float value = 0.0f;
-    EXPECT_EQ(param_get(p, ParamId::kAvcWhenClear, &value), Status::kOk);
-    EXPECT_FLOAT_EQ(value, 1.0f);
-  }
+TEST(ImprovedController, VariantsSetEveryOptionAndNothingElse) {
+  Params p = default_params();
+  p.r_avoid_mm = 123.0f;
+  params_set_variant(&p, ControllerVariant::kImproved);
+  EXPECT_FLOAT_EQ(p.r_avoid_mm, 123.0f);
+  EXPECT_EQ(p.avc_when_clear, 1u);
+  EXPECT_EQ(p.escape_at_v_lock, 1u);
+  EXPECT_EQ(p.wf_hold_direction, 1u);
+  EXPECT_EQ(p.scale_ahead_only, 1u);
+  EXPECT_EQ(p.morph_back_to_start, 1u);
+  EXPECT_EQ(p.leader_speed_feed_forward, 0u);  // not in the improved set yet (docs/algorithm.md)
+  EXPECT_EQ(p.vc_sign_hold, 1u);
+  EXPECT_EQ(p.trap_from_motion, 1u);
+  EXPECT_EQ(p.morph_when_blocked, 1u);
+  EXPECT_EQ(p.wf_walls_only, 1u);
+  EXPECT_EQ(p.avoid_ignore_robots_behind, 1u);
+  EXPECT_EQ(p.morph_settle, 1u);
+  EXPECT_EQ(p.trap_needs_no_progress, 1u);
+  EXPECT_EQ(p.morph_no_return_to_blocked, 1u);
+  EXPECT_EQ(p.wf_closing_cap, 1u);
+  EXPECT_EQ(p.common_ll_heading, 1u);
+  EXPECT_EQ(p.vc_catch_up, 0u);  // not in the improved set yet (docs/algorithm.md)
+  params_set_variant(&p, ControllerVariant::kPaper);
+  EXPECT_EQ(p.avc_when_clear + p.escape_at_v_lock + p.wf_hold_direction + p.scale_ahead_only +
+                p.morph_back_to_start + p.leader_speed_feed_forward + p.vc_sign_hold + p.trap_from_motion +
+                p.morph_when_blocked + p.wf_walls_only + p.avoid_ignore_robots_behind + p.morph_settle +
+                p.trap_needs_no_progress + p.morph_no_return_to_blocked + p.wf_closing_cap +
+                p.common_ll_heading + p.vc_catch_up,
+            0);
+  EXPECT_EQ(params_validate(improved_params()), Status::kOk);
+}
+
+TEST(ImprovedController, AnOptionIsOnOrOff) {
+  Params p = default_params();
+  EXPECT_EQ(param_set(&p, ParamId::kAvcWhenClear, 0.5f), Status::kInvalidArgument);
+  EXPECT_EQ(param_set(&p, ParamId::kAvcWhenClear, 2.0f), Status::kInvalidArgument);
+  EXPECT_EQ(p.avc_when_clear, 0u);
+  EXPECT_EQ(param_set(&p, ParamId::kAvcWhenClear, 1.0f), Status::kOk);
+  float value = 0.0f;
+  EXPECT_EQ(param_get(p, ParamId::kAvcWhenClear, &value), Status::kOk);
+  EXPECT_FLOAT_EQ(value, 1.0f);
+}
 
 }  // namespace
 }  // namespace ebug::core
