@@ -1,6 +1,8 @@
 #include "ebug/core/local_motion.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #include "ebug/core/angle.h"
 #include "ebug/core/angular_controller.h"
@@ -21,18 +23,36 @@ constexpr float kHeldReverseMmS = 0.001f;
 // eq. 15 whenever anything is within R_avoid; a follower whose FP is abeam then gets v ~ 0 from eq. 5's
 // cosine and parks where two objects' turn demands cancel. The objects within R_avoid and within
 // Theta_side of alpha: kSomethingInTheWay if any, plus kObstacleInTheWay if one is an obstacle (the
-// robot is then held up on the way to its FP, morph_when_blocked).
+// robot is then held up on the way to its FP, morph_when_blocked), plus kAheadInTheWay if one of them
+// also lies within Theta_side of the heading (the robot drives into it: leader_speed_feed_forward).
 constexpr uint8_t kSomethingInTheWay = 1u;
 constexpr uint8_t kObstacleInTheWay = 2u;
+constexpr uint8_t kAheadInTheWay = 4u;
+
+// a < b for a positive b and any a but NaN, from the IEEE-754 bit patterns compared as signed integers
+// (a negative a is a negative integer): motion_step runs in_the_way_to_fp every step over every object,
+// and an integer compare costs a few AVR cycles against ~50 for a float compare.
+bool below_positive(float a, float positive_b) {
+  int32_t a_bits = 0;
+  int32_t b_bits = 0;
+  memcpy(&a_bits, &a, sizeof a_bits);
+  memcpy(&b_bits, &positive_b, sizeof b_bits);
+  return a_bits < b_bits;
+}
 
 uint8_t in_the_way_to_fp(float alpha_rad, const Observation& obs, const Params& params) {
   uint8_t found = 0;
   for (uint8_t i = 0; i < obs.object_count; ++i) {
     const SensedObject& object = obs.objects[i];
-    if (object.range_mm < params.r_avoid_mm &&
+    if (below_positive(object.range_mm, params.r_avoid_mm) &&
         !(fabsf(wrap_rad(object.bearing_rad - alpha_rad)) > params.theta_side_rad)) {
-      found |= object.kind == ObjectKind::kObstacle ? (kSomethingInTheWay | kObstacleInTheWay)
-                                                    : kSomethingInTheWay;
+      found |= kSomethingInTheWay;
+      if (object.kind == ObjectKind::kObstacle) {
+        found |= kObstacleInTheWay;
+      }
+      if (!(fabsf(object.bearing_rad) > params.theta_side_rad)) {
+        found |= kAheadInTheWay;
+      }
     }
   }
   return found;
@@ -62,8 +82,9 @@ int8_t wall_direction(float v_vc_mm_s, float alpha_rad, int8_t held, const Param
 // closes the error. A follower that has overtaken its FP (e_forward < 0) gets less of it, none at
 // R_dzone or more ahead, so a follower whose LL is slower than the FL does not press on into it.
 float feed_forward_mm_s(float v_leader_mm_s, float e_forward_mm, float beta_rad, const Params& params) {
-  const float ahead_factor = clamp_magnitude(1.0f + e_forward_mm / params.r_dzone_mm, 1.0f);
-  return ahead_factor > 0.0f ? v_leader_mm_s * ahead_factor * cos_rad(beta_rad) : 0.0f;
+  // (0 to 1 by fmaxf / fminf rather than a clamp and a branch: the same values in less AVR flash.)
+  const float ahead_factor = fminf(fmaxf(1.0f + e_forward_mm / params.r_dzone_mm, 0.0f), 1.0f);
+  return v_leader_mm_s * ahead_factor * cos_rad(beta_rad);
 }
 
 }  // namespace
@@ -86,7 +107,15 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
   command.mode = MotionMode::kFormation;
   command.d_error_mm = d_error_mm;
   command.v_vc_mm_s = vc_velocity_mm_s(input.e_forward_mm, alpha_rad, params);
-  if (params.leader_speed_feed_forward != 0u) {
+  // The feed-forward moves the robot with the formation, not into what stands in its way: with anything
+  // within R_avoid both ahead (within Theta_side of the heading) and on the way to the FP (within
+  // Theta_side of alpha) it would press the robot on into that object at the FL's speed. The equilateral
+  // triangle's two followers, kept abreast on their FPs by it, drove into the funnel's converging taper
+  // together and both jammed at the neck's entrance (docs/algorithm.md). Eq. 5 alone then closes the
+  // error, as in the paper, so the robot lags where it is held up; a wall beside it (a follower moving
+  // along the taper) leaves the feed-forward, or it falls behind a fast FL.
+  const uint8_t in_the_way = in_the_way_to_fp(alpha_rad, obs, params);  // (one call site: AVR flash)
+  if (params.leader_speed_feed_forward != 0u && (in_the_way & kAheadInTheWay) == 0u) {
     command.v_vc_mm_s += feed_forward_mm_s(input.v_feed_forward_mm_s, input.e_forward_mm, beta_rad, params);
   }
   // Improved (vc_sign_hold): with the FP near abeam eq. 5's cosine changes sign with every small change
@@ -109,7 +138,7 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
   // object within R_avoid, and eqs. 9-12 scale the VC (unchanged when nothing blocks).
   const AvoidanceResult avoidance = avoid_obstacles(command.v_vc_mm_s, obs, params);
   command.object_in_avoid = avoidance.active;
-  const uint8_t in_the_way = avoidance.active ? in_the_way_to_fp(alpha_rad, obs, params) : 0u;
+  // (in_the_way counts objects within R_avoid only: with an obstacle among them avoidance is active.)
   command.fp_blocked = (in_the_way & kObstacleInTheWay) != 0u;
   if (avoidance.active) {
     v_mm_s = avoidance.v_final_mm_s;

@@ -541,6 +541,68 @@ TEST(ImprovedController, VcCatchUpLeavesTheFeedForwardsSpeedAlone) {
   EXPECT_NEAR(motion_step(in, &alone, p).v_mm_s, p.v_max_mm_s * 300.0f / 360.0f, 1.0f);
 }
 
+// The feed-forward presses a follower on only where nothing blocks: the speed commanded with it and
+// without it (eq. 5 alone) in one scene; the follower stands as given, its FP at (e_forward, e_normal)
+// in the formation frame, the formation heading `formation_bearing_deg` off its own heading.
+float with_and_without_feed_forward_mm_s(Params p, float e_forward_mm, float e_normal_mm,
+                                         float formation_bearing_deg, float fl_mm_s, const Observation& obs,
+                                         float* without_mm_s) {
+  float v_mm_s[2] = {0.0f, 0.0f};
+  for (uint8_t feed_forward = 0; feed_forward < 2; ++feed_forward) {
+    p.leader_speed_feed_forward = feed_forward;
+    const MotionInput in{
+        0,    e_forward_mm, e_normal_mm, formation_frame_heading_rad(deg_to_rad(formation_bearing_deg)),
+        &obs, fl_mm_s,      false,       0.0f};
+    MotionState state{};
+    motion_init(&state);
+    v_mm_s[feed_forward] = motion_step(in, &state, p).v_mm_s;
+  }
+  *without_mm_s = v_mm_s[0];
+  return v_mm_s[1];
+}
+
+// Sweep with the feed-forward, equilateral triangle, default setting, seed 16 (robot 2 at 11.0 s): on its
+// FP (17 mm ahead, 8 mm to its right), in the funnel's lower taper, 82 mm from it at -52 degrees: ahead
+// (within Theta_side of the heading) and within Theta_side of the FP's bearing (-23 degrees). The
+// feed-forward pressed it on at the FL's 70 mm/s (eq. 12 barely slows at 82 mm), abreast of robot 1 on the
+// other wall, into the converging taper, until both jammed at the neck's entrance and robot 1 lost the FL
+// (a break at 21.1 s). With something ahead on the way to the FP it gets eq. 5 alone, the paper's command.
+TEST(ImprovedController, LeaderSpeedFeedForwardDoesNotPressIntoWhatIsAheadOnTheWay) {
+  const Params p = improved_params();
+  float paper_mm_s = 0.0f;
+  const Observation taper = testing::observe({obstacle(82.0f, -52.0f)});
+  const float in_taper_mm_s =
+      with_and_without_feed_forward_mm_s(p, 17.5f, -7.5f, 0.0f, 70.0f, taper, &paper_mm_s);
+  EXPECT_FLOAT_EQ(in_taper_mm_s, paper_mm_s);
+  EXPECT_GT(paper_mm_s, 20.0f);  // eq. 5 still drives it on (30 log10(20) cos(-23 deg) = 35 mm/s)
+  // Robot 1 abreast and 60 mm off, near the FP's bearing: the same.
+  const Observation robot =
+      testing::observe({SensedObject{ObjectKind::kRobot, 1, 60.0f, deg_to_rad(-10.0f), 0.0f}});
+  const float by_robot_mm_s =
+      with_and_without_feed_forward_mm_s(p, 17.5f, -7.5f, 0.0f, 70.0f, robot, &paper_mm_s);
+  EXPECT_FLOAT_EQ(by_robot_mm_s, paper_mm_s);
+  // In the open it moves with the formation.
+  Observation open;
+  observation_clear(&open, 0);
+  const float open_mm_s = with_and_without_feed_forward_mm_s(p, 17.5f, -7.5f, 0.0f, 70.0f, open, &paper_mm_s);
+  EXPECT_GT(open_mm_s, paper_mm_s + 0.9f * 70.0f);
+}
+
+// Sweep with the feed-forward, right-angled triangle, 150 mm/s, seed 2 (robot 1 at 5.0 s): its FP beside
+// the FL lies beyond the lower taper (303 mm ahead, 56 mm to the right, 48 degrees right of its heading);
+// the taper runs beside it, 49 mm off at -90 degrees, within Theta_side of the FP's bearing but not ahead.
+// Without the feed-forward there (eq. 5 alone, about 50 mm/s along the wall) the FL drew away at
+// 150 mm/s and robot 1 lost it at 8.8 s; moving along a wall is not pressing into it.
+TEST(ImprovedController, LeaderSpeedFeedForwardStaysAlongAWallBeside) {
+  const Params p = improved_params();
+  float paper_mm_s = 0.0f;
+  const Observation wall = testing::observe({obstacle(49.0f, -90.0f)});
+  // The feed-forward along the formation heading: 150 cos(37 degrees) = 120 mm/s on top of eq. 5.
+  const float along_mm_s =
+      with_and_without_feed_forward_mm_s(p, 303.0f, -56.0f, -37.0f, 150.0f, wall, &paper_mm_s);
+  EXPECT_GT(along_mm_s, paper_mm_s + 0.75f * 150.0f);
+}
+
 TEST(ImprovedController, LeaderSpeedIsTakenFromTheFlOnlyAndAgesOut) {
   Params p = default_params();
   p.leader_speed_feed_forward = 1u;

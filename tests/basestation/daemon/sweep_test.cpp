@@ -521,6 +521,31 @@ TEST(SweepOptions, AVariantIsTheOtherControllerWhenItsOptionsMatch) {
   EXPECT_EQ(as(paper_improved_set, improved_row), trial_csv_row(improved_row));
 }
 
+// docs/algorithm.md, leader_speed_feed_forward: sweep trials with the feed-forward that broke before it
+// stopped pressing a follower into what is ahead on the way to its FP. The equilateral triangle at the
+// default setting, seeds 16 and 21: its two followers, abreast on their FPs, drove into the converging
+// taper together and jammed at the neck's entrance until one lost the FL (at 21.1 and 25.9 s). And the
+// right-angled triangle at 150 mm/s, seed 2, which broke at 8.8 s when the feed-forward was dropped for
+// any object on the way to the FP, the taper beside its follower included. Each completes cleanly now.
+TEST(SweepScenes, FeedForwardTrialsThatJammedAtTheNeckComplete) {
+  SweepSpec spec;
+  spec.controllers = {core::ControllerVariant::kImproved};
+  spec.options = {SweepOption{core::ParamId::kLeaderSpeedFeedForward, true}};
+  const TrialKey scenes[] = {
+      {SeriesKey{Experiment::kNoise, core::ControllerVariant::kImproved, core::ShapeKind::kWedge}, 0, 15},
+      {SeriesKey{Experiment::kNoise, core::ControllerVariant::kImproved, core::ShapeKind::kWedge}, 0, 20},
+      {SeriesKey{Experiment::kSpeed, core::ControllerVariant::kImproved, core::ShapeKind::kColumnOfPairs}, 4,
+       1}};
+  for (const TrialKey& key : scenes) {
+    const TrialResult result = run_trial(spec, key);
+    std::ostringstream scene;
+    scene << experiment_name(key.series.experiment) << " " << result.value << ", seed " << result.seed;
+    EXPECT_TRUE(result.completed) << scene.str();
+    EXPECT_EQ(result.breaks, 0) << scene.str();
+    EXPECT_EQ(result.collisions_robot_obstacle + result.collisions_robot_robot, 0) << scene.str();
+  }
+}
+
 TEST(SweepOptions, RowsSummaryAndPlotsNameTheOptions) {
   const std::string a = option_name(table_options()[0]);
   const std::string b = option_name(table_options()[1]);
