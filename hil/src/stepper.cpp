@@ -92,10 +92,18 @@ void SimulatedStepper::pulse(uint64_t tick, bool forward) {
     lag_full_steps_ = 0.0;
   } else if (in_sync_) {
     // The rotor's speed moves towards the pulse rate as fast as its torque allows; the lag it
-    // builds up meanwhile is what finally makes it slip.
-    const double max_change = max_accel_full_steps_s2_ * interval_s;
+    // builds up meanwhile is what finally makes it slip. The lag is also what pulls the rotor on: a
+    // lagging rotor is driven past the pulse rate until the lag is gone, so it does not carry the
+    // lag of one rate step into the next. Its speed aims at the pulse rate plus the fastest excess
+    // it can still shed at full torque by the time the lag reaches 0, sqrt(2 a |lag|) (no overshoot:
+    // resonance is not modelled).
+    const double max_accel = max_accel_full_steps_s2_;
+    const double max_change = max_accel * interval_s;
     const double previous_speed = rotor_speed_full_steps_s_;
-    rotor_speed_full_steps_s_ += std::clamp(velocity_full_steps_s - previous_speed, -max_change, max_change);
+    const double recovery_full_steps_s =
+        std::copysign(std::sqrt(2.0 * max_accel * std::abs(lag_full_steps_)), lag_full_steps_);
+    rotor_speed_full_steps_s_ +=
+        std::clamp(velocity_full_steps_s + recovery_full_steps_s - previous_speed, -max_change, max_change);
     lag_full_steps_ += step_full_steps - 0.5 * (previous_speed + rotor_speed_full_steps_s_) * interval_s;
     if (rate_full_steps_s > pull_out_full_steps_s_ ||
         std::abs(lag_full_steps_) > settings_.stall_lag_full_steps) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 namespace ebug::hil {
 namespace {
@@ -98,6 +99,30 @@ TEST(SimulatedStepper, StallsWhenAskedToAccelerateTooFast) {
   EXPECT_GT(stepper.lost_pulses(), 900u);
   // It moved a little (less than the stall lag plus a pulse) before it slipped.
   EXPECT_LE(stepper.rotor_units(), 3 * SimulatedStepper::kRotorUnitsPerFullStep);
+}
+
+// Rate steps of `step_hz` every 50 ms from 1000 Hz up to 9000 Hz and back down (1/16 step), as stock
+// mode's base station sends them (one packet a period, the firmware's 20 kHz/s ramp per period:
+// 1000 Hz); returns the stall count.
+uint64_t stalls_on_a_staircase(double step_hz) {
+  SimulatedStepper stepper(settings(), 1);
+  stepper.set_enabled(true);
+  PulseTrain train{stepper};
+  std::vector<double> rates_hz;
+  for (double hz = 1000.0; hz < 9000.0; hz += step_hz) rates_hz.push_back(hz);
+  for (double hz = 9000.0; hz >= 1000.0; hz -= step_hz) rates_hz.push_back(hz);
+  for (const double hz : rates_hz) train.run(hz, hz, 0.0, static_cast<int>(hz * 0.05));
+  return stepper.stall_count();
+}
+
+// Stock mode's funnel triangle with vc_catch_up: each 1000 Hz step (62.5 full steps/s) leaves the rotor
+// 62.5^2 / (2 * 5000) = 0.39 full steps behind while it speeds up, and the field's pull on a lagging
+// rotor takes it past the pulse rate until the lag is gone. Without that recovery the lags of the
+// steps added up and the rotor slipped at the sixth step, far below the pull-out rate. A step whose
+// own lag exceeds the stall lag still stalls: 2500 Hz (156 full steps/s) leaves 2.4 full steps.
+TEST(SimulatedStepper, RecoversTheLagOfEachRateStepBeforeTheNext) {
+  EXPECT_EQ(stalls_on_a_staircase(1000.0), 0u);
+  EXPECT_EQ(stalls_on_a_staircase(2500.0), 1u);
 }
 
 TEST(SimulatedStepper, RecoversOnceTheRateFallsBelowPullIn) {
