@@ -8,6 +8,9 @@ ebug_portable_library(ebug_core
   # which keeps its own prologues: motion_step's cycle budget (tests/avr/core.cmake) is nearly spent.
   # escape.cpp is compact although motion_step calls it every step: it saves 328 B of flash for about
   # 55 cycles of the step in the taper (motion bench segment 4) and 85 of the escaping step (segment 8).
+  # velocity_controller.cpp and wall_following.cpp too: they pay for vc_catch_up's stopping cap
+  # (local_motion.cpp, ~110 B); with it and the catch-up on, the step in the taper (motion bench
+  # segment 4) takes 61 cycles more, 30,911.
   AVR_COMPACT AVR_FAST
     src/angle.cpp src/angular_controller.cpp src/avoidance.cpp src/fast_log.cpp
-    src/formation_error.cpp src/local_motion.cpp src/velocity_controller.cpp src/wall_following.cpp)
+    src/formation_error.cpp src/local_motion.cpp)

@@ -52,8 +52,6 @@ void params_set_variant(Params* params, ControllerVariant variant) {
   // Not (yet) in the improved set: on the default course it removes eq. 5's lag, but with it the
   // triangles break or collide at narrower gaps and under noise (docs/algorithm.md).
   params->leader_speed_feed_forward = 0u;
-  // Not (yet) either: the stock-firmware SIL loses steps with it (docs/algorithm.md, vc_catch_up).
-  params->vc_catch_up = 0u;
 }
 
 Params improved_params() {

@@ -541,6 +541,73 @@ TEST(ImprovedController, VcCatchUpLeavesTheFeedForwardsSpeedAlone) {
   EXPECT_NEAR(motion_step(in, &alone, p).v_mm_s, p.v_max_mm_s * 300.0f / 360.0f, 1.0f);
 }
 
+// The closest `obstacle` ever gets to the body edge (mm, below 0: contact) when a follower catching up at
+// `start_mm_s` meets it `start_mm` ahead, `bearing_deg` off its heading, its FP 330 mm beyond (the noise
+// sweep's scene: right triangle, eta 0.35, seed 28, the follower on FP 2 after a morph, 250 mm/s towards
+// the funnel's taper). The drive as the eBug's: each command acts from the next period, and the wheels
+// change speed by at most the firmware's 20 kHz/s ramp (785 mm/s^2 with 40 mm wheels, 3200 steps a turn).
+float closest_approach_mm(const Params& params, float start_mm, float bearing_deg, float start_mm_s) {
+  constexpr float kPeriodS = 0.05f;
+  constexpr float kRampMmS2 = 20000.0f * 40.0f * kPi / 3200.0f;
+  MotionState state{};
+  motion_init(&state);
+  float range_mm = start_mm;
+  float closest_mm = range_mm;
+  float v_mm_s = start_mm_s;
+  float commanded_mm_s = start_mm_s;
+  for (uint32_t step = 0; step < 100; ++step) {
+    const Observation obs = testing::observe({obstacle(range_mm, bearing_deg)});
+    const MotionInput in{step * 50u, 330.0f, 0.0f,  formation_frame_heading_rad(0.0f),
+                         &obs,       0.0f,   false, 0.0f};
+    const float next_mm_s = motion_step(in, &state, params).v_mm_s;
+    const float change_mm_s = commanded_mm_s - v_mm_s;
+    const float max_change_mm_s = kRampMmS2 * kPeriodS;
+    const float new_v_mm_s =
+        v_mm_s + (change_mm_s > max_change_mm_s
+                      ? max_change_mm_s
+                      : (change_mm_s < -max_change_mm_s ? -max_change_mm_s : change_mm_s));
+    range_mm -= 0.5f * (v_mm_s + new_v_mm_s) * kPeriodS * cosf(deg_to_rad(bearing_deg));
+    v_mm_s = new_v_mm_s;
+    commanded_mm_s = next_mm_s;
+    closest_mm = fminf(closest_mm, range_mm);
+  }
+  return closest_mm;
+}
+
+// vc_catch_up: eqs. 9-12 alone slowed the catching-up follower too late to stop from its speed (it met
+// the taper at 100 mm/s, stopped); with an object in the way its closing speed is held to
+// v_max * d / R_avoid (with 90 degrees - |bearing| for the cosine), a wall abeam does not slow it.
+TEST(ImprovedController, VcCatchUpStopsShortOfAnObjectInTheWay) {
+  Params p = improved_params();
+  p.vc_catch_up = 1u;
+  for (const float bearing_deg : {0.0f, -20.0f, -40.0f}) {
+    EXPECT_GT(closest_approach_mm(p, p.r_avoid_mm, bearing_deg, 250.0f), 0.0f) << bearing_deg;
+  }
+  // The cap itself, 40 mm from a wall 30 degrees to the right: 300 * 40 / (100 * 60 degrees in rad),
+  // 115 mm/s, where eq. 12 gives 240.
+  const Observation obs = testing::observe({obstacle(40.0f, -30.0f)});
+  const MotionInput in{0, 330.0f, 0.0f, formation_frame_heading_rad(0.0f), &obs, 0.0f, false, 0.0f};
+  MotionState state{};
+  motion_init(&state);
+  EXPECT_NEAR(motion_step(in, &state, p).v_mm_s, p.v_max_mm_s * 40.0f / (p.r_avoid_mm * deg_to_rad(60.0f)),
+              0.5f);
+  // A wall 85 degrees off, beside the robot (the neck's): not closed in on, eq. 12's 250 mm/s stays.
+  const Observation beside = testing::observe({obstacle(40.0f, -85.0f)});
+  const MotionInput in_neck{0, 330.0f, 0.0f, formation_frame_heading_rad(0.0f), &beside, 0.0f, false, 0.0f};
+  MotionState neck{};
+  motion_init(&neck);
+  EXPECT_GT(motion_step(in_neck, &neck, p).v_mm_s, 240.0f);
+  // Without the feed-forward only: with it the catch-up and its cap do nothing (the feed-forward's own).
+  p.leader_speed_feed_forward = 1u;
+  MotionState with_ff{};
+  motion_init(&with_ff);
+  const float ff_mm_s = motion_step(in, &with_ff, p).v_mm_s;
+  p.vc_catch_up = 0u;
+  MotionState without{};
+  motion_init(&without);
+  EXPECT_FLOAT_EQ(ff_mm_s, motion_step(in, &without, p).v_mm_s);
+}
+
 TEST(ImprovedController, LeaderSpeedIsTakenFromTheFlOnlyAndAgesOut) {
   Params p = default_params();
   p.leader_speed_feed_forward = 1u;
@@ -1073,7 +1140,7 @@ TEST(ImprovedController, VariantsSetEveryOptionAndNothingElse) {
   EXPECT_EQ(p.morph_no_return_to_blocked, 1u);
   EXPECT_EQ(p.wf_closing_cap, 1u);
   EXPECT_EQ(p.common_ll_heading, 1u);
-  EXPECT_EQ(p.vc_catch_up, 0u);  // not in the improved set yet (docs/algorithm.md)
+  EXPECT_EQ(p.vc_catch_up, 1u);
   params_set_variant(&p, ControllerVariant::kPaper);
   EXPECT_EQ(p.avc_when_clear + p.escape_at_v_lock + p.wf_hold_direction + p.scale_ahead_only +
                 p.morph_back_to_start + p.leader_speed_feed_forward + p.vc_sign_hold + p.trap_from_motion +

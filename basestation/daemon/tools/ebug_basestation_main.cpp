@@ -315,8 +315,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"offboard", "onboard", "stock"}));
   app.add_option("--controller", options.controller,
                  "the formation controller: paper (the equations as published, Table I) or improved (the "
-                 "options of docs/algorithm.md on but leader_speed_feed_forward and vc_catch_up; sets them "
-                 "over the config's "
+                 "options of docs/algorithm.md on but leader_speed_feed_forward; sets them over the config's "
                  "[params]); default improved "
                  "or the config's [run] controller")
       ->check(CLI::IsMember({"paper", "improved"}));

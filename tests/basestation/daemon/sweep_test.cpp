@@ -781,5 +781,23 @@ TEST(SweepCli, KilledMidRunResumesWithoutRedoingTrials) {
   fs::remove(out);
 }
 
+// The noise sweep's scene of vc_catch_up's cap (improved_controller_test.cpp,
+// VcCatchUpStopsShortOfAnObjectInTheWay): right triangle, eta 0.35, seed 28. After a morph the follower
+// on FP 2 caught up at 250 mm/s towards the funnel's taper and touched it, stopped at 100 mm/s; with
+// the speed held to v_max * d / R_avoid near an object in the way it completes without a contact.
+TEST(SweepTrials, ACatchingUpFollowerStopsShortOfTheTaper) {
+  SweepSpec spec;
+  spec.controllers = {core::ControllerVariant::kImproved};
+  const TrialKey key{
+      SeriesKey{Experiment::kNoise, core::ControllerVariant::kImproved, core::ShapeKind::kColumnOfPairs}, 7,
+      27};
+  ASSERT_DOUBLE_EQ(trial_config(spec, key).arena.scan.eta, 0.35);
+  ASSERT_EQ(trial_config(spec, key).params.vc_catch_up, 1u);
+  const TrialResult result = run_trial(spec, key);
+  EXPECT_EQ(result.collisions_robot_obstacle, 0);
+  EXPECT_EQ(result.collisions_robot_robot, 0);
+  EXPECT_TRUE(result.completed);
+}
+
 }  // namespace
 }  // namespace ebug::basestation::daemon

@@ -21,7 +21,7 @@ namespace core {
 // the EEPROM, so rows are only ever appended. Kind F is a float, Ms a uint32_t of milliseconds
 // (read and set as a float, exact up to 2^24), B an on/off option (a uint8_t, read and set as 0 or 1;
 // any other value is refused). The B rows are the options of the improved controller: default_params()
-// has them all off (the paper's equations, Table I), improved_params() all but two on (docs/algorithm.md,
+// has them all off (the paper's equations, Table I), improved_params() all but one on (docs/algorithm.md,
 // "The improved controller"). The range rejects values that make an equation
 // meaningless (division by zero, a negative radius), not values that are merely unusual; defaults
 // are Table I of the paper and the documented choices for what it leaves open (docs/algorithm.md).
@@ -111,12 +111,11 @@ struct Params {
 Params default_params();
 
 // The two controllers of one core (docs/algorithm.md): `kPaper` is the equations as published, `kImproved`
-// (the default of the tools) turns on the options of the table (the B rows) but leader_speed_feed_forward and
-// vc_catch_up.
+// (the default of the tools) turns on the options of the table (the B rows) but leader_speed_feed_forward.
 enum class ControllerVariant : uint8_t { kPaper = 0, kImproved = 1 };
 
-// Sets every option (B row) of `params` on for kImproved, except leader_speed_feed_forward and vc_catch_up
-// (not robust yet: docs/algorithm.md), off for kPaper; the other rows are untouched.
+// Sets every option (B row) of `params` on for kImproved, except leader_speed_feed_forward (not robust yet:
+// docs/algorithm.md), off for kPaper; the other rows are untouched.
 void params_set_variant(Params* params, ControllerVariant variant);
 
 // default_params() with the options of kImproved on.
