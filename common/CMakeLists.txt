@@ -8,6 +8,11 @@ ebug_portable_library(ebug_core
   # which keeps its own prologues: motion_step's cycle budget (tests/avr/core.cmake) is nearly spent.
   # escape.cpp is compact although motion_step calls it every step: it saves 328 B of flash for about
   # 55 cycles of the step in the taper (motion bench segment 4) and 85 of the escaping step (segment 8).
+  # velocity_controller.cpp and wall_following.cpp too: they pay for vc_catch_up's stopping cap
+  # (local_motion.cpp, ~110 B); with it and the catch-up on, the step in the taper (motion bench
+  # segment 4) takes 61 cycles more, 30,911. formation_error.cpp too, once the feed-forward's
+  # in_the_way_to_fp test and the catch-up's cap were both in: 142 B for about 80 cycles of the formation
+  # bench's follower step (31,767 of its 32,000 at most).
   AVR_COMPACT AVR_FAST
     src/angle.cpp src/angular_controller.cpp src/avoidance.cpp src/fast_log.cpp
-    src/formation_error.cpp src/local_motion.cpp src/velocity_controller.cpp src/wall_following.cpp)
+    src/local_motion.cpp)
