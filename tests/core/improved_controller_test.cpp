@@ -548,6 +548,7 @@ float with_and_without_feed_forward_mm_s(Params p, float e_forward_mm, float e_n
                                          float formation_bearing_deg, float fl_mm_s, const Observation& obs,
                                          float* without_mm_s) {
   float v_mm_s[2] = {0.0f, 0.0f};
+  p.vc_catch_up = 0u;  // "without" is eq. 5 alone (the catch-up acts only without the feed-forward)
   for (uint8_t feed_forward = 0; feed_forward < 2; ++feed_forward) {
     p.leader_speed_feed_forward = feed_forward;
     const MotionInput in{
