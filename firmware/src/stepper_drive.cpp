@@ -34,14 +34,7 @@ void program(const Hal& hal, Wheel wheel, WheelDrive* w, uint16_t period_ticks, 
   }
 }
 
-void ramp_and_integrate(WheelDrive* w, int32_t accel_step_mhz, uint32_t dt_ms) {
-  if (w->target_mhz > w->ramp_mhz) {
-    w->ramp_mhz =
-        (w->target_mhz - w->ramp_mhz > accel_step_mhz) ? w->ramp_mhz + accel_step_mhz : w->target_mhz;
-  } else if (w->target_mhz < w->ramp_mhz) {
-    w->ramp_mhz =
-        (w->ramp_mhz - w->target_mhz > accel_step_mhz) ? w->ramp_mhz - accel_step_mhz : w->target_mhz;
-  }
+void integrate(WheelDrive* w, uint32_t dt_ms) {
   // Carry whole steps out by subtraction: at most a few per millisecond, and 32-bit division is
   // the most expensive thing an AVR does here.
   int32_t total = w->commanded_micro + w->ramp_mhz * static_cast<int32_t>(dt_ms);
@@ -82,6 +75,29 @@ uint16_t period_for(uint32_t timer_hz, int32_t rate_mhz) {
 }
 
 }  // namespace
+
+void ramp_wheel_pair(int32_t rates[2], const int32_t targets[2], int32_t max_change) {
+  // Twice the forward speed, now and wanted. While it must fall in magnitude, a change of this sign
+  // would speed the robot up: that wheel holds its rate until the other has braked the common part.
+  const int32_t sum = rates[0] + rates[1];
+  const int32_t target_sum = targets[0] + targets[1];
+  const int32_t speeding_up = (sum > 0 && target_sum < sum) ? 1 : ((sum < 0 && target_sum > sum) ? -1 : 0);
+  // And the braking wheel takes the common part to its target, not past it (the hold would then flip
+  // from wheel to wheel every step, each ramping at half the limit).
+  int32_t room = target_sum - sum;
+  for (uint8_t i = 0; i < 2; ++i) {
+    int32_t change = clamp_i32(targets[i] - rates[i], -max_change, max_change);
+    if (speeding_up != 0) {
+      if ((speeding_up > 0 && change > 0) || (speeding_up < 0 && change < 0)) {
+        change = 0;
+      } else if (room > 0 ? change > room : change < room) {
+        change = room;
+      }
+      room -= change;
+    }
+    rates[i] += change;
+  }
+}
 
 StepperLimits default_stepper_limits() {
   StepperLimits limits;
@@ -153,15 +169,21 @@ void stepper_set_target(StepperDrive* drive, Wheel wheel, float step_hz) {
 void stepper_update(StepperDrive* drive, uint32_t dt_ms) {
   if (!drive->enabled) return;
   const Hal& hal = *drive->hal;
+  uint32_t left_ms = dt_ms;
+  while (left_ms > 0) {
+    const uint32_t slice_ms = left_ms > kMaxSliceMs ? kMaxSliceMs : left_ms;
+    const int32_t accel_step_mhz = static_cast<int32_t>(drive->limits.accel_step_hz_per_s * slice_ms);
+    int32_t rates[kWheelCount] = {drive->wheels[0].ramp_mhz, drive->wheels[1].ramp_mhz};
+    const int32_t targets[kWheelCount] = {drive->wheels[0].target_mhz, drive->wheels[1].target_mhz};
+    ramp_wheel_pair(rates, targets, accel_step_mhz);
+    for (uint8_t i = 0; i < kWheelCount; ++i) {
+      drive->wheels[i].ramp_mhz = rates[i];
+      integrate(&drive->wheels[i], slice_ms);
+    }
+    left_ms -= slice_ms;
+  }
   for (uint8_t i = 0; i < kWheelCount; ++i) {
     WheelDrive& w = drive->wheels[i];
-    uint32_t left_ms = dt_ms;
-    while (left_ms > 0) {
-      const uint32_t slice_ms = left_ms > kMaxSliceMs ? kMaxSliceMs : left_ms;
-      const int32_t accel_step_mhz = static_cast<int32_t>(drive->limits.accel_step_hz_per_s * slice_ms);
-      ramp_and_integrate(&w, accel_step_mhz, slice_ms);
-      left_ms -= slice_ms;
-    }
     const Wheel wheel = static_cast<Wheel>(i);
     w.counted_steps = hal.stepper_steps(hal.context, wheel);
     const int32_t rate_mhz = pulse_rate_mhz(w, drive->limits);

@@ -104,11 +104,15 @@ TEST_F(StepperDriveTest, CountedStepsDoNotDriftFromCommanded) {
   stepper_set_target(&drive_, Wheel::kRight, 0.0f);
   settle();
   ASSERT_TRUE(stepper_at_rest(drive_));
-  // Ramp up and down take 3333/20000 s each and add half their duration: the analytic integral.
-  const double left = 3333.0 * 30.0;
+  // Ramp up and down take 3333/20000 s each and add half their duration: the analytic integral. The
+  // stop brakes the robot's common (backward) motion first: the left wheel holds 3333 Hz until the right
+  // has slowed from 7777 to 3333 Hz (4444/20000 s), then both ramp down (ramp_wheel_pair).
+  const double left = 3333.0 * 30.0 + 3333.0 * 4444.0 / 20000.0;
   const double right = -7777.0 * 30.0;
-  EXPECT_NEAR(steps(Wheel::kLeft), left, 2.0);
-  EXPECT_NEAR(steps(Wheel::kRight), right, 2.0);
+  // Within 4 steps: where the braking wheel meets the held one, its 1 ms slice changes by less than the
+  // limit, which shifts the rest of its 1 ms ramp by up to 20 Hz (3 steps over its 0.17 s).
+  EXPECT_NEAR(steps(Wheel::kLeft), left, 4.0);
+  EXPECT_NEAR(steps(Wheel::kRight), right, 4.0);
   EXPECT_EQ(steps(Wheel::kLeft), wheel(Wheel::kLeft).commanded_steps);
   EXPECT_EQ(steps(Wheel::kRight), wheel(Wheel::kRight).commanded_steps);
 }
@@ -165,6 +169,54 @@ TEST_F(StepperDriveTest, LongUpdateIntervalIsIntegratedExactly) {
   stepper_update(&drive_, 1000);
   EXPECT_FLOAT_EQ(stepper_rate_hz(drive_, Wheel::kLeft), 1000.0f);
   EXPECT_EQ(wheel(Wheel::kLeft).commanded_steps, 1000);
+}
+
+// The noise sweep's contacts (eta 0.7 and 1.0): a robot rolling forward is commanded to stand still
+// but turn, the turn's sign flipping with the noisy ranges every 50 ms period. Each wheel ramping on its
+// own moved them by +-the limit in turn, so their common part, the forward speed, never fell and the
+// robot rolled into the wall. Now the wheel that would speed it up holds: it falls at half the limit.
+TEST_F(StepperDriveTest, AFlippingTurnDemandDoesNotKeepTheRobotRolling) {
+  stepper_set_target(&drive_, Wheel::kLeft, 2000.0f);
+  stepper_set_target(&drive_, Wheel::kRight, 2000.0f);
+  run_ms(500);
+  ASSERT_EQ(wheel(Wheel::kLeft).ramp_mhz, 2'000'000);
+  for (int period = 0; period < 5; ++period) {
+    const float turn_hz = period % 2 == 0 ? 3000.0f : -3000.0f;
+    stepper_set_target(&drive_, Wheel::kLeft, turn_hz);
+    stepper_set_target(&drive_, Wheel::kRight, -turn_hz);
+    run_ms(50);
+  }
+  // One wheel at a time at 20 kHz/s: 4 periods take the common 2000 Hz to rest; the fifth turns.
+  EXPECT_EQ(wheel(Wheel::kLeft).ramp_mhz + wheel(Wheel::kRight).ramp_mhz, 0);
+  EXPECT_NE(wheel(Wheel::kLeft).ramp_mhz, 0) << "the turn is served once the robot has stopped";
+}
+
+TEST(RampWheelPair, EachWheelRampsOnItsOwnUnlessTheForwardSpeedFalls) {
+  // Accelerating: each wheel by the limit towards its own target, the slower wheel's target kept.
+  int32_t rates[2] = {0, 0};
+  const int32_t accelerate[2] = {500, 30};
+  ramp_wheel_pair(rates, accelerate, 100);
+  EXPECT_EQ(rates[0], 100);
+  EXPECT_EQ(rates[1], 30);
+  // Braking with a turn: both wheels slow by the limit together, the turn waits.
+  int32_t rolling[2] = {1000, 1000};
+  const int32_t spin[2] = {800, -800};
+  ramp_wheel_pair(rolling, spin, 100);
+  EXPECT_EQ(rolling[0], 900);
+  EXPECT_EQ(rolling[1], 900);
+  // Within reach: exactly the targets, backwards too.
+  int32_t near[2] = {-90, -60};
+  const int32_t stop[2] = {0, 0};
+  ramp_wheel_pair(near, stop, 100);
+  EXPECT_EQ(near[0], 0);
+  EXPECT_EQ(near[1], 0);
+  // A wheel that would speed the robot up holds; the other brakes and turns it.
+  int32_t slow[2] = {50, 50};
+  const int32_t turn[2] = {400, -400};
+  ramp_wheel_pair(slow, turn, 100);
+  EXPECT_EQ(slow[0] + slow[1], 0);
+  EXPECT_EQ(slow[0], 50);
+  EXPECT_EQ(slow[1], -50);
 }
 
 TEST(StepperLimits, Validation) {

@@ -35,8 +35,7 @@ StockCommands::StockCommands(const core::DriveGeometry& geometry, uint32_t contr
           1, uint64_t{firmware::default_stepper_limits().accel_step_hz_per_s} * control_period_ms / 1000u))),
       robots_(robots) {}
 
-int32_t StockCommands::ramped(int32_t current, int32_t target) const {
-  int32_t next = current + std::clamp(target - current, -max_change_hz_, max_change_hz_);
+int32_t StockCommands::ramped(int32_t current, int32_t next, int32_t target) const {
   // A reversal goes through a period at rest: the stock firmware would flip DIR at speed.
   if (current != 0 && sign(next) == -sign(current)) next = 0;
   const int32_t min_hz = geometry_.min_step_rate_hz;
@@ -53,7 +52,10 @@ std::vector<uint8_t> StockCommands::drive(size_t index, float v_mm_s, float omeg
   // After a TTL without a packet the robot's last run has ended: its wheels start from rest.
   if (!robot.sent_ms || now_ms - *robot.sent_ms >= ttl_ms_) robot.rate_hz = {0, 0};
   const std::array<int32_t, 2> target = {wheels.left_steps_s, wheels.right_steps_s};
-  for (size_t w = 0; w < 2; ++w) robot.rate_hz[w] = ramped(robot.rate_hz[w], target[w]);
+  // The firmware's ramp rule (both wheels together), applied once per period.
+  std::array<int32_t, 2> next = robot.rate_hz;
+  firmware::ramp_wheel_pair(next.data(), target.data(), max_change_hz_);
+  for (size_t w = 0; w < 2; ++w) robot.rate_hz[w] = ramped(robot.rate_hz[w], next[w], target[w]);
   if (robot.rate_hz[0] == 0 && robot.rate_hz[1] == 0) return stop(index, now_ms);
   robot.sent_ms = now_ms;
 

@@ -29,6 +29,14 @@ StepperLimits default_stepper_limits();
 // True when min <= max, both nonzero and the acceleration is nonzero.
 bool stepper_limits_valid(const StepperLimits& limits);
 
+// One ramp step of both wheels' rates (`rates` moves towards `targets`, each wheel by at most
+// `max_change`; any one unit: the drive's mHz, the stock packets' Hz). While the wheels' common part
+// (the forward speed) has to fall in magnitude, a wheel whose change would raise it holds its rate until
+// the other wheel has braked it: ramping each wheel on its own, a stop command whose turn flips sign
+// from one period to the next (noisy ranges) moved the two wheels by +-max_change in turn and the robot
+// rolled on at its speed. Otherwise each wheel ramps on its own.
+void ramp_wheel_pair(int32_t rates[2], const int32_t targets[2], int32_t max_change);
+
 struct WheelDrive {
   int32_t target_mhz;        // requested rate, milli-steps per second, forward positive
   int32_t ramp_mhz;          // the rate after the acceleration limit

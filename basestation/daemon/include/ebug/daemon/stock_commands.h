@@ -42,7 +42,9 @@ class StockCommands {
     std::array<int32_t, 2> rate_hz{};
     std::optional<uint32_t> sent_ms;
   };
-  int32_t ramped(int32_t current, int32_t target) const;
+  // One wheel's rate after the shared ramp (`next`): through rest on a reversal, never below the
+  // slowest step rate but at rest.
+  int32_t ramped(int32_t current, int32_t next, int32_t target) const;
 
   core::DriveGeometry geometry_;
   uint16_t ttl_ms_;
