@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -191,32 +192,24 @@ TEST_F(StepperDriveTest, AFlippingTurnDemandDoesNotKeepTheRobotRolling) {
   EXPECT_NE(wheel(Wheel::kLeft).ramp_mhz, 0) << "the turn is served once the robot has stopped";
 }
 
+// One ramp step of 100 units from `rates` towards `targets`.
+std::array<int32_t, 2> ramped_pair(std::array<int32_t, 2> rates, const std::array<int32_t, 2>& targets) {
+  ramp_wheel_pair(rates.data(), targets.data(), 100);
+  return rates;
+}
+
 TEST(RampWheelPair, EachWheelRampsOnItsOwnUnlessTheForwardSpeedFalls) {
+  using Pair = std::array<int32_t, 2>;
   // Accelerating: each wheel by the limit towards its own target, the slower wheel's target kept.
-  int32_t rates[2] = {0, 0};
-  const int32_t accelerate[2] = {500, 30};
-  ramp_wheel_pair(rates, accelerate, 100);
-  EXPECT_EQ(rates[0], 100);
-  EXPECT_EQ(rates[1], 30);
-  // Braking with a turn: both wheels slow by the limit together, the turn waits.
-  int32_t rolling[2] = {1000, 1000};
-  const int32_t spin[2] = {800, -800};
-  ramp_wheel_pair(rolling, spin, 100);
-  EXPECT_EQ(rolling[0], 900);
-  EXPECT_EQ(rolling[1], 900);
+  EXPECT_EQ(ramped_pair({0, 0}, {500, 30}), (Pair{100, 30}));
+  // Braking towards a spin: both wheels slow by the limit, towards their targets.
+  EXPECT_EQ(ramped_pair({1000, 1000}, {800, -800}), (Pair{900, 900}));
   // Within reach: exactly the targets, backwards too.
-  int32_t near[2] = {-90, -60};
-  const int32_t stop[2] = {0, 0};
-  ramp_wheel_pair(near, stop, 100);
-  EXPECT_EQ(near[0], 0);
-  EXPECT_EQ(near[1], 0);
+  EXPECT_EQ(ramped_pair({-90, -60}, {0, 0}), (Pair{0, 0}));
   // A wheel that would speed the robot up holds; the other brakes and turns it.
-  int32_t slow[2] = {50, 50};
-  const int32_t turn[2] = {400, -400};
-  ramp_wheel_pair(slow, turn, 100);
-  EXPECT_EQ(slow[0] + slow[1], 0);
-  EXPECT_EQ(slow[0], 50);
-  EXPECT_EQ(slow[1], -50);
+  EXPECT_EQ(ramped_pair({50, 50}, {400, -400}), (Pair{50, -50}));
+  // The braking wheel takes the forward speed to its target, not past it.
+  EXPECT_EQ(ramped_pair({200, -170}, {0, 0}), (Pair{170, -170}));
 }
 
 TEST(StepperLimits, Validation) {
