@@ -52,12 +52,14 @@ struct Point {
   Stat deviation_mm;
   Stat completion_s;
   Stat all_past_exit_s;
-  Stat through_s;               // every body past the exit, from the funnel entry
-  double physical_limit_s = 0;  // course_geometry's through time at the formation speed
+  Stat through_s;         // every body past the exit, from the funnel entry
+  Stat leader_through_s;  // the leader's own time: its body past the exit, from the funnel entry
+  std::optional<double> physical_limit_s;  // leader_through_s's mean + the depth at the formation speed
 };
 
-// What the physical limit of a setting needs: the entry and exit lines, the body, each shape's depth
-// (leader to its rearmost follower at l_constraint(0)) and the formation speed.
+// What the physical limit of a setting needs besides the leader's own time: each shape's depth (leader to
+// its rearmost follower at l_constraint(0)) and the formation speed. The entry and exit lines and the
+// body are reported with it (the course the leader's time was measured on).
 struct CourseGeometry {
   double entry_x_mm = 0.0;
   double exit_x_mm = 0.0;
@@ -90,9 +92,14 @@ CourseGeometry course_geometry(const SweepSpec& spec) {
   return geometry;
 }
 
-// The leader's front from the entry line until the rearmost body is wholly past the exit, at `speed`.
-double physical_limit_s(const CourseGeometry& g, core::ShapeKind shape, double speed_mm_s) {
-  return (g.exit_x_mm - g.entry_x_mm + g.body_diameter_mm + g.depth_mm.at(shape)) / speed_mm_s;
+// Issue 10's physical limit of the time through the course: the leader's own time through it (measured:
+// the leader may start inside the mouth, as the line's does, accelerates, and slows where it must) plus
+// the time the formation's depth takes at the formation speed, the rearmost body following the leader's
+// on its path. Nothing behind the leader can be through sooner without the formation leaving its shape.
+std::optional<double> physical_limit_s(const CourseGeometry& g, core::ShapeKind shape, double speed_mm_s,
+                                       const Stat& leader_through_s) {
+  if (leader_through_s.n == 0) return std::nullopt;
+  return leader_through_s.mean + g.depth_mm.at(shape) / speed_mm_s;
 }
 
 struct Series {
@@ -118,9 +125,7 @@ std::vector<Series> aggregate(const SweepSpec& spec, const std::vector<TrialResu
     for (const auto& [index, trials] : by_value) {
       Point p;
       p.value = axis_value(spec_axis(spec, key.experiment), index);
-      p.physical_limit_s = physical_limit_s(
-          geometry, key.shape, key.experiment == Experiment::kSpeed ? p.value : geometry.speed_mm_s);
-      std::vector<double> deviation, completion, past_exit, through;
+      std::vector<double> deviation, completion, past_exit, through, leader_through;
       for (const TrialResult* r : trials) {
         ++p.trials;
         p.completed += r->completed ? 1 : 0;
@@ -133,13 +138,20 @@ std::vector<Series> aggregate(const SweepSpec& spec, const std::vector<TrialResu
         deviation.push_back(r->deviation_mean_mm);
         if (r->completion_time_s) completion.push_back(*r->completion_time_s);
         if (r->all_past_exit_s) past_exit.push_back(*r->all_past_exit_s);
-        if (r->all_past_exit_s && r->funnel_entry_s)
+        // The leader's own time over the trials the through time is taken over, so the two match.
+        if (r->all_past_exit_s && r->funnel_entry_s && r->leader_exit_s) {
           through.push_back(*r->all_past_exit_s - *r->funnel_entry_s);
+          leader_through.push_back(*r->leader_exit_s - *r->funnel_entry_s);
+        }
       }
       p.deviation_mm = stat_of(deviation);
       p.completion_s = stat_of(completion);
       p.all_past_exit_s = stat_of(past_exit);
       p.through_s = stat_of(through);
+      p.leader_through_s = stat_of(leader_through);
+      p.physical_limit_s = physical_limit_s(
+          geometry, key.shape, key.experiment == Experiment::kSpeed ? p.value : geometry.speed_mm_s,
+          p.leader_through_s);
       if (!series.first_break && p.broken > 0) series.first_break = p.value;
       if (!series.break_point && 2 * p.broken > p.trials) series.break_point = p.value;
       if (!series.stopped_at && p.trials == spec.trials && p.broken == p.trials) series.stopped_at = p.value;
@@ -220,7 +232,8 @@ std::string sweep_summary_json(const SweepSpec& spec, const std::vector<TrialRes
       j["completion_time_s"] = stat_json(p.completion_s);
       j["all_past_exit_s"] = stat_json(p.all_past_exit_s);
       j["through_course_s"] = stat_json(p.through_s);
-      j["physical_limit_s"] = rounded(p.physical_limit_s, 3);
+      j["leader_through_s"] = stat_json(p.leader_through_s);
+      j["physical_limit_s"] = p.physical_limit_s ? rounded(*p.physical_limit_s, 3) : nlohmann::json(nullptr);
       points.push_back(j);
     }
     s["points"] = points;

@@ -277,6 +277,39 @@ TEST(Sweep, ABreakCountsAsPastTheExitOnlyOnceEveryBodyWasPast) {
   EXPECT_TRUE(broke_past_exit(row));
 }
 
+// Issue 10's physical limit is the leader's own time through the course plus the formation's depth at the
+// formation speed. The line's leader starts inside the funnel's mouth (its clock starts when the formation
+// has formed, 140 mm past the entry line), so a limit from the whole course length at the formation speed
+// was 2 s too long at 70 mm/s and put the line's mean through time (18.1 s) below its "limit" (20.6 s).
+TEST(Sweep, ThePhysicalLimitIsTheLeadersOwnTimePlusTheDepthAtTheFormationSpeed) {
+  SweepSpec spec = tiny_spec();
+  spec.shapes = {core::ShapeKind::kLine};
+  std::vector<TrialResult> rows;
+  for (int value = 0; value < 2; ++value) {
+    for (int trial = 0; trial < 2; ++trial) {
+      TrialResult row;
+      row.key =
+          TrialKey{SeriesKey{Experiment::kNoise, core::ControllerVariant::kImproved, core::ShapeKind::kLine},
+                   value, trial};
+      row.funnel_entry_s = 0.2;
+      row.leader_exit_s = 8.4 + 0.2 * trial;  // the leader's own time: 8.2 s and 8.4 s
+      // Value 1: nobody got through, so there is no limit to compare with.
+      if (value == 0) row.all_past_exit_s = 18.2 + 0.2 * trial;
+      rows.push_back(row);
+    }
+  }
+  const nlohmann::json summary = nlohmann::json::parse(sweep_summary_json(spec, rows));
+  const double depth_mm = summary["course"]["depth_mm"]["line"].get<double>();
+  EXPECT_NEAR(depth_mm, 720.0, 1e-3);  // 2 l_constraint(0), the line's starting depth
+  const nlohmann::json& points = summary["series"][0]["points"];
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_NEAR(points[0]["leader_through_s"]["mean"].get<double>(), 8.3, 1e-9);
+  EXPECT_NEAR(points[0]["through_course_s"]["mean"].get<double>(), 18.1, 1e-9);
+  EXPECT_NEAR(points[0]["physical_limit_s"].get<double>(), 8.3 + depth_mm / 70.0, 1e-3);
+  EXPECT_EQ(points[1]["leader_through_s"]["n"], 0);
+  EXPECT_TRUE(points[1]["physical_limit_s"].is_null());
+}
+
 TEST(Sweep, SeriesWithoutBreaksRunsToItsLimit) {
   SweepSpec spec = tiny_spec();
   spec.shapes = {core::ShapeKind::kLine};
