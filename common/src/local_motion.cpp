@@ -142,19 +142,20 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
   command.fp_blocked = (in_the_way & kObstacleInTheWay) != 0u;
   if (avoidance.active) {
     v_mm_s = avoidance.v_final_mm_s;
-    // Improved (vc_catch_up, without the feed-forward): eqs. 9-12 slow a robot only within a few tens of
-    // mm of R_wf, enough to stop from eq. 5's speeds (under 80 mm/s) but not from the catch-up's (up to
+    // Improved (vc_catch_up): eqs. 9-12 slow a robot only within a few tens of mm of R_wf, enough to
+    // stop from eq. 5's speeds (under 80 mm/s) but not from the catch-up's or the feed-forward's (up to
     // v_max: 300 mm/s takes ~60 mm to stop at the firmware's ramp, ~785 mm/s^2, and covers 15 mm a period).
     // In the noise sweep followers catching up after a morph ran into the funnel's taper at 100 mm/s
-    // while stopped. So the robot may not close in on the nearest object in the way faster than would
-    // reach it in R_avoid / v_max (1/3 s): closing speed |v| cos(bearing) <= v_max * d / R_avoid, which the
-    // drive can follow (it needs v_max / R_avoid * |v|: 900 mm/s^2 at 300 mm/s, less when slower) and
-    // which lies above what eqs. 9-12 make of eq. 5's speeds. A wall abeam (the neck) is not closed in
-    // on and does not slow the robot. As in closing_speed_cap_mm_s() (escape.h), 90 degrees - |bearing|
-    // in the motion frame, | |bearing| - 90 degrees | for an object in the half-plane of travel, stands in
-    // for the cosine (no trigonometry on the AVR; it only lowers the cap). (A range is never negative,
-    // the pseudo-laser's and SENSE's unsigned mm, so neither is the limit.)
-    if (avoidance.blocked && params.vc_catch_up != 0u && params.leader_speed_feed_forward == 0u) {
+    // while stopped; with leader_speed_feed_forward (where the catch-up itself is off) followers moving
+    // with an FL at 250-290 mm/s did the same. So the robot may not close in on the nearest object in the way
+    // faster than would reach it in R_avoid / v_max (1/3 s): closing speed |v| cos(bearing) <= v_max * d /
+    // R_avoid, which the drive can follow (it needs v_max / R_avoid * |v|: 900 mm/s^2 at 300 mm/s, less when
+    // slower) and which lies above what eqs. 9-12 make of eq. 5's speeds. A wall abeam (the neck) is not
+    // closed in on and does not slow the robot. As in closing_speed_cap_mm_s() (escape.h), 90 degrees -
+    // |bearing| in the motion frame, | |bearing| - 90 degrees | for an object in the half-plane of travel,
+    // stands in for the cosine (no trigonometry on the AVR; it only lowers the cap). (A range is never
+    // negative, the pseudo-laser's and SENSE's unsigned mm, so neither is the limit.)
+    if (avoidance.blocked && params.vc_catch_up != 0u) {
       const SensedObject& object = obs.objects[avoidance.closest_index];
       v_mm_s =
           clamp_magnitude(v_mm_s, params.v_max_mm_s * object.range_mm /

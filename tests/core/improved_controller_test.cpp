@@ -609,7 +609,9 @@ TEST(ImprovedController, LeaderSpeedFeedForwardStaysAlongAWallBeside) {
 // sweep's scene: right triangle, eta 0.35, seed 28, the follower on FP 2 after a morph, 250 mm/s towards
 // the funnel's taper). The drive as the eBug's: each command acts from the next period, and the wheels
 // change speed by at most the firmware's 20 kHz/s ramp (785 mm/s^2 with 40 mm wheels, 3200 steps a turn).
-float closest_approach_mm(const Params& params, float start_mm, float bearing_deg, float start_mm_s) {
+// The follower's FP 330 mm ahead (a follower catching up), or e_forward_mm with the FL's speed fed forward.
+float closest_approach_mm(const Params& params, float start_mm, float bearing_deg, float start_mm_s,
+                          float e_forward_mm = 330.0f, float v_feed_forward_mm_s = 0.0f) {
   constexpr float kPeriodS = 0.05f;
   constexpr float kRampMmS2 = 20000.0f * 40.0f * kPi / 3200.0f;
   MotionState state{};
@@ -620,8 +622,8 @@ float closest_approach_mm(const Params& params, float start_mm, float bearing_de
   float commanded_mm_s = start_mm_s;
   for (uint32_t step = 0; step < 100; ++step) {
     const Observation obs = testing::observe({obstacle(range_mm, bearing_deg)});
-    const MotionInput in{step * 50u, 330.0f, 0.0f,  formation_frame_heading_rad(0.0f),
-                         &obs,       0.0f,   false, 0.0f};
+    const MotionInput in{step * 50u, e_forward_mm,        0.0f,  formation_frame_heading_rad(0.0f),
+                         &obs,       v_feed_forward_mm_s, false, 0.0f};
     const float next_mm_s = motion_step(in, &state, params).v_mm_s;
     const float change_mm_s = commanded_mm_s - v_mm_s;
     const float max_change_mm_s = kRampMmS2 * kPeriodS;
@@ -660,15 +662,33 @@ TEST(ImprovedController, VcCatchUpStopsShortOfAnObjectInTheWay) {
   MotionState neck{};
   motion_init(&neck);
   EXPECT_GT(motion_step(in_neck, &neck, p).v_mm_s, 240.0f);
-  // Without the feed-forward only: with it the catch-up and its cap do nothing (the feed-forward's own).
+}
+
+// The speed sweep with leader_speed_feed_forward (triangle, 250 mm/s, seed 7, robot 1 at 3.75 s): a
+// follower 55 mm behind its FP, moving at the FL's 250 mm/s plus eq. 5's correction, met the taper 34 mm
+// off at 55 degrees left; eqs. 9-12 slowed it too late and it touched at ~110 mm/s, stopped. The catch-up's
+// closing-speed cap holds with the feed-forward as well (the catch-up itself stays off then).
+TEST(ImprovedController, FeedForwardFollowerStopsShortOfTheTaper) {
+  Params p = improved_params();
   p.leader_speed_feed_forward = 1u;
-  MotionState with_ff{};
-  motion_init(&with_ff);
-  const float ff_mm_s = motion_step(in, &with_ff, p).v_mm_s;
+  for (const float bearing_deg : {0.0f, 30.0f, 55.0f, 65.0f, 75.0f}) {
+    EXPECT_GT(closest_approach_mm(p, p.r_avoid_mm, bearing_deg, 270.0f, 55.0f, 250.0f), 0.0f) << bearing_deg;
+  }
+  // Without the cap (as when the feed-forward turned it off) it touches where eq. 10 lets the speed
+  // through, the wall well off the heading: 65 degrees (the scene's wall moved from 55 to 60 degrees
+  // as the robot turned along it, its observation up to a period old, which this straight run leaves out).
   p.vc_catch_up = 0u;
+  EXPECT_LE(closest_approach_mm(p, p.r_avoid_mm, 65.0f, 270.0f, 55.0f, 250.0f), 0.0f);
+  // The feed-forward leaves the catch-up off: in the open the same speed with the option or without.
+  const Observation open{};
+  const MotionInput in_open{0, 330.0f, 0.0f, formation_frame_heading_rad(0.0f), &open, 70.0f, false, 0.0f};
+  MotionState with_catch_up{};
+  motion_init(&with_catch_up);
   MotionState without{};
   motion_init(&without);
-  EXPECT_FLOAT_EQ(ff_mm_s, motion_step(in, &without, p).v_mm_s);
+  const float without_mm_s = motion_step(in_open, &without, p).v_mm_s;
+  p.vc_catch_up = 1u;
+  EXPECT_FLOAT_EQ(motion_step(in_open, &with_catch_up, p).v_mm_s, without_mm_s);
 }
 
 TEST(ImprovedController, LeaderSpeedIsTakenFromTheFlOnlyAndAgesOut) {
