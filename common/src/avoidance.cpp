@@ -72,23 +72,28 @@ AvoidanceResult avoid_obstacles(float v_vc_mm_s, const Observation& obs, const P
       continue;
     }
     const float theta_rad = motion_frame_bearing_rad(object.bearing_rad, reversing);
+    const bool behind = fabsf(theta_rad) > kRightAngleRad;
     // Improved (avoid_ignore_robots_behind): a robot behind the direction of travel cannot be hit moving
-    // that way, and it avoids this robot by itself; only its turn demand (eq. 15) is dropped, since eqs.
-    // 9-12 never slow for an object behind. Obstacles behind still count. (The byte tests first: the
-    // paper's path pays no float compare.)
-    if (params.avoid_ignore_robots_behind != 0u && object.kind == ObjectKind::kRobot &&
-        fabsf(theta_rad) > kRightAngleRad) {
+    // that way, and it avoids this robot by itself: it does not count at all (no wall following beside
+    // it either). Obstacles behind still count. (The byte tests first.)
+    if (params.avoid_ignore_robots_behind != 0u && object.kind == ObjectKind::kRobot && behind) {
       continue;
     }
     result.active = true;
     ++result.object_count;
+    // §3.1: the robot steers away from what blocks it (within R_avoid, in the forward arc). Eq. 13 turns
+    // it until the object is abeam: away from an object ahead of abeam, but towards one behind, so an
+    // object behind adds no turn demand to eq. 15 (nor, being behind, to eqs. 9-12). The paper
+    // controller's triangle: robot 1, blocked by the upper taper, also turned towards robot 2 behind it.
+    if (behind) {
+      continue;
+    }
     const float avoid_rad = omega_avoid_rad(theta_rad);
     sum_avoid_rad += avoid_rad;
     if (object.range_mm > 0.0f) {
       sum_range_avoid_mm_rad += object.range_mm * avoid_rad;
     }
-    const bool in_forward_arc = fabsf(theta_rad) <= kRightAngleRad;
-    if (in_forward_arc && (result.closest_index == kNoObject || object.range_mm < closest_range_mm)) {
+    if (result.closest_index == kNoObject || object.range_mm < closest_range_mm) {
       result.closest_index = i;
       closest_range_mm = object.range_mm;
       closest_theta_rad = theta_rad;

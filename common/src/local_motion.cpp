@@ -134,8 +134,8 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
   float v_mm_s = command.v_vc_mm_s;
   float omega_rad_s = avc_omega_rad_s(alpha_rad, beta_rad, d_error_mm, params);
 
-  // §3.1: while an object blocks (within R_avoid, forward arc) eq. 15 replaces the AVC, summed over every
-  // object within R_avoid, and eqs. 9-12 scale the VC (unchanged when nothing blocks).
+  // §3.1: while an object blocks (within R_avoid, forward arc) eq. 15, summed over the blocking objects,
+  // replaces the AVC, and eqs. 9-12 scale the VC (unchanged when nothing blocks).
   const AvoidanceResult avoidance = avoid_obstacles(command.v_vc_mm_s, obs, params);
   command.object_in_avoid = avoidance.active;
   // (in_the_way counts objects within R_avoid only: with an obstacle among them avoidance is active.)

@@ -126,13 +126,37 @@ TEST(Avoidance, ReversingTowardsAnObjectBehindRightSwingsTheTailAway) {
   EXPECT_GT(clearance_after_turn(obs.objects[0].bearing_rad, kPi, r.omega_final_rad_s), deg(30.0f));
 }
 
-TEST(Avoidance, ObjectBehindDoesNotSlowForwardMotionButStillTurns) {
+// An object behind does not block: it neither slows the robot nor adds to eq. 15 (eq. 13 would turn the
+// robot towards it, to put it abeam), but it is within R_avoid (the morph trigger, wall following).
+TEST(Avoidance, ObjectBehindNeitherSlowsNorTurnsForwardMotion) {
   const Params p = default_params();
   const AvoidanceResult r = avoid_obstacles(60.0f, observe({obstacle(10.0f, 150.0f)}), p);
   EXPECT_TRUE(r.active);
   EXPECT_FALSE(r.blocked);
   EXPECT_FLOAT_EQ(r.v_final_mm_s, 60.0f);
-  EXPECT_NEAR(r.omega_final_rad_s, 2.35f * deg(60.0f), kTol);
+  EXPECT_FLOAT_EQ(r.omega_final_rad_s, 0.0f);
+}
+
+// Default run (paper controller, triangle, 240 mm gap, eta 0, seed 1; ranges and bearings from the
+// trajectory's poses), robot 1 at the neck's entrance at 18.3 s: the upper taper 40 mm away at +69
+// degrees and the lower corner 84 mm away at -60 degrees block it; robot 2, which had wall-followed up to it,
+// is 3 mm behind its right side (-101 degrees). Eq. 13 on robot 2 asked for a turn of 11 degrees to the right
+// (towards it, to put it abeam) at 2.45 rad/s per rad: robot 1 turned to -19 degrees across the neck's
+// entrance, robot 2 stood between it and the taper and the formation broke (every trial). Eq. 15 steers away
+// from what blocks: the two walls only.
+TEST(Avoidance, ARobotBehindAddsNoTurnDemandToTheWallsAhead) {
+  const Params p = default_params();
+  const SensedObject upper_taper = obstacle(40.0f, 69.0f);
+  const SensedObject lower_corner = obstacle(84.0f, -60.0f);
+  Observation scene = observe({upper_taper, lower_corner});
+  observation_add(&scene, SensedObject{ObjectKind::kRobot, 2, 3.3f, deg(-101.0f), 0.0f});
+  const AvoidanceResult walls = avoid_obstacles(60.0f, observe({upper_taper, lower_corner}), p);
+  const AvoidanceResult r = avoid_obstacles(60.0f, scene, p);
+  EXPECT_TRUE(r.blocked);
+  EXPECT_EQ(r.object_count, 3);
+  EXPECT_FLOAT_EQ(r.omega_final_rad_s, walls.omega_final_rad_s);
+  EXPECT_FLOAT_EQ(r.v_final_mm_s, walls.v_final_mm_s);
+  EXPECT_LT(std::fabs(r.omega_final_rad_s), 0.1f);  // about straight on, into the neck
 }
 
 TEST(Avoidance, StopsInsideRStopButMayBackAway) {

@@ -53,7 +53,8 @@ class Follower {
 
 // Default run (triangle, 240 mm gap), robot 1 in the neck: its FP abeam on the left, the wall corner
 // ahead-right at -67 degrees and robot 2 behind-right at -127 degrees, both within R_avoid, at ranges
-// where eq. 15's two turn demands cancel; eq. 5's cosine gives v = 0. It parked there for 18 s.
+// where eq. 15's two turn demands cancelled while eq. 15 summed the objects behind as well; eq. 5's
+// cosine gives v = 0. It parked there for 18 s (before the reading of §3.1 of 2026-12-25).
 struct ParkedScene {
   SensedObject objects[2];
   float e_forward_mm = 20.0f;  // FP 20 mm ahead and 300 mm to the left: alpha about 86 degrees
@@ -73,17 +74,24 @@ ParkedScene parked_scene(const Params& p) {
   return scene;
 }
 
-TEST(ImprovedController, PaperFollowerParksWhereTwoTurnDemandsCancel) {
+// §3.1 steers away from what blocks: robot 2 behind adds no turn demand, so eq. 15 turns the robot away
+// from the corner, to the left, towards its FP, and eq. 5's cosine lets it go.
+TEST(ImprovedController, PaperFollowerNoLongerParksWhereARobotBehindCancelledTheCorner) {
   const Params paper = default_params();
   const ParkedScene scene = parked_scene(paper);
   ASSERT_GT(scene.objects[1].range_mm, 0.0f);
   ASSERT_LT(scene.objects[1].range_mm, paper.r_avoid_mm);
   Follower robot(paper);
+  const MotionCommand first = robot.step(scene.e_forward_mm, scene.e_normal_mm, scene.objects, 2);
+  EXPECT_EQ(first.mode, MotionMode::kAvoiding);
+  EXPECT_NEAR(first.omega_rad_s, omega_multiplier_per_s(30.0f, paper) * omega_avoid_rad(deg_to_rad(-67.0f)),
+              1e-4f);
+  MotionCommand c = first;
   for (int i = 0; i < 20; ++i) {  // 1 s, less than T_trap
-    const MotionCommand c = robot.step(scene.e_forward_mm, scene.e_normal_mm, scene.objects, 2);
-    EXPECT_NEAR(c.v_mm_s, 0.0f, 5.0f) << i;  // below the drive's slowest step rate (9.8 mm/s)
-    EXPECT_NEAR(c.omega_rad_s, 0.0f, 0.05f) << i;
+    c = robot.step(scene.e_forward_mm, scene.e_normal_mm, scene.objects, 2);
   }
+  EXPECT_GT(robot.turned_rad(), deg_to_rad(20.0f));
+  EXPECT_GT(c.v_mm_s, 10.0f);  // it parked at 0 (below the drive's slowest step rate)
 }
 
 TEST(ImprovedController, AvcWhenClearTurnsTheFollowerTowardsItsFp) {
@@ -880,11 +888,12 @@ TEST(ImprovedController, AvoidIgnoreRobotsBehindMeasuresBehindFromTheDirectionOf
   // ... and a robot ahead is the one left out.
   const Observation ahead = testing::observe({SensedObject{ObjectKind::kRobot, 2, 50.0f, 0.3f, 0.0f}});
   EXPECT_FALSE(avoid_obstacles(-70.0f, ahead, p).active);
-  // An obstacle behind still turns the robot, as in the paper (it does not avoid anything itself).
+  // An obstacle behind still counts as within R_avoid (it does not avoid anything itself), as in the
+  // paper: it gates wall following; like any object behind it adds no turn demand to eq. 15.
   const Observation wall_behind = testing::observe({obstacle(50.0f, -150.0f)});
   const AvoidanceResult wall = avoid_obstacles(70.0f, wall_behind, p);
   EXPECT_TRUE(wall.active);
-  EXPECT_NE(wall.omega_final_rad_s, 0.0f);
+  EXPECT_TRUE(avoid_obstacles(70.0f, wall_behind, default_params()).active);
   EXPECT_FLOAT_EQ(wall.omega_final_rad_s,
                   avoid_obstacles(70.0f, wall_behind, default_params()).omega_final_rad_s);
 }

@@ -79,22 +79,25 @@ std::unique_ptr<ArenaSim> paper_funnel_run(core::ShapeKind shape, double duratio
   return run_until_done(config);
 }
 
-TEST(ExperimentDefinition, PaperControllerNeverRebuildsTheTriangle) {
-  // The paper's equations on the default course: robot 1 gets through the neck, but robot 2 reaches the
-  // neck's entrance beside it and stops between robot 1 and the taper (eq. 15's two turn demands cancel,
-  // eqs. 9-12 hold it); its escape (§3.5) heads across the neck for T_escape and both its LLs drive out
-  // of its R_scan (docs/experiments.md). Completion is null, not a time.
+TEST(ExperimentDefinition, PaperControllerTriangleGetsThroughButNeverRebuilds) {
+  // The paper's equations on the default course. Robot 1, blocked by the tapers at the neck's entrance,
+  // used to turn towards robot 2 behind it as well (eq. 13 on an object behind puts it abeam), drifted
+  // across the entrance, and robot 2 stopped between it and the taper: a break in every trial. §3.1
+  // steers away from what blocks (within R_avoid, in the forward arc): both get through the neck
+  // without a break, in the line the taper morphed them into. The paper's morphing (§3.3: triggered by
+  // an object within R_avoid, to the shape of lowest error) keeps the line behind the stopped leader,
+  // so the triangle is never rebuilt: completion is null, not a time (docs/experiments.md).
   const auto sim_run = paper_funnel_run(core::ShapeKind::kWedge, 40.0);
   const FormationSummary& f = sim_run->formation();
+  ASSERT_TRUE(f.all_past_exit_s.has_value());
+  EXPECT_LT(*f.all_past_exit_s, 28.0);
+  EXPECT_EQ(f.breaks, 0);
+  EXPECT_FALSE(f.first_break_s.has_value());
+  EXPECT_EQ(f.final_shape_index, 0);  // the line
   EXPECT_FALSE(f.rebuilt_s.has_value());
   EXPECT_FALSE(f.completion_time_s.has_value());
-  EXPECT_GT(f.breaks, 0);
   EXPECT_EQ(sim_run->robots_left_arena(), 0);
-  // The first break is in the course, robot 2 still short of the exit.
-  ASSERT_TRUE(f.first_break_s.has_value());
-  EXPECT_GT(*f.first_break_s, 26.0);
-  EXPECT_LT(*f.first_break_s, 34.0);
-  EXPECT_FALSE(f.all_past_exit_s.has_value());
+  EXPECT_EQ(sim_run->collisions().robot_obstacle() + sim_run->collisions().robot_robot(), 0);
 }
 
 TEST(ExperimentDefinition, PaperControllerLineRebuildsPastTheExitWithoutABreak) {

@@ -1,11 +1,11 @@
 // Potential-field obstacle avoidance of §3.1 (eqs. 9-15): slow down for the closest blocking
-// object, turn away from every object within R_avoid.
+// object, turn away from every blocking object (within R_avoid, in the forward arc).
 //
 // "Forward" follows the sign of the VC output: for v >= 0 the front of the robot, for v < 0 its
 // back. Bearings used by eqs. 10, 11 and 13 are measured from the centre of that forward arc
 // ("motion frame"), CCW positive, in (-pi, pi]. Distances are SensedObject::range_mm, from the body
 // edge. Every sensed object counts, obstacles and robots alike (improved, avoid_ignore_robots_behind:
-// robots outside the forward arc do not).
+// robots outside the forward arc do not count at all, not even as `active`).
 #ifndef EBUG_CORE_AVOIDANCE_H
 #define EBUG_CORE_AVOIDANCE_H
 
@@ -51,7 +51,7 @@ struct AvoidanceResult {
   uint8_t closest_index;    // index in the observation of the closest blocking object, or kNoObject
   uint8_t object_count;     // objects within R_avoid (all around) that count
   float v_final_mm_s;       // eq. 12 (the VC output unchanged when nothing blocks)
-  float omega_final_rad_s;  // eq. 15, summed over all objects within R_avoid; 0 when !active
+  float omega_final_rad_s;  // eq. 15, summed over the blocking objects; 0 when none blocks
 };
 
 // Eqs. 9-15 for one control step. v_vc_mm_s is the VC output (eq. 5); its sign picks the forward arc
