@@ -54,7 +54,8 @@ class Follower {
 // Default run (triangle, 240 mm gap), robot 1 in the neck: its FP abeam on the left, the wall corner
 // ahead-right at -67 degrees and robot 2 behind-right at -127 degrees, both within R_avoid, at ranges
 // where eq. 15's two turn demands cancelled while eq. 15 summed the objects behind as well; eq. 5's
-// cosine gives v = 0. It parked there for 18 s (before the reading of §3.1 of 2026-12-25).
+// cosine gives v = 0. It parked there for 18 s (before the reading "Which objects eq. 15 sums" of
+// docs/algorithm.md).
 struct ParkedScene {
   SensedObject objects[2];
   float e_forward_mm = 20.0f;  // FP 20 mm ahead and 300 mm to the left: alpha about 86 degrees
