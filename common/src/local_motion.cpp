@@ -2,11 +2,11 @@
 
 #include <math.h>
 #include <stdint.h>
-#include <string.h>
 
 #include "ebug/core/angle.h"
 #include "ebug/core/angular_controller.h"
 #include "ebug/core/clamp.h"
+#include "ebug/core/float_bits.h"
 #include "ebug/core/velocity_controller.h"
 #include "ebug/core/wall_following.h"
 
@@ -29,17 +29,7 @@ constexpr uint8_t kSomethingInTheWay = 1u;
 constexpr uint8_t kObstacleInTheWay = 2u;
 constexpr uint8_t kAheadInTheWay = 4u;
 
-// a < b for a positive b and any a but NaN, from the IEEE-754 bit patterns compared as signed integers
-// (a negative a is a negative integer): motion_step runs in_the_way_to_fp every step over every object,
-// and an integer compare costs a few AVR cycles against ~50 for a float compare.
-bool below_positive(float a, float positive_b) {
-  int32_t a_bits = 0;
-  int32_t b_bits = 0;
-  memcpy(&a_bits, &a, sizeof a_bits);
-  memcpy(&b_bits, &positive_b, sizeof b_bits);
-  return a_bits < b_bits;
-}
-
+// (below_positive, float_bits.h: motion_step runs in_the_way_to_fp every step over every object.)
 uint8_t in_the_way_to_fp(float alpha_rad, const Observation& obs, const Params& params) {
   uint8_t found = 0;
   for (uint8_t i = 0; i < obs.object_count; ++i) {
@@ -93,6 +83,7 @@ void motion_init(MotionState* state) {
   escape_init(&state->escape);
   state->wall_direction = 0;
   state->vc_direction = 0;
+  state->stopping_cap.until_ms = 0u;
 }
 
 MotionCommand motion_step(const MotionInput& input, MotionState* state, const Params& params) {
@@ -140,26 +131,11 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
   command.object_in_avoid = avoidance.active;
   // (in_the_way counts objects within R_avoid only: with an obstacle among them avoidance is active.)
   command.fp_blocked = (in_the_way & kObstacleInTheWay) != 0u;
+  const SensedObject* closest_in_the_way = nullptr;  // of eqs. 9-12, for vc_catch_up's stopping cap
   if (avoidance.active) {
     v_mm_s = avoidance.v_final_mm_s;
-    // Improved (vc_catch_up): eqs. 9-12 slow a robot only within a few tens of mm of R_wf, enough to
-    // stop from eq. 5's speeds (under 80 mm/s) but not from the catch-up's or the feed-forward's (up to
-    // v_max: 300 mm/s takes ~60 mm to stop at the firmware's ramp, ~785 mm/s^2, and covers 15 mm a period).
-    // In the noise sweep followers catching up after a morph ran into the funnel's taper at 100 mm/s
-    // while stopped; with leader_speed_feed_forward (where the catch-up itself is off) followers moving
-    // with an FL at 250-290 mm/s did the same. So the robot may not close in on the nearest object in the way
-    // faster than would reach it in R_avoid / v_max (1/3 s): closing speed |v| cos(bearing) <= v_max * d /
-    // R_avoid, which the drive can follow (it needs v_max / R_avoid * |v|: 900 mm/s^2 at 300 mm/s, less when
-    // slower) and which lies above what eqs. 9-12 make of eq. 5's speeds. A wall abeam (the neck) is not
-    // closed in on and does not slow the robot. As in closing_speed_cap_mm_s() (escape.h), 90 degrees -
-    // |bearing| in the motion frame, | |bearing| - 90 degrees | for an object in the half-plane of travel,
-    // stands in for the cosine (no trigonometry on the AVR; it only lowers the cap). (A range is never
-    // negative, the pseudo-laser's and SENSE's unsigned mm, so neither is the limit.)
-    if (avoidance.blocked && params.vc_catch_up != 0u) {
-      const SensedObject& object = obs.objects[avoidance.closest_index];
-      v_mm_s =
-          clamp_magnitude(v_mm_s, params.v_max_mm_s * object.range_mm /
-                                      (params.r_avoid_mm * fabsf(fabsf(object.bearing_rad) - 0.5f * kPi)));
+    if (avoidance.blocked) {
+      closest_in_the_way = &obs.objects[avoidance.closest_index];
     }
     // Improved (avc_when_clear): eq. 15 steers while something within R_avoid is on the way to the FP.
     const bool eq15_steers =
@@ -170,6 +146,9 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
     if (eq15_steers || avoidance.blocked) {
       command.mode = avoidance.stopped ? MotionMode::kStopped : MotionMode::kAvoiding;
     }
+  }
+  if (params.vc_catch_up != 0u) {
+    v_mm_s = stopping_capped_mm_s(v_mm_s, closest_in_the_way, input.now_ms, &state->stopping_cap, params);
   }
   // §3.4: a wall beside an open way ahead forces V_lock; the steering stays eq. 15. R_wf < R_avoid
   // (params_validate), so with nothing within R_avoid there is no wall to follow and no second pass.

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <initializer_list>
 
 #include "ebug/core/angle.h"
 #include "ebug/core/angular_controller.h"
@@ -619,18 +620,25 @@ TEST(ImprovedController, LeaderSpeedFeedForwardStaysAlongAWallBeside) {
 // the funnel's taper). The drive as the eBug's: each command acts from the next period, and the wheels
 // change speed by at most the firmware's 20 kHz/s ramp (785 mm/s^2 with 40 mm wheels, 3200 steps a turn).
 // The follower's FP 330 mm ahead (a follower catching up), or e_forward_mm with the FL's speed fed forward.
+// With `noise`, step k senses the range of a period before (the SIL loop's camera age) times noise[k]
+// (eq. 18's factor; 1 beyond the list).
 float closest_approach_mm(const Params& params, float start_mm, float bearing_deg, float start_mm_s,
-                          float e_forward_mm = 330.0f, float v_feed_forward_mm_s = 0.0f) {
+                          float e_forward_mm = 330.0f, float v_feed_forward_mm_s = 0.0f,
+                          std::initializer_list<float> noise = {}) {
   constexpr float kPeriodS = 0.05f;
   constexpr float kRampMmS2 = 20000.0f * 40.0f * kPi / 3200.0f;
   MotionState state{};
   motion_init(&state);
   float range_mm = start_mm;
+  float last_mm = range_mm;
   float closest_mm = range_mm;
   float v_mm_s = start_mm_s;
   float commanded_mm_s = start_mm_s;
   for (uint32_t step = 0; step < 100; ++step) {
-    const Observation obs = testing::observe({obstacle(range_mm, bearing_deg)});
+    const float sensed_mm =
+        noise.size() == 0u ? range_mm : (step < noise.size() ? noise.begin()[step] : 1.0f) * last_mm;
+    last_mm = range_mm;
+    const Observation obs = testing::observe({obstacle(sensed_mm, bearing_deg)});
     const MotionInput in{step * 50u, e_forward_mm,        0.0f,  formation_frame_heading_rad(0.0f),
                          &obs,       v_feed_forward_mm_s, false, 0.0f};
     const float next_mm_s = motion_step(in, &state, params).v_mm_s;
@@ -698,6 +706,35 @@ TEST(ImprovedController, FeedForwardFollowerStopsShortOfTheTaper) {
   const float without_mm_s = motion_step(in_open, &without, p).v_mm_s;
   p.vc_catch_up = 1u;
   EXPECT_FLOAT_EQ(motion_step(in_open, &with_catch_up, p).v_mm_s, without_mm_s);
+}
+
+// vc_catch_up's stopping cap is held for R_avoid / v_max. The noise sweep's scene (line, eta 0.8,
+// seed 24, robot 1 at 8.55 s): catching up at 290 mm/s with the funnel's taper 149 mm
+// ahead, 5 degrees to the right, it sensed the wall at 0.69 and 0.32 times its range, then at 1.31-1.70
+// times for five steps, beyond R_avoid; released at once, the cap let it speed up again to 300 mm/s and
+// it touched the wall (7.7 mm deep in this model of the loop). Held, it stays slow enough to stop.
+TEST(ImprovedController, VcCatchUpHoldsItsStoppingCapThroughNoisyRanges) {
+  Params p = improved_params();
+  ASSERT_EQ(p.vc_catch_up, 1u);
+  const std::initializer_list<float> scene = {0.69f, 0.32f, 1.31f, 1.31f, 1.54f, 1.70f, 1.46f, 1.29f, 1.04f};
+  EXPECT_GT(closest_approach_mm(p, 149.0f, -5.0f, 290.0f, 330.0f, 0.0f, scene), 0.0f);
+  // The hold itself: 40 mm from a wall ahead, then nothing within R_avoid; the cap of the first step
+  // (300 * 40 / (100 * 90 degrees in rad), 76 mm/s) holds for R_avoid / v_max, 1/3 s, then lets go.
+  MotionState state{};
+  motion_init(&state);
+  const Observation near = testing::observe({obstacle(40.0f, 0.0f)});
+  const Observation clear = testing::observe({obstacle(300.0f, 0.0f)});
+  const float cap_mm_s = p.v_max_mm_s * 40.0f / (p.r_avoid_mm * 0.5f * kPi);
+  for (uint32_t t_ms = 0; t_ms <= 400u; t_ms += 50u) {
+    const MotionInput in{t_ms, 330.0f, 0.0f, formation_frame_heading_rad(0.0f), t_ms == 0u ? &near : &clear,
+                         0.0f, false,  0.0f};
+    const float v_mm_s = motion_step(in, &state, p).v_mm_s;
+    if (t_ms < 333u) {
+      EXPECT_NEAR(v_mm_s, cap_mm_s, 0.5f) << t_ms;
+    } else {
+      EXPECT_GT(v_mm_s, 250.0f) << t_ms;
+    }
+  }
 }
 
 TEST(ImprovedController, LeaderSpeedIsTakenFromTheFlOnlyAndAgesOut) {

@@ -10,6 +10,7 @@
 #include "ebug/core/escape.h"
 #include "ebug/core/observation.h"
 #include "ebug/core/params.h"
+#include "ebug/core/velocity_controller.h"
 
 namespace ebug {
 namespace core {
@@ -41,6 +42,7 @@ struct MotionState {
   EscapeState escape;
   int8_t wall_direction;  // +1 / -1 while wall following (the direction forced), 0 otherwise
   int8_t vc_direction;    // improved (vc_sign_hold): the sign the VC output holds, 0 before the first step
+  StoppingCapHold stopping_cap;  // improved (vc_catch_up)
 };
 
 void motion_init(MotionState* state);
