@@ -13,9 +13,10 @@ ebug_portable_library(ebug_core
   # segment 4) takes 61 cycles more, 30,911. formation_error.cpp too, once the feed-forward's
   # in_the_way_to_fp test and the catch-up's cap were both in: 142 B for about 80 cycles of the formation
   # bench's follower step (31,767 of its 32,000 at most). angular_controller.cpp, avoidance.cpp and
-  # fast_log.cpp too, once vc_catch_up's cap was held (velocity_controller.cpp, 276 B): 170 B for
-  # 231 cycles of the step in the taper (motion bench segment 4, 31,095), 848 of avoidance among 32
-  # objects (segment 3, 47,023 of 64,000) and 37 of the formation bench's follower step (31,816).
+  # fast_log.cpp too, once vc_catch_up's cap was held (velocity_controller.cpp, ~280 B; they save 170 B):
+  # with both, core proof 24,458 -> 24,566 B, the step in the taper (motion bench segment 4) 28,363 ->
+  # 28,609 cycles, avoidance among 32 objects (segment 3) 35,970 -> 36,818 of 64,000, the formation
+  # bench's follower step 31,767 -> 31,816 of 32,000.
   AVR_COMPACT AVR_FAST
     src/angle.cpp
     src/local_motion.cpp)

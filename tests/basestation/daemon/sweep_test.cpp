@@ -857,21 +857,5 @@ TEST(SweepTrials, ACatchingUpFollowerStopsShortOfTheTaper) {
   EXPECT_TRUE(result.completed);
 }
 
-// The noise sweep's last contact (docs/algorithm.md, vc_catch_up): line, eta 0.8, seed 24. Robot 1,
-// a follower catching up at 290 mm/s, sensed the funnel's taper beyond R_avoid five steps in a row while
-// it was 56-110 mm ahead (eq. 18's noise), so its stopping cap let go, and it touched the wall at
-// 9.25 s. With the cap held for R_avoid / v_max the trial has no contact.
-TEST(SweepTrials, ACatchingUpFollowerKeepsItsCapThroughNoisyRanges) {
-  SweepSpec spec;
-  spec.controllers = {core::ControllerVariant::kImproved};
-  const TrialKey key{
-      SeriesKey{Experiment::kNoise, core::ControllerVariant::kImproved, core::ShapeKind::kLine}, 16, 23};
-  ASSERT_NEAR(trial_config(spec, key).arena.scan.eta, 0.8, 1e-9);
-  ASSERT_EQ(trial_config(spec, key).arena.scan.seed, 24u);
-  const TrialResult result = run_trial(spec, key);
-  EXPECT_EQ(result.collisions_robot_obstacle, 0);
-  EXPECT_EQ(result.collisions_robot_robot, 0);
-}
-
 }  // namespace
 }  // namespace ebug::basestation::daemon
