@@ -81,7 +81,9 @@ Status escape_find_angle(const Observation& obs, const Params& params, float* th
   if (!(step_rad > 0.0f) || !(kPi / step_rad < static_cast<float>(kMaxEscapeStepsPerSide) + 0.01f)) {
     return Status::kInvalidArgument;
   }
-  const int16_t steps_per_side = static_cast<int16_t>(floorf(kPi / step_rad + 0.001f));
+  // The quotient is positive and finite here, so the conversion's truncation is the floor (floorf
+  // would link libm's floor for nothing, 142 B of AVR flash).
+  const int16_t steps_per_side = static_cast<int16_t>(kPi / step_rad + 0.001f);
   const bool reaches_half_turn = kPi - static_cast<float>(steps_per_side) * step_rad < 0.001f * step_rad;
   const float per_step = 1.0f / step_rad;
 
