@@ -32,8 +32,10 @@ function(ebug_portable_library name)
       list(REMOVE_ITEM compact ${fast})
     endforeach()
     # -fno-jump-tables: a switch as compare-and-branch chains rather than a table in flash with its
-    # dispatch code (avr-gcc 5.4: core proof -28 B, no scene slower).
-    set_property(SOURCE ${compact} APPEND PROPERTY COMPILE_OPTIONS -mcall-prologues -fno-jump-tables)
+    # dispatch code (avr-gcc 5.4: core proof -28 B, no scene slower). -fno-inline-small-functions: a
+    # small function called from several places stays one copy (-26 B, no scene slower).
+    set_property(SOURCE ${compact} APPEND PROPERTY COMPILE_OPTIONS -mcall-prologues -fno-jump-tables
+      -fno-inline-small-functions)
   endif()
   add_library(${name} STATIC ${ARG_SOURCES})
   target_include_directories(${name} PUBLIC ${ARG_INCLUDE})
