@@ -34,8 +34,11 @@ function(ebug_portable_library name)
     # -fno-jump-tables: a switch as compare-and-branch chains rather than a table in flash with its
     # dispatch code (avr-gcc 5.4: core proof -28 B, no scene slower). -fno-inline-small-functions: a
     # small function called from several places stays one copy (-26 B, no scene slower).
+    # -fno-move-loop-invariants: a loop's invariant float operands are reloaded rather than kept in
+    # registers the prologue then has to save (-76 B; the per-step scenes faster, the escape search
+    # up to 2 % slower: 55,490 of 64,000 cycles at 0.5 degree steps).
     set_property(SOURCE ${compact} APPEND PROPERTY COMPILE_OPTIONS -mcall-prologues -fno-jump-tables
-      -fno-inline-small-functions)
+      -fno-inline-small-functions -fno-move-loop-invariants)
   endif()
   add_library(${name} STATIC ${ARG_SOURCES})
   target_include_directories(${name} PUBLIC ${ARG_INCLUDE})
