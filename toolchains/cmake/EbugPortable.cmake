@@ -36,9 +36,10 @@ function(ebug_portable_library name)
     # small function called from several places stays one copy (-26 B, no scene slower).
     # -fno-move-loop-invariants: a loop's invariant float operands are reloaded rather than kept in
     # registers the prologue then has to save (-76 B; the per-step scenes faster, the escape search
-    # up to 2 % slower: 55,490 of 64,000 cycles at 0.5 degree steps).
+    # up to 2 % slower: 55,490 of 64,000 cycles at 0.5 degree steps). -fno-strict-aliasing: -38 B and
+    # every scene a few cycles faster with avr-gcc 5.4 (measured, not traced to one optimisation).
     set_property(SOURCE ${compact} APPEND PROPERTY COMPILE_OPTIONS -mcall-prologues -fno-jump-tables
-      -fno-inline-small-functions -fno-move-loop-invariants)
+      -fno-inline-small-functions -fno-move-loop-invariants -fno-strict-aliasing)
   endif()
   add_library(${name} STATIC ${ARG_SOURCES})
   target_include_directories(${name} PUBLIC ${ARG_INCLUDE})
