@@ -7,12 +7,37 @@
 namespace ebug {
 namespace core {
 
+namespace {
+
+constexpr float kLog10Of2 = 0.301029995663981f;
+
+// The inputs the series does not take, without linking log10f (its log costs 172 B of AVR flash):
+// what log10f gives for +-0 (-inf), negative numbers and NaN (NaN: as unsigned integers their bits
+// lie above those of +inf) and +inf (+inf); a subnormal goes through the series scaled by 2^23
+// (exactly) into the normal range.
+__attribute__((noinline)) float log10_of_special(float x, uint32_t bits) {
+  constexpr uint32_t kInfinityBits = 0x7f800000UL;
+  if ((bits & 0x7fffffffUL) == 0) {
+    return -INFINITY;
+  }
+  if (bits > kInfinityBits) {
+    return NAN;
+  }
+  if (bits == kInfinityBits) {
+    return x;
+  }
+  constexpr float kTwoToThe23 = 8388608.0f;
+  return log10_fast(x * kTwoToThe23) - 23.0f * kLog10Of2;
+}
+
+}  // namespace
+
 float log10_fast(float x) {
   uint32_t bits = 0;
   memcpy(&bits, &x, sizeof bits);
   const uint32_t exponent_bits = (bits >> 23) & 0xffUL;
   if ((bits & 0x80000000UL) != 0 || exponent_bits == 0 || exponent_bits == 0xffUL) {
-    return log10f(x);
+    return log10_of_special(x, bits);
   }
   // x = m * 2^e with m in [sqrt(1/2), sqrt(2)), taken from the bits without a float operation.
   int16_t exponent = static_cast<int16_t>(exponent_bits) - 127;
@@ -32,7 +57,6 @@ float log10_fast(float x) {
   const float log10_m =
       s *
       (kTwoOverLn10 + s2 * (kTwoOverLn10 / 3.0f + s2 * (kTwoOverLn10 / 5.0f + s2 * (kTwoOverLn10 / 7.0f))));
-  constexpr float kLog10Of2 = 0.301029995663981f;
   return static_cast<float>(exponent) * kLog10Of2 + log10_m;
 }
 

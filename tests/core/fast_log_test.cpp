@@ -1,6 +1,6 @@
 // log10_fast() stands in for log10f in eq. 5, so it must agree with libm to float precision over
-// the whole range the velocity controller feeds it (|e_forward| + 1, from 1 up), and behave exactly
-// like log10f on the inputs it does not handle itself.
+// the whole range the velocity controller feeds it (|e_forward| + 1, from 1 up), subnormals too, and
+// give exactly what log10f gives for zero, negative, infinite and NaN inputs.
 #include "ebug/core/fast_log.h"
 
 #include <gtest/gtest.h>
@@ -42,12 +42,22 @@ TEST(Log10Fast, ExactAtOneAndPowersOfTwo) {
   EXPECT_NEAR(log10_fast(0.125f), -3.0 * std::log10(2.0), 1e-6);
 }
 
-TEST(Log10Fast, LeavesBadAndEdgeInputsToLog10f) {
+TEST(Log10Fast, MatchesLibmOnSubnormals) {
+  for (float x = std::numeric_limits<float>::denorm_min(); x < std::numeric_limits<float>::min(); x *= 1.5f) {
+    const double exact = std::log10(static_cast<double>(x));
+    ASSERT_NEAR(log10_fast(x), exact, allowed_error(exact)) << x;
+  }
+  const float largest_subnormal = std::nextafter(std::numeric_limits<float>::min(), 0.0f);
+  EXPECT_NEAR(log10_fast(largest_subnormal), std::log10(static_cast<double>(largest_subnormal)),
+              allowed_error(std::log10(static_cast<double>(largest_subnormal))));
+}
+
+TEST(Log10Fast, GivesWhatLog10fGivesOnBadAndEdgeInputs) {
   const float inputs[] = {0.0f,
                           -0.0f,
                           -1.0f,
                           -1e-30f,
-                          std::numeric_limits<float>::denorm_min(),
+                          -std::numeric_limits<float>::denorm_min(),
                           std::numeric_limits<float>::infinity(),
                           -std::numeric_limits<float>::infinity()};
   for (const float x : inputs) {

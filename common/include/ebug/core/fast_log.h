@@ -7,8 +7,8 @@ namespace core {
 
 // log10(x) for positive normal x by the exponent bits and a short series for the mantissa: on the
 // AVR ~2,300 cycles against ~2,900 for log10f (docs/performance.md). Within 2e-7 * max(1, |log10 x|)
-// of the exact value. Zero, negative, subnormal, infinite and NaN inputs go to log10f, so they give
-// exactly what log10f gives.
+// of the exact value, subnormal inputs too. Zero, negative, infinite and NaN inputs give exactly what
+// log10f gives (-inf, NaN, +inf, NaN).
 float log10_fast(float x);
 
 }  // namespace core
