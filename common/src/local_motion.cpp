@@ -83,6 +83,8 @@ void motion_init(MotionState* state) {
   escape_init(&state->escape);
   state->wall_direction = 0;
   state->vc_direction = 0;
+  // The window ends at the first step, which sets the cap; cap_mm_s is read before that (the compare).
+  state->stopping_cap.cap_mm_s = 0.0f;
   state->stopping_cap.until_ms = 0u;
 }
 
