@@ -36,6 +36,12 @@ bool newer_round(uint16_t round, uint16_t than) {
   return static_cast<int16_t>(round - than) > 0;
 }
 
+// A rebuild from `fp` (kLost: without `lost_id`, kNoRobot for none) in the next epoch.
+__attribute__((noinline)) void send_rebuild_from(ControllerState* s, ControllerOutput* out, uint8_t self_id,
+                                                 uint8_t lost_id, uint8_t fp) {
+  send(s, out, rebuild_lost_message(self_id, lost_id, fp, static_cast<uint16_t>(s->session.epoch + 1)));
+}
+
 void on_join_request(const PeerMessage& m, uint8_t self_id, const Observation& obs, ControllerState* s,
                      ControllerOutput* out, Requests* requests) {
   requests->join_request_seen = true;
@@ -69,7 +75,14 @@ void dispatch(const PeerMessage& m, const ControllerInput& in, ControllerState* 
       }
       break;
     case PeerKind::kMorphError:
-      morph_receive_error(&s->morph, m);
+      // Another robot reports the FP this robot holds in the round running (only followers report, so
+      // never FP 0): the tables disagree (onboard, a bid lost at the start of a signed run left two
+      // robots on FP 1 for 10 s). Both hear it and ask for the same rebuild from that FP, in which every
+      // robot from there on bids again (no robot is left out).
+      // (No round runs during a session: start_session closes it and no trigger opens one.)
+      if (morph_receive_error(&s->morph, m) && m.fp_index == s->fp && m.sender_id != in.self_id) {
+        send_rebuild_from(s, out, in.self_id, kNoRobot, s->fp);
+      }
       break;
     case PeerKind::kMorphDecision:
       if (morph_accept_decision(&s->morph, m.round)) {
@@ -109,11 +122,22 @@ __attribute__((noinline)) void start_session(ControllerState* s, uint16_t epoch,
   s->no_free_fp = false;
 }
 
-void apply_requests(const Requests& requests, const ShapeTable& shapes, uint32_t now_ms, ControllerState* s) {
+// Returns whether a session started that takes the bids which came with this step's messages: a rebuild,
+// or a morph with morph_reassigns_fps (onboard a robot that hears the decision a step after another
+// otherwise dropped that robot's first bid, and both took FP 1).
+bool apply_requests(const Requests& requests, const ShapeTable& shapes, uint32_t now_ms, bool params_reassign,
+                    ControllerState* s) {
+  bool started = false;
   if (requests.decision_seen && requests.decided_shape < shapes.count) {
     s->shape_index = requests.decided_shape;
     s->fp_blocked = false;  // found on the way to the old shape's FP
     morph_record_switch(&s->morph, now_ms);
+    // Improved (morph_reassigns_fps): every robot applies the decision in the same step, so each opens the
+    // same session from FP 1 (the FL keeps FP 0), and the followers bid for the new shape's FPs in order.
+    if (params_reassign) {  // (a rebuild of the same step, below, starts its own session instead)
+      start_session(s, static_cast<uint16_t>(s->session.epoch + 1), 1, kNoRobot);
+      started = true;
+    }
   }
   if (requests.pick.present) {
     const RebuildPick& pick = requests.pick;
@@ -127,13 +151,13 @@ void apply_requests(const Requests& requests, const ShapeTable& shapes, uint32_t
       }
       start_session(s, pick.epoch, 0, pick.subject_id);
     }
-    return;
+    return true;
   }
   if (s->join.collecting && !requests.join_request_seen) {
     const bool learning = s->join.learning;
     if (learning && s->join.replies == 0) {
       s->join.collecting = false;  // nobody holding an FP answered (busy or absent): stay without an FP
-      return;
+      return started;
     }
     const uint16_t replies_epoch = s->join.epoch;
     const uint8_t replies_shape = s->join.shape_index;
@@ -145,6 +169,7 @@ void apply_requests(const Requests& requests, const ShapeTable& shapes, uint32_t
     const uint16_t epoch = newer_round(replies_epoch, s->session.epoch) ? replies_epoch : s->session.epoch;
     start_session(s, static_cast<uint16_t>(epoch + 1), from_fp, kNoRobot);
   }
+  return started;
 }
 
 void handle_command(const ControllerInput& in, ControllerState* s, ControllerOutput* out) {
@@ -259,6 +284,20 @@ float heard_leader_speed_mm_s(const ControllerInput& in, const Params& params, c
   return speed.heard_mm_s;
 }
 
+// morph_when_fp_walled: an FP straight behind one of its LLs (the line's FPs; theta_constraint 180 degrees,
+// its sine 0 to float precision) is where that LL has just been, so the shape fits wherever the LL went:
+// only an FP beside every LL's track can lie beyond a wall. Without this the line's FP 1, seen from its
+// robot at the neck's corner, lay beyond the corner's tangent, and the FL left the line for the triangle
+// in the neck.
+bool fp_on_a_leaders_track(const FpLinks& links) {
+  for (uint8_t i = 0; i < links.count; ++i) {
+    if (fabsf(links.target[i].sin_theta) < 1e-3f) {
+      return true;
+    }
+  }
+  return false;
+}
+
 __attribute__((noinline)) void follower_motion(const ControllerInput& in, const Params& params,
                                                ControllerState* s, ControllerOutput* out) {
   FormationError errors[kMaxLocalLeaders];
@@ -296,9 +335,11 @@ __attribute__((noinline)) void follower_motion(const ControllerInput& in, const 
   out->v_mm_s = command.v_mm_s;
   out->omega_rad_s = command.omega_rad_s;
   out->mode = control_mode_of(command.mode);
-  // Blocked: held up (slower than V_trap) by an obstacle on the way to the FP, not passing a corner.
+  // Blocked: held up (slower than V_trap) by an obstacle on the way to the FP, not passing a corner; or
+  // (morph_when_fp_walled) an FP off every LL's track lies beyond a wall just ahead.
   s->fp_blocked =
-      params.morph_when_blocked != 0u && command.fp_blocked && fabsf(command.v_mm_s) < params.v_trap_mm_s;
+      (params.morph_when_blocked != 0u && command.fp_blocked && fabsf(command.v_mm_s) < params.v_trap_mm_s) ||
+      (command.fp_walled && !fp_on_a_leaders_track(s->links));
 }
 
 bool object_within_avoid(const Observation& obs, const Params& params) {
@@ -469,10 +510,12 @@ Status controller_step(const Params& params, const ShapeTable& shapes, const Con
   // (2) A user command is broadcast and acted on next step, in step with the other robots.
   handle_command(in, s, out);
   // (3) Morph decision, rebuild and join requests.
-  apply_requests(requests, shapes, in.now_ms, s);
+  const bool session_started =
+      apply_requests(requests, shapes, in.now_ms, params.morph_reassigns_fps != 0u, s);
   // A session started by this step's messages takes the bids that came with them (a robot that heard the
-  // rebuild a step after the others, onboard, would otherwise drop their first bids and decide alone).
-  if (requests.pick.present && in.inbox != nullptr) {
+  // rebuild or the morph a step after the others, onboard, would otherwise drop their first bids and
+  // decide alone).
+  if (session_started && in.inbox != nullptr) {
     for (uint8_t i = 0; i < in.inbox->count; ++i) {
       assignment_session_receive(&s->session, in.inbox->items[i], &s->assignment);
     }
@@ -514,9 +557,7 @@ Status controller_step(const Params& params, const ShapeTable& shapes, const Con
     bool none_seen = false;
     const uint8_t lost = leader_watch_update(&s->watch, obs, in.now_ms, params, &none_seen);
     if (lost != kNoFp && !s->session.active) {
-      send(s, out,
-           rebuild_lost_message(in.self_id, s->watch.robot_id[lost], s->watch.fp[lost],
-                                static_cast<uint16_t>(s->session.epoch + 1)));
+      send_rebuild_from(s, out, in.self_id, s->watch.robot_id[lost], s->watch.fp[lost]);
     }
   }
   // (9) An object within R_avoid asks the formation to consider morphing (§3.3).

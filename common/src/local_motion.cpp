@@ -28,21 +28,39 @@ constexpr float kHeldReverseMmS = 0.001f;
 constexpr uint8_t kSomethingInTheWay = 1u;
 constexpr uint8_t kObstacleInTheWay = 2u;
 constexpr uint8_t kAheadInTheWay = 4u;
+// Improved (morph_when_fp_walled): an obstacle is sensed as the nearest point of its footprint, and a convex
+// one (a funnel's wall) lies wholly beyond the line through that point square to the line of sight. The
+// FP, moved R_avoid on along the formation heading (beta), is walled when a body there would come within
+// R_stop of that line (an obstacle within R_avoid): its advance along the line of sight passes range -
+// R_stop. Waiting until a robot is held up (morph_when_blocked) jammed the equilateral triangle's two
+// followers, kept abreast on their FPs by the leader-speed feed-forward, at the funnel's neck. (In this
+// loop rather than one of its own: the AVR core proof has no flash to spare.)
+constexpr uint8_t kFpWalled = 8u;
 
 // (below_positive, float_bits.h: motion_step runs in_the_way_to_fp every step over every object.)
-uint8_t in_the_way_to_fp(float alpha_rad, const Observation& obs, const Params& params) {
+uint8_t in_the_way_to_fp(float d_error_mm, float alpha_rad, float beta_rad, const Observation& obs,
+                         const Params& params) {
   uint8_t found = 0;
   for (uint8_t i = 0; i < obs.object_count; ++i) {
     const SensedObject& object = obs.objects[i];
-    if (below_positive(object.range_mm, params.r_avoid_mm) &&
-        !(fabsf(wrap_rad(object.bearing_rad - alpha_rad)) > params.theta_side_rad)) {
+    if (!below_positive(object.range_mm, params.r_avoid_mm)) {
+      continue;
+    }
+    const bool obstacle = object.kind == ObjectKind::kObstacle;
+    if (!(fabsf(wrap_rad(object.bearing_rad - alpha_rad)) > params.theta_side_rad)) {
       found |= kSomethingInTheWay;
-      if (object.kind == ObjectKind::kObstacle) {
+      if (obstacle) {
         found |= kObstacleInTheWay;
       }
       if (!(fabsf(object.bearing_rad) > params.theta_side_rad)) {
         found |= kAheadInTheWay;
       }
+    }
+    if (obstacle && params.morph_when_fp_walled != 0u &&
+        d_error_mm * cos_rad(alpha_rad - object.bearing_rad) +
+                params.r_avoid_mm * cos_rad(beta_rad - object.bearing_rad) >
+            object.range_mm - params.r_stop_mm) {
+      found |= kFpWalled;
     }
   }
   return found;
@@ -107,7 +125,8 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
   // together and both jammed at the neck's entrance (docs/algorithm.md). Eq. 5 alone then closes the
   // error, as in the paper, so the robot lags where it is held up; a wall beside it (a follower moving
   // along the taper) leaves the feed-forward, or it falls behind a fast FL.
-  const uint8_t in_the_way = in_the_way_to_fp(alpha_rad, obs, params);  // (one call site: AVR flash)
+  const uint8_t in_the_way =
+      in_the_way_to_fp(d_error_mm, alpha_rad, beta_rad, obs, params);  // (one call site)
   if (params.leader_speed_feed_forward != 0u && (in_the_way & kAheadInTheWay) == 0u) {
     command.v_vc_mm_s += feed_forward_mm_s(input.v_feed_forward_mm_s, input.e_forward_mm, beta_rad, params);
   }
@@ -133,6 +152,7 @@ MotionCommand motion_step(const MotionInput& input, MotionState* state, const Pa
   command.object_in_avoid = avoidance.active;
   // (in_the_way counts objects within R_avoid only: with an obstacle among them avoidance is active.)
   command.fp_blocked = (in_the_way & kObstacleInTheWay) != 0u;
+  command.fp_walled = (in_the_way & kFpWalled) != 0u;
   const SensedObject* closest_in_the_way = nullptr;  // of eqs. 9-12, for vc_catch_up's stopping cap
   if (avoidance.active) {
     v_mm_s = avoidance.v_final_mm_s;

@@ -49,10 +49,10 @@ bool morph_open_round(MorphState* state, uint16_t round) {
   return true;
 }
 
-void morph_receive_error(MorphState* state, const PeerMessage& message) {
+bool morph_receive_error(MorphState* state, const PeerMessage& message) {
   if (message.kind != PeerKind::kMorphError || !state->evaluating || message.round != state->round ||
       message.shape_index >= kMaxShapes) {
-    return;
+    return false;
   }
   const uint8_t s = message.shape_index;
   ++state->report_count[s];
@@ -61,6 +61,7 @@ void morph_receive_error(MorphState* state, const PeerMessage& message) {
   } else {
     state->total_mm[s] += message.value;
   }
+  return true;
 }
 
 MorphRoundStep morph_round_advance(MorphState* state, uint8_t shape_count) {

@@ -49,9 +49,6 @@ void params_set_variant(Params* params, ControllerVariant variant) {
 #undef EBUG_PARAM_OPTION_Ms
 #undef EBUG_PARAM_OPTION_F
 #undef EBUG_PARAM_OPTION_B
-  // Not (yet) in the improved set: on the default course it removes eq. 5's lag, but with it the
-  // triangles break or collide at narrower gaps and under noise (docs/algorithm.md).
-  params->leader_speed_feed_forward = 0u;
 }
 
 Params improved_params() {

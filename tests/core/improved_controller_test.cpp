@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <initializer_list>
+#include <utility>
 
 #include "ebug/core/angle.h"
 #include "ebug/core/angular_controller.h"
@@ -323,6 +324,39 @@ int hold_up_behind_fp1(const Params& params, testing::Swarm* swarm) {
   return first;
 }
 
+// Onboard, signed run (triangle, 2026-12-25): a bid lost at the start left two robots each holding FP 1
+// in its own table, for 10 s. The scene: the triangle assigned, then the robot on FP 2 believes the two
+// followers' FPs swapped; an obstacle near the FL triggers morph rounds, whose errors name each sender's
+// FP. Both robots on FP 1 hear the other's and ask for a rebuild from FP 1: the tables agree again, one
+// robot on each FP. (Both controllers: it is the protocol, not an option.)
+void expect_a_shared_fp_is_rebuilt(const Params& params) {
+  testing::Swarm swarm;
+  assign_triangle_of_two_shapes(params, &swarm);
+  const int on_fp1 = swarm.index_of_fp(1);
+  const int on_fp2 = swarm.index_of_fp(2);
+  ASSERT_GE(on_fp1, 0);
+  ASSERT_GE(on_fp2, 0);
+  Assignment& mistaken = swarm.states[on_fp2].assignment;
+  std::swap(mistaken.robot_at[1], mistaken.robot_at[2]);
+  swarm.step();
+  EXPECT_EQ(swarm.outputs[on_fp1].fp_index, 1);
+  EXPECT_EQ(swarm.outputs[on_fp2].fp_index, 1);
+  swarm.obstacles[0] = testing::PointObstacle{static_cast<float>(swarm.poses[0].x_mm) + 120.0f,
+                                              static_cast<float>(swarm.poses[0].y_mm)};
+  swarm.obstacle_count = 1;
+  swarm.run(20);  // 1 s: a morph round (three shapes' errors) and the rebuild's session
+  EXPECT_NE(swarm.outputs[on_fp1].fp_index, swarm.outputs[on_fp2].fp_index);
+  for (int r = 1; r < 3; ++r) {
+    EXPECT_EQ(swarm.states[r].assignment.robot_at[1], swarm.states[0].assignment.robot_at[1]) << r;
+    EXPECT_EQ(swarm.states[r].assignment.robot_at[2], swarm.states[0].assignment.robot_at[2]) << r;
+  }
+}
+
+TEST(Controller, TwoRobotsHoldingOneFpAreRebuiltAtTheNextMorphRound) {
+  expect_a_shared_fp_is_rebuilt(default_params());
+  expect_a_shared_fp_is_rebuilt(improved_params());
+}
+
 bool left_shape_when_blocked(const Params& params) {
   testing::Swarm swarm;
   const int first = hold_up_behind_fp1(params, &swarm);
@@ -510,6 +544,7 @@ TEST(ImprovedController, LeaderSpeedFeedForwardRemovesTheSteadyLag) {
 // 90): eq. 5 gives a follower 77 mm/s where its LL leaves R_scan, so a faster FL outran it.
 TEST(ImprovedController, WithoutVcCatchUpTheFollowersLoseAnFlFasterThanEq5AtRScan) {
   Params p = improved_params();
+  p.leader_speed_feed_forward = 0u;  // the set before the feed-forward joined it (its speed keeps up too)
   p.vc_catch_up = 0u;
   bool lost = false;
   steady_fp_error_mm(p, 110.0f, &lost);
@@ -518,6 +553,7 @@ TEST(ImprovedController, WithoutVcCatchUpTheFollowersLoseAnFlFasterThanEq5AtRSca
 
 TEST(ImprovedController, VcCatchUpKeepsUpWithTheFlWithinRScan) {
   Params p = improved_params();
+  p.leader_speed_feed_forward = 0u;  // the catch-up's speed applies without the feed-forward
   p.vc_catch_up = 1u;
   const float e_lost_mm = p.r_scan_mm + p.body_diameter_mm - p.l_constraint0_mm;
   for (const float speed_mm_s : {110.0f, 150.0f, 250.0f}) {
@@ -661,6 +697,7 @@ float closest_approach_mm(const Params& params, float start_mm, float bearing_de
 // v_max * d / R_avoid (with 90 degrees - |bearing| for the cosine), a wall abeam does not slow it.
 TEST(ImprovedController, VcCatchUpStopsShortOfAnObjectInTheWay) {
   Params p = improved_params();
+  p.leader_speed_feed_forward = 0u;  // the catch-up's speed applies without the feed-forward
   p.vc_catch_up = 1u;
   for (const float bearing_deg : {0.0f, -20.0f, -40.0f}) {
     EXPECT_GT(closest_approach_mm(p, p.r_avoid_mm, bearing_deg, 250.0f), 0.0f) << bearing_deg;
@@ -715,6 +752,7 @@ TEST(ImprovedController, FeedForwardFollowerStopsShortOfTheTaper) {
 // it touched the wall (7.7 mm deep in this model of the loop). Held, it stays slow enough to stop.
 TEST(ImprovedController, VcCatchUpHoldsItsStoppingCapThroughNoisyRanges) {
   Params p = improved_params();
+  p.leader_speed_feed_forward = 0u;  // the scene's set (the catch-up's speed applies without it)
   ASSERT_EQ(p.vc_catch_up, 1u);
   const std::initializer_list<float> scene = {0.69f, 0.32f, 1.31f, 1.31f, 1.54f, 1.70f, 1.46f, 1.29f, 1.04f};
   EXPECT_GT(closest_approach_mm(p, 149.0f, -5.0f, 290.0f, 330.0f, 0.0f, scene), 0.0f);
@@ -1089,6 +1127,9 @@ TEST(ImprovedController, TrapNeedsNoProgressLetsTheRobotWaitForItsFp) {
 // the number of shape switches.
 int switches_at_a_blocked_shape(Params params) {
   params.k_scale = 1.0f;
+  // The decision rule alone, on the scene's FP indices (kept in the morph, and no FP walled ahead).
+  params.morph_reassigns_fps = 0u;
+  params.morph_when_fp_walled = 0u;
   testing::Swarm swarm;
   hold_up_behind_fp1(params, &swarm);
   int switches = 0;
@@ -1259,7 +1300,7 @@ TEST(ImprovedController, VariantsSetEveryOptionAndNothingElse) {
   EXPECT_EQ(p.wf_hold_direction, 1u);
   EXPECT_EQ(p.scale_ahead_only, 1u);
   EXPECT_EQ(p.morph_back_to_start, 1u);
-  EXPECT_EQ(p.leader_speed_feed_forward, 0u);  // not in the improved set yet (docs/algorithm.md)
+  EXPECT_EQ(p.leader_speed_feed_forward, 1u);
   EXPECT_EQ(p.vc_sign_hold, 1u);
   EXPECT_EQ(p.trap_from_motion, 1u);
   EXPECT_EQ(p.morph_when_blocked, 1u);
@@ -1271,12 +1312,14 @@ TEST(ImprovedController, VariantsSetEveryOptionAndNothingElse) {
   EXPECT_EQ(p.wf_closing_cap, 1u);
   EXPECT_EQ(p.common_ll_heading, 1u);
   EXPECT_EQ(p.vc_catch_up, 1u);
+  EXPECT_EQ(p.morph_reassigns_fps, 1u);
+  EXPECT_EQ(p.morph_when_fp_walled, 1u);
   params_set_variant(&p, ControllerVariant::kPaper);
   EXPECT_EQ(p.avc_when_clear + p.escape_at_v_lock + p.wf_hold_direction + p.scale_ahead_only +
                 p.morph_back_to_start + p.leader_speed_feed_forward + p.vc_sign_hold + p.trap_from_motion +
                 p.morph_when_blocked + p.wf_walls_only + p.avoid_ignore_robots_behind + p.morph_settle +
                 p.trap_needs_no_progress + p.morph_no_return_to_blocked + p.wf_closing_cap +
-                p.common_ll_heading + p.vc_catch_up,
+                p.common_ll_heading + p.vc_catch_up + p.morph_reassigns_fps + p.morph_when_fp_walled,
             0);
   EXPECT_EQ(params_validate(improved_params()), Status::kOk);
 }

@@ -67,6 +67,29 @@ TEST_F(LocalMotion, WallBesideForcesVLock) {
   EXPECT_FLOAT_EQ(c.v_mm_s, 70.0f);
 }
 
+// The equilateral triangle with the leader-speed feed-forward (speed sweep, 110 mm/s, seed 1): a follower
+// on its FP beside the funnel's converging taper, the wall's nearest point 50 degrees right. R_avoid on
+// along the formation heading the body would be 66 mm further towards the wall, which is 30 mm away: the
+// FP is walled. A wall beside the robot, parallel to the formation heading, is not; nor is the taper
+// farther than that, nor anything with the option off.
+TEST_F(LocalMotion, FpWalledWhenTheFpRAvoidOnMeetsAConvergingWall) {
+  p_.morph_when_fp_walled = 1u;
+  observation_add(&obs_, obstacle(30.0f, -50.0f));
+  EXPECT_TRUE(run(0, 2.0f, 0.0f).fp_walled);
+  observation_clear(&obs_, 0);
+  observation_add(&obs_, obstacle(30.0f, -90.0f));
+  EXPECT_FALSE(run(50, 2.0f, 0.0f).fp_walled);
+  observation_clear(&obs_, 0);
+  observation_add(&obs_, obstacle(80.0f, -50.0f));  // 66 mm < 80 - R_stop
+  EXPECT_FALSE(run(100, 2.0f, 0.0f).fp_walled);
+  // The FP itself 50 mm towards that wall (e_normal < 0: to the right) puts it beyond.
+  EXPECT_TRUE(run(150, 2.0f, -50.0f).fp_walled);
+  observation_clear(&obs_, 0);
+  observation_add(&obs_, obstacle(30.0f, -50.0f));
+  p_.morph_when_fp_walled = 0u;
+  EXPECT_FALSE(run(200, 2.0f, 0.0f).fp_walled);
+}
+
 TEST_F(LocalMotion, OutputIsClamped) {
   p_.v_max_mm_s = 50.0f;
   p_.omega_max_out_rad_s = 0.5f;

@@ -87,7 +87,9 @@ TEST(Params, KeysKeepTheirPublishedOrder) {
                                    "morph_no_return_to_blocked",
                                    "wf_closing_cap",
                                    "common_ll_heading",
-                                   "vc_catch_up"};
+                                   "vc_catch_up",
+                                   "morph_reassigns_fps",
+                                   "morph_when_fp_walled"};
   ASSERT_EQ(std::size(published), static_cast<size_t>(ParamId::kCount));
   for (uint8_t i = 0; i < static_cast<uint8_t>(ParamId::kCount); ++i) {
     EXPECT_STREQ(param_info(static_cast<ParamId>(i)).name, published[i]) << "key " << int{i};

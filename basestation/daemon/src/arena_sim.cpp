@@ -153,7 +153,12 @@ int ArenaSim::robots_left_arena() const {
 
 bool ArenaSim::done() const {
   if (stop_requested_ && stop_periods_ > config_.run.lab.stop_repeats) return true;
-  return metrics_.summary().rebuilt_s.has_value() ||
+  // Rebuilt ends the run once the deviation's window has closed too (or can no longer close: the leader
+  // stands at its destination), so that every run averages the same stretch of the leader's path: with the
+  // leader-speed feed-forward the line was rebuilt while its leader still drove towards the window's end.
+  const FormationSummary& f = metrics_.summary();
+  const bool window_over = f.deviation_window_end_s.has_value() || base_station_->leader_arrived();
+  return (f.rebuilt_s.has_value() && window_over) ||
          static_cast<double>(now_ms_) >= config_.run.duration_s * 1000.0;
 }
 

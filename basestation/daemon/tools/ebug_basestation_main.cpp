@@ -315,7 +315,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"offboard", "onboard", "stock"}));
   app.add_option("--controller", options.controller,
                  "the formation controller: paper (the equations as published, Table I) or improved (the "
-                 "options of docs/algorithm.md on but leader_speed_feed_forward; sets them over the config's "
+                 "options of docs/algorithm.md on; sets them over the config's "
                  "[params]); default improved "
                  "or the config's [run] controller")
       ->check(CLI::IsMember({"paper", "improved"}));
@@ -324,7 +324,8 @@ int main(int argc, char** argv) {
                           static_cast<int>(ebug::core::kMaxFps));
   ebug::tools::add_number(&app, "--duration-s", options.duration_s,
                           "simulated time limit in seconds; default 90 (a run also ends once the formation "
-                          "is past the exit and rebuilt to its starting shape)",
+                          "is past the exit and rebuilt to its starting shape, and the leader is past the "
+                          "deviation's window or at its destination)",
                           0.05, 86400.0);
   app.add_option("--camera", options.camera,
                  "what the base station sees the SIL world through: model = the true marker poses with the "

@@ -1,6 +1,7 @@
 // The SIL arena run through the library: the funnel course and an open arena.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -60,13 +61,13 @@ TEST_P(ExperimentDefinition, ImprovedControllerCompletesTheFunnelInItsStartingSh
   EXPECT_NEAR(*f.completion_time_s, *f.rebuilt_s - *f.funnel_entry_s, 1e-9);
   EXPECT_EQ(f.final_shape_index, static_cast<uint8_t>(GetParam()));
   EXPECT_DOUBLE_EQ(f.rebuilt_tolerance_mm, 100.0);  // R_dzone
-  // The deviation window closes when the leader is 2 l(0) past the exit, before the run ends.
+  // The deviation window closes when the leader is 2 l(0) past the exit; the run lasts at least that long.
   ASSERT_TRUE(f.deviation_window_end_s.has_value());
-  EXPECT_LT(*f.deviation_window_end_s, *f.rebuilt_s);
   EXPECT_EQ(sim.collisions().robot_obstacle() + sim.collisions().robot_robot(), 0);
   EXPECT_EQ(f.breaks, 0);
   EXPECT_FALSE(f.first_break_s.has_value());
-  EXPECT_NEAR(sim.now_ms() / 1000.0, *f.rebuilt_s + kRebuiltHoldS, 1e-6);  // the run ends once rebuilt
+  // The run ends once rebuilt and the window closed (the line, with the feed-forward, is rebuilt first).
+  EXPECT_NEAR(sim.now_ms() / 1000.0, std::max(*f.rebuilt_s + kRebuiltHoldS, *f.deviation_window_end_s), 1e-6);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shapes, ExperimentDefinition, testing::all_shapes(), testing::shape_test_name);

@@ -478,6 +478,10 @@ TEST(SignedPeer, ARecordedPeerIsRefusedByARebootedRobotAndTheFormationStillRuns)
     }
   };
 
+  // Every sender sends newer frames before the reboot, so each floor (the newest counter the base station
+  // has from that robot) lies above every recorded PEER: a window at a recorded counter is then a replay
+  // taken. (Without this the FL's leader-speed PEER was at times its last frame, and its floor equal to it.)
+  run_to(sim->now_ms() + 300);
   sim->sil().power_off(kRebooted);
   run_to(sim->now_ms() + 50);
   sim->sil().power_on(kRebooted);

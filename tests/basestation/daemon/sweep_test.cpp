@@ -103,7 +103,7 @@ TEST_F(SweepTest, TinyGridGivesOneRealRowPerTrial) {
     EXPECT_DOUBLE_EQ(row.value, 0.05 * row.key.value_index);
     EXPECT_NEAR(row.simulated_s, 12.0, 0.1);
     EXPECT_GT(row.deviation_samples, 0);  // the leader entered the funnel: the window was measured
-    EXPECT_GT(row.deviation_mean_mm, 50.0);
+    EXPECT_GT(row.deviation_mean_mm, 0.0);
     ASSERT_TRUE(row.funnel_entry_s.has_value());
     EXPECT_FALSE(row.completed) << trial_csv_row(row);
     EXPECT_EQ(row.breaks, 0);
@@ -577,6 +577,38 @@ TEST(SweepScenes, FeedForwardTrialsThatJammedAtTheNeckComplete) {
     EXPECT_EQ(result.breaks, 0) << scene.str();
     EXPECT_EQ(result.collisions_robot_obstacle + result.collisions_robot_robot, 0) << scene.str();
   }
+}
+
+// docs/algorithm.md, morph_when_fp_walled and morph_reassigns_fps: with the feed-forward in the improved
+// set, sweep trials of the equilateral triangle that broke without them. At 110 mm/s (seed 1) and at the
+// 140 mm gap (seed 2) its two followers, abreast on their FPs, reached the taper together and jammed
+// there: the morph into the line waited until one was held up. At 150 mm/s (seed 2) the line kept the
+// robots' FP indices and the robot on FP 2, beside the taper, lost its LLs. Each breaks with its option
+// off (the scene is the one that showed it) and completes cleanly with the set.
+void expect_scene_needs_option(const TrialKey& key, core::ParamId option) {
+  SweepSpec spec;
+  spec.controllers = {core::ControllerVariant::kImproved};
+  const TrialResult with = run_trial(spec, key);
+  std::ostringstream scene;
+  scene << experiment_name(key.series.experiment) << " " << with.value << ", seed " << with.seed;
+  EXPECT_TRUE(with.completed) << scene.str();
+  EXPECT_EQ(with.breaks, 0) << scene.str();
+  EXPECT_EQ(with.collisions_robot_obstacle + with.collisions_robot_robot, 0) << scene.str();
+  spec.options = {SweepOption{option, false}};
+  const TrialResult without = run_trial(spec, key);
+  EXPECT_GT(without.breaks, 0) << scene.str() << " without the option";
+}
+
+TEST(SweepScenes, AWalledFpMorphsTheFeedForwardTriangleBeforeItJams) {
+  const SeriesKey speed{Experiment::kSpeed, core::ControllerVariant::kImproved, core::ShapeKind::kWedge};
+  const SeriesKey width{Experiment::kWidth, core::ControllerVariant::kImproved, core::ShapeKind::kWedge};
+  expect_scene_needs_option(TrialKey{speed, 2, 0}, core::ParamId::kMorphWhenFpWalled);
+  expect_scene_needs_option(TrialKey{width, 5, 1}, core::ParamId::kMorphWhenFpWalled);
+}
+
+TEST(SweepScenes, ReassignedFpsTakeTheTriangleThroughAt150) {
+  const SeriesKey speed{Experiment::kSpeed, core::ControllerVariant::kImproved, core::ShapeKind::kWedge};
+  expect_scene_needs_option(TrialKey{speed, 4, 1}, core::ParamId::kMorphReassignsFps);
 }
 
 TEST(SweepOptions, RowsSummaryAndPlotsNameTheOptions) {

@@ -57,6 +57,8 @@ struct MotionCommand {
   float v_vc_mm_s;       // eq. 5 output, for logs
   float d_error_mm;      // eq. 4
   bool fp_blocked;       // an obstacle (not a robot) within R_avoid lies within Theta_side of the FP bearing
+  bool fp_walled;        // morph_when_fp_walled: the FP, R_avoid on along the formation heading, would put
+                         // the body within R_stop of an obstacle seen within R_avoid (or beyond it)
 };
 
 MotionCommand motion_step(const MotionInput& input, MotionState* state, const Params& params);

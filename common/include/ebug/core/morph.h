@@ -55,8 +55,8 @@ bool morph_accept_decision(MorphState* state, uint16_t round);
 // Opens round `round` if it is newer than the last one; returns whether it did.
 bool morph_open_round(MorphState* state, uint16_t round);
 
-// Adds a kMorphError of the current round (others are ignored).
-void morph_receive_error(MorphState* state, const PeerMessage& message);
+// Adds a kMorphError of the current round (others are ignored); returns whether it was of that round.
+bool morph_receive_error(MorphState* state, const PeerMessage& message);
 
 struct MorphRoundStep {
   bool send_error;  // report this robot's error for shape_index now

@@ -21,7 +21,7 @@ namespace core {
 // the EEPROM, so rows are only ever appended. Kind F is a float, Ms a uint32_t of milliseconds
 // (read and set as a float, exact up to 2^24), B an on/off option (a uint8_t, read and set as 0 or 1;
 // any other value is refused). The B rows are the options of the improved controller: default_params()
-// has them all off (the paper's equations, Table I), improved_params() all but one on (docs/algorithm.md,
+// has them all off (the paper's equations, Table I), improved_params() all on (docs/algorithm.md,
 // "The improved controller"). The range rejects values that make an equation
 // meaningless (division by zero, a negative radius), not values that are merely unusual; defaults
 // are Table I of the paper and the documented choices for what it leaves open (docs/algorithm.md).
@@ -94,7 +94,13 @@ namespace core {
   P(kCommonLlHeading, common_ll_heading, B, 0, 0.0f, 1.0f, "")                                             \
   /* improved, without the feed-forward: eq. 5 gives at least v_max e_forward / (R_scan + body - l(0)), */ \
   /* the drive's top speed before an LL leaves R_scan (eq. 5 alone: 77 mm/s there)                     */  \
-  P(kVcCatchUp, vc_catch_up, B, 0, 0.0f, 1.0f, "")
+  P(kVcCatchUp, vc_catch_up, B, 0, 0.0f, 1.0f, "")                                                         \
+  /* improved: a morph reassigns the followers' FPs by the assignment's bids in the new shape (the */      \
+  /* paper keeps each robot's FP index: a robot beside the FL became the line's FP 1, all crossed) */      \
+  P(kMorphReassignsFps, morph_reassigns_fps, B, 0, 0.0f, 1.0f, "")                                         \
+  /* improved: a follower whose FP (off its LLs' tracks), R_avoid on along the formation heading, */       \
+  /* is within R_stop of a wall seen within R_avoid reports the shape not eligible (it will not fit) */    \
+  P(kMorphWhenFpWalled, morph_when_fp_walled, B, 0, 0.0f, 1.0f, "")
 
 // The C++ type of a parameter of kind F or Ms.
 typedef float ParamTypeF;
@@ -111,11 +117,10 @@ struct Params {
 Params default_params();
 
 // The two controllers of one core (docs/algorithm.md): `kPaper` is the equations as published, `kImproved`
-// (the default of the tools) turns on the options of the table (the B rows) but leader_speed_feed_forward.
+// (the default of the tools) turns on every option of the table (the B rows).
 enum class ControllerVariant : uint8_t { kPaper = 0, kImproved = 1 };
 
-// Sets every option (B row) of `params` on for kImproved, except leader_speed_feed_forward (not robust yet:
-// docs/algorithm.md), off for kPaper; the other rows are untouched.
+// Sets every option (B row) of `params` on for kImproved, off for kPaper; the other rows are untouched.
 void params_set_variant(Params* params, ControllerVariant variant);
 
 // default_params() with the options of kImproved on.
