@@ -560,6 +560,17 @@ TEST(SweepOptions, AVariantIsTheOtherControllerWhenItsOptionsMatch) {
 // taper together and jammed at the neck's entrance until one lost the FL (at 21.1 and 25.9 s). And the
 // right-angled triangle at 150 mm/s, seed 2, which broke at 8.8 s when the feed-forward was dropped for
 // any object on the way to the FP, the taper beside its follower included. Each completes cleanly now.
+// Runs the trial and expects it completed cleanly (no break, no contact); returns the scene's name.
+std::string expect_clean_trial(const SweepSpec& spec, const TrialKey& key) {
+  const TrialResult result = run_trial(spec, key);
+  std::ostringstream scene;
+  scene << experiment_name(key.series.experiment) << " " << result.value << ", seed " << result.seed;
+  EXPECT_TRUE(result.completed) << scene.str();
+  EXPECT_EQ(result.breaks, 0) << scene.str();
+  EXPECT_EQ(result.collisions_robot_obstacle + result.collisions_robot_robot, 0) << scene.str();
+  return scene.str();
+}
+
 TEST(SweepScenes, FeedForwardTrialsThatJammedAtTheNeckComplete) {
   SweepSpec spec;
   spec.controllers = {core::ControllerVariant::kImproved};
@@ -570,12 +581,7 @@ TEST(SweepScenes, FeedForwardTrialsThatJammedAtTheNeckComplete) {
       {SeriesKey{Experiment::kSpeed, core::ControllerVariant::kImproved, core::ShapeKind::kColumnOfPairs}, 4,
        1}};
   for (const TrialKey& key : scenes) {
-    const TrialResult result = run_trial(spec, key);
-    std::ostringstream scene;
-    scene << experiment_name(key.series.experiment) << " " << result.value << ", seed " << result.seed;
-    EXPECT_TRUE(result.completed) << scene.str();
-    EXPECT_EQ(result.breaks, 0) << scene.str();
-    EXPECT_EQ(result.collisions_robot_obstacle + result.collisions_robot_robot, 0) << scene.str();
+    expect_clean_trial(spec, key);
   }
 }
 
@@ -588,15 +594,9 @@ TEST(SweepScenes, FeedForwardTrialsThatJammedAtTheNeckComplete) {
 void expect_scene_needs_option(const TrialKey& key, core::ParamId option) {
   SweepSpec spec;
   spec.controllers = {core::ControllerVariant::kImproved};
-  const TrialResult with = run_trial(spec, key);
-  std::ostringstream scene;
-  scene << experiment_name(key.series.experiment) << " " << with.value << ", seed " << with.seed;
-  EXPECT_TRUE(with.completed) << scene.str();
-  EXPECT_EQ(with.breaks, 0) << scene.str();
-  EXPECT_EQ(with.collisions_robot_obstacle + with.collisions_robot_robot, 0) << scene.str();
+  const std::string scene = expect_clean_trial(spec, key);
   spec.options = {SweepOption{option, false}};
-  const TrialResult without = run_trial(spec, key);
-  EXPECT_GT(without.breaks, 0) << scene.str() << " without the option";
+  EXPECT_GT(run_trial(spec, key).breaks, 0) << scene << " without the option";
 }
 
 TEST(SweepScenes, AWalledFpMorphsTheFeedForwardTriangleBeforeItJams) {
