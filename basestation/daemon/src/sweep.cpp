@@ -25,6 +25,7 @@
 
 #include "ebug/daemon/arena_sim.h"
 #include "ebug/tools/output_file.h"
+#include "ebug/tracking/toml_fields.h"
 
 namespace ebug::basestation::daemon {
 
@@ -33,6 +34,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr const char* kSettingsFile = "sweep.json";
 constexpr const char* kTrialsFile = "trials.csv";
+constexpr const char* kEmbeddedCourse = "embedded funnel";  // settings.course without a file
 
 // The columns of trials.csv, in order.
 constexpr const char* kColumns[] = {"experiment",
@@ -70,9 +72,15 @@ std::string optional_fixed(const std::optional<double>& value) {
   return value ? fixed(*value, 3) : "";
 }
 
+// The course's configuration before the series' settings: the embedded funnel or the file's.
+DaemonConfig course_config(const SweepSpec& spec) {
+  return spec.course_toml.empty() ? default_daemon_config()
+                                  : parse_daemon_config(spec.course_toml, spec.course_name);
+}
+
 // The funnel's gap is a course setting only when there is a funnel: the embedded course has one.
 DaemonConfig base_config(const SweepSpec& spec, const SeriesKey& series) {
-  DaemonConfig config = default_daemon_config();
+  DaemonConfig config = course_config(spec);
   config.run.shape = series.shape;
   config.run.controller = series.controller;
   core::params_set_variant(&config.params, series.controller);
@@ -315,6 +323,9 @@ nlohmann::json settings_of(const SweepSpec& spec) {
   for (const SweepOption& option : spec.options)
     options[core::param_info(option.id).name] = option.on ? 1 : 0;
   settings["options"] = options;
+  settings["course"] = spec.course_toml.empty()
+                           ? nlohmann::json(kEmbeddedCourse)
+                           : nlohmann::json{{"name", spec.course_name}, {"toml", spec.course_toml}};
   return settings;
 }
 
@@ -509,6 +520,39 @@ double axis_value(const SweepAxis& axis, int index) {
   return std::round((axis.start + axis.step * index) * 1e9) / 1e9;
 }
 
+std::string sweep_course_label(const SweepSpec& spec) {
+  return spec.course_toml.empty() ? std::string("the ") + kEmbeddedCourse : "course " + spec.course_name;
+}
+
+void load_sweep_course(const std::string& path, SweepSpec* spec) {
+  SweepSpec loaded = *spec;
+  loaded.course_toml = tracking::read_config_text(path);
+  loaded.course_name = path;  // while checking, so that messages name the file as given
+  const DaemonConfig config = course_config(loaded);
+  const bool wants_width = std::find(loaded.experiments.begin(), loaded.experiments.end(),
+                                     Experiment::kWidth) != loaded.experiments.end();
+  if (wants_width && !config.course.funnel_gap_mm) {
+    throw ConfigError(path +
+                      ": the width experiment narrows the funnel's gap, and this course has no funnel "
+                      "(course.funnel_gap_mm): sweep it with --experiments noise,speed");
+  }
+  // ArenaSim is the SIL world: a file written for the lab is not a course.
+  if (config.radio)
+    throw ConfigError(config.where("radio") + ": a sweep runs the SIL radio, not a lab's XBee");
+  if (config.poses.kind != PoseSourceKind::kSimulated) {
+    throw ConfigError(config.where("tracking.source") + ": a sweep runs the SIL camera (\"simulated\")");
+  }
+  if (config.web) throw ConfigError(config.where("web") + ": a sweep serves no live view");
+  // Every shape must start on this course (finalize places the robots on its FPs).
+  for (core::ShapeKind shape : loaded.shapes) {
+    TrialKey key;
+    key.series = SeriesKey{loaded.experiments.front(), loaded.controllers.front(), shape};
+    trial_config(loaded, key);
+  }
+  loaded.course_name = std::filesystem::path(path).filename().string();
+  *spec = std::move(loaded);
+}
+
 const SweepAxis& spec_axis(const SweepSpec& spec, Experiment experiment) {
   switch (experiment) {
     case Experiment::kWidth:
@@ -697,14 +741,20 @@ std::string sweep_settings_json(const SweepSpec& spec) {
 void check_same_settings(const std::filesystem::path& sweep_json, const SweepSpec& spec) {
   const nlohmann::json theirs = read_settings(sweep_json);
   const nlohmann::json ours = settings_of(spec);
+  // A course file's text would fill the message: its name says which, or that its text differs.
+  auto shown = [](const std::string& name, const nlohmann::json& value, const nlohmann::json& other) {
+    if (name != "course" || !value.is_object() || !value.contains("name")) return value.dump();
+    const bool same_name = other.is_object() && other.contains("name") && other["name"] == value["name"];
+    return value["name"].dump() + (same_name ? " (another text of it)" : "");
+  };
   for (const auto& [name, value] : ours.items()) {
     if (!theirs.contains(name) || theirs[name] != value) {
-      throw ConfigError(sweep_json.string() + ": settings." + name + " is " +
-                        (theirs.contains(name)
-                             ? theirs[name].dump()
-                             : std::string("missing (a sweep.json of an older ebug-basestation)")) +
-                        ", this sweep's is " + value.dump() +
-                        ": the folder holds another sweep (use another --out, or the same settings)");
+      throw ConfigError(
+          sweep_json.string() + ": settings." + name + " is " +
+          (theirs.contains(name) ? shown(name, theirs[name], value)
+                                 : std::string("missing (a sweep.json of an older ebug-basestation)")) +
+          ", this sweep's is " + shown(name, value, theirs.contains(name) ? theirs[name] : value) +
+          ": the folder holds another sweep (use another --out, or the same settings)");
     }
   }
 }
@@ -745,6 +795,17 @@ SweepSpec spec_from_settings_file(const std::filesystem::path& sweep_json) {
     const auto options = parse_sweep_options(texts, &problem);
     if (!options) throw ConfigError(sweep_json.string() + ": settings.options: " + problem);
     spec.options = *options;
+    if (!s.contains("course")) {
+      throw ConfigError(sweep_json.string() +
+                        ": settings.course is missing (a sweep.json of an ebug-basestation older than "
+                        "`sweep --config`): rerun that sweep into a new --out");
+    }
+    const nlohmann::json& course = s.at("course");
+    if (!(course.is_string() && course.get<std::string>() == kEmbeddedCourse)) {
+      spec.course_name = course.at("name").get<std::string>();
+      spec.course_toml = course.at("toml").get<std::string>();
+      course_config(spec);  // a course that no longer parses is refused here, naming it
+    }
   } catch (const ConfigError&) {
     throw;
   } catch (const std::exception& error) {

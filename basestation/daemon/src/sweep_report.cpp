@@ -311,8 +311,9 @@ std::string plot_sweep(const std::filesystem::path& dir, const SweepSpec& spec,
     std::ostringstream body;
     const std::string options = sweep_options_text(spec.options, ", ");
     body << "set multiplot layout 2," << spec.controllers.size() << " title "
-         << hil::gnuplot_quoted(std::string("Sweep: ") + experiment_axis_label(experiment) + ", " +
-                                std::to_string(spec.trials) + " trials per value (mean, error bars 1 std)" +
+         << hil::gnuplot_quoted(std::string("Sweep of ") + sweep_course_label(spec) + ": " +
+                                experiment_axis_label(experiment) + ", " + std::to_string(spec.trials) +
+                                " trials per value (mean, error bars 1 std)" +
                                 (options.empty() ? "" : "; options: " + options))
          << "\n";
     for (int row = 0; row < 2; ++row) {

@@ -29,6 +29,7 @@ struct SweepOptions {
   std::vector<std::string> shapes;
   std::vector<std::string> controllers;
   std::vector<std::string> options;  // NAME=0|1, checked by parse_sweep_options
+  std::string config;                // the course file; empty: the embedded funnel
   int trials = 30;
   uint64_t first_seed = 1;
   double noise_step = 0.05;
@@ -133,6 +134,7 @@ SweepSpec spec_from_options(const SweepOptions& o) {
   const std::optional<std::vector<SweepOption>> options = parse_sweep_options(o.options, &problem);
   if (!options) throw ConfigError("--option " + problem);
   spec.options = *options;
+  if (!o.config.empty()) load_sweep_course(o.config, &spec);
   return spec;
 }
 
@@ -160,7 +162,8 @@ int run_sweep_only(const SweepOptions& o) {
   ProgressDisplay display(o.quiet);
   run.progress = [&display](const SweepProgress& p) { display.show(p); };
   if (!o.quiet) {
-    spdlog::info("sweep into {}: {} series of this shard ({}), {} trials per value, {} jobs", o.out_dir,
+    spdlog::info("sweep of {} into {}: {} series of this shard ({}), {} trials per value, {} jobs",
+                 sweep_course_label(spec), o.out_dir,
                  (sweep_series(spec).size() + static_cast<size_t>(shard->count - shard->index)) /
                      static_cast<size_t>(shard->count),
                  o.shard, spec.trials, run.jobs);
@@ -192,7 +195,8 @@ void add_sweep_command(CLI::App* app) {
       "gap "
       "from 240 mm down) and speed (leader speed from 70 mm/s up) for each shape and controller, --trials "
       "per "
-      "value, on the embedded funnel in process (SIL camera model, firmware in the loop), --jobs at a time. "
+      "value, on the embedded funnel or --config's course, in process (SIL camera model, firmware in the "
+      "loop), --jobs at a time. "
       "Each series runs its values in order until every trial of a value broke (a follower saw none of its "
       "LLs) or the axis' limit. Writes --out/sweep.json, trials.csv (one row per "
       "trial, appended and flushed row by row: rerunning the same command resumes, skipping finished "
@@ -220,6 +224,14 @@ void add_sweep_command(CLI::App* app) {
                    "trials.csv's options column, the plots' titles). NAME is one of: " +
                        sweep_option_names() + "; default none (the stock controllers)")
       ->type_name("NAME=0|1");
+  g_sweep
+      ->add_option("--config", o.config,
+                   "the course from a configuration file (ebug-basestation --config's format: its [course], "
+                   "[[obstacle]], [[robot]], [params], [drive], [sil], [scan]) instead of the embedded "
+                   "funnel; the sweep sets the shape, controller, options, mode and duration, each "
+                   "experiment its value, the rest is the file's; width needs a funnel (funnel_gap_mm); "
+                   "the file's text is part of the settings (sweep.json); default the embedded funnel")
+      ->type_name("FILE");
   tools::add_number(g_sweep, "--trials", o.trials,
                     "trials per value, trial t with seed --first-seed + t; default 30", 1, 10000);
   tools::add_number(g_sweep, "--first-seed", o.first_seed,

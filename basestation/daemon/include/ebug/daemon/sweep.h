@@ -11,6 +11,14 @@
 // jitter of every robot's start pose (the SIL world is otherwise deterministic, so without the jitter the
 // trials of a noise-free setting would be copies).
 //
+// The course (`--config FILE`): the embedded funnel by default, or a daemon configuration file's course
+// (its [course], [[obstacle]], [[robot]], [params], [drive], [sil] and [scan]; `ebug-basestation
+// --config`'s format), so that the improved controller is also measured on courses it was not tuned on.
+// The sweep replaces the file's shape, controller, options, mode and duration with its own, and each
+// experiment its value (eta, the funnel's gap, the leader's speed); the other settings are the file's.
+// The file's text is part of the settings (sweep.json holds it), so a folder is only resumed or merged
+// with the same course, and a merge needs no file.
+//
 // Options (`--option NAME=0|1`): options of the improved controller (the B rows of the core's parameter
 // table, core/params.h) set on or off on top of each controller's parameters in every trial, so that a
 // variant (improved with one option off, paper with one on) is swept from the command line. They are
@@ -89,7 +97,20 @@ struct SweepSpec {
   // Set on top of each controller's parameters in every trial; table order, each id once
   // (parse_sweep_options). Empty: the stock controllers.
   std::vector<SweepOption> options;
+  // The course's configuration text and the name it is reported under (its file's name); empty text: the
+  // embedded funnel. load_sweep_course() reads and checks a file.
+  std::string course_toml;
+  std::string course_name;
 };
+
+// "the embedded funnel" or "course NAME" (plot titles, progress, messages).
+std::string sweep_course_label(const SweepSpec& spec);
+// The course file `path` read into spec->course_toml and spec->course_name (its file name), then checked:
+// it parses and finalizes as a run's configuration, drives no lab device (no [radio], no camera or pose
+// feed source, no [web]), and has a funnel (funnel_gap_mm) if the width experiment is asked for. Throws
+// ConfigError naming the file (and its line where the parser knows it).
+void load_sweep_course(const std::string& path, SweepSpec* spec);
+
 const SweepAxis& spec_axis(const SweepSpec& spec, Experiment experiment);
 
 // One experiment for one controller and one shape.
