@@ -31,6 +31,7 @@ ebug_host_warnings(ebug_daemon)
 
 add_executable(ebug-basestation ${CMAKE_CURRENT_SOURCE_DIR}/tools/ebug_basestation_main.cpp
                                 ${CMAKE_CURRENT_SOURCE_DIR}/tools/lab_main.cpp
+                                ${CMAKE_CURRENT_SOURCE_DIR}/tools/sil_run.cpp
                                 ${CMAKE_CURRENT_SOURCE_DIR}/tools/sweep_main.cpp)
 target_link_libraries(ebug-basestation PRIVATE ebug_daemon CLI11::CLI11 spdlog::spdlog)
 ebug_host_warnings(ebug-basestation)

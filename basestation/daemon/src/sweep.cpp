@@ -683,17 +683,20 @@ DaemonConfig trial_config(const SweepSpec& spec, const TrialKey& key) {
 }
 
 TrialResult run_trial(const SweepSpec& spec, const TrialKey& key) {
-  const DaemonConfig config = trial_config(spec, key);
-  ArenaSim sim(config);
+  ArenaSim sim(trial_config(spec, key));
   while (!sim.done()) {
     sim.step();
     sim.take_events();  // link events are for a person watching a run; a sweep drops them
   }
+  return trial_result(spec, key, sim);
+}
+
+TrialResult trial_result(const SweepSpec& spec, const TrialKey& key, const ArenaSim& sim) {
   const FormationSummary& formation = sim.formation();
   TrialResult result;
   result.key = key;
   result.value = axis_value(spec_axis(spec, key.series.experiment), key.value_index);
-  result.seed = config.arena.scan.seed;
+  result.seed = sim.config().arena.scan.seed;
   result.completed = formation.completion_time_s.has_value();
   result.completion_time_s = formation.completion_time_s;
   result.funnel_entry_s = formation.funnel_entry_s;

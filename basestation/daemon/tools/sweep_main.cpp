@@ -16,6 +16,7 @@
 #include "ebug/daemon/sweep_report.h"
 #include "ebug/tools/number_option.h"
 #include "ebug/tools/output_file.h"
+#include "sil_run.h"
 
 namespace ebug::basestation::daemon {
 
@@ -47,11 +48,15 @@ struct SweepOptions {
   bool no_plots = false;
   bool quiet = false;
   std::vector<std::string> merge_dirs;
+  std::string rerun_dir;  // `sweep rerun FOLDER ROW`
+  int rerun_row = 0;
+  std::string rerun_out = "ebug-run";
 };
 
 SweepOptions g_options;  // the parsed command line (CLI11 binds to it)
 CLI::App* g_sweep = nullptr;
 CLI::App* g_merge = nullptr;
+CLI::App* g_rerun = nullptr;
 
 std::string clock_text(double seconds) {
   const long s = static_cast<long>(seconds + 0.5);
@@ -185,6 +190,42 @@ int run_merge(const SweepOptions& o) {
   return 0;
 }
 
+// `sweep rerun FOLDER ROW`: the trial of that line of FOLDER/trials.csv as a single run, with its
+// outputs, and whether it came out as the row.
+int run_rerun(const SweepOptions& o) {
+  const std::filesystem::path dir = o.rerun_dir;
+  const SweepSpec spec = spec_from_settings_file(dir / "sweep.json");
+  const std::filesystem::path csv = dir / "trials.csv";
+  const std::vector<TrialResult> rows = read_trials_csv(csv);
+  const size_t index = static_cast<size_t>(o.rerun_row) - 2;  // line 1 is the header
+  if (o.rerun_row < 2 || index >= rows.size()) {
+    throw ConfigError(csv.string() + ": ROW " + std::to_string(o.rerun_row) +
+                      " is not a trial's line (2 .. " + std::to_string(rows.size() + 1) + ")");
+  }
+  const TrialResult& row = rows[index];
+  SilRunOptions sil;
+  sil.out_dir = o.rerun_out;
+  sil.quiet = o.quiet;
+  if (!o.quiet) {
+    spdlog::info("rerun of {}:{}: {} {} {}, value {}, seed {}", csv.string(), o.rerun_row,
+                 experiment_name(row.key.series.experiment),
+                 controller_option_name(row.key.series.controller), shape_option_name(row.key.series.shape),
+                 row.value, row.seed);
+  }
+  bool reproduced = false;
+  run_sil_arena(trial_config(spec, row.key), sil, [&](const ArenaSim& sim) {
+    const std::string rerun = trial_csv_row(trial_result(spec, row.key, sim));
+    reproduced = rerun == trial_csv_row(row);
+    if (!reproduced) {
+      spdlog::warn(
+          "the rerun did not come out as the row (a sweep of another build?):\n  row:   {}\n  rerun: {}",
+          trial_csv_row(row), rerun);
+    }
+  });
+  if (reproduced && !o.quiet) spdlog::info("the rerun came out as the row");
+  return 0;
+}
+
 }  // namespace
 
 void add_sweep_command(CLI::App* app) {
@@ -279,6 +320,20 @@ void add_sweep_command(CLI::App* app) {
       ->check(CLI::ExistingDirectory);
   g_merge->add_option("--out", o.out_dir, "output folder (created); default ./ebug-sweep");
   g_merge->add_flag("--no-plots", o.no_plots, "no sweep-*.svg/png");
+  g_rerun = g_sweep->add_subcommand(
+      "rerun",
+      "rerun one trial of a sweep folder as a single run, with a single run's outputs in --out "
+      "(summary.json, trajectory.csv, arena.png, session.slog for `ebug-basestation view`): the trial of "
+      "line ROW of FOLDER/trials.csv, with FOLDER/sweep.json's settings (its course, options and mode). "
+      "Warns when the rerun does not come out as the row (trials of another build). Exit status 0 done, 2 "
+      "bad input (no such row, a folder that is no sweep), 1 the run failed.");
+  g_rerun->add_option("FOLDER", o.rerun_dir, "a sweep's --out folder")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  g_rerun->add_option("ROW", o.rerun_row, "the trial's line in trials.csv (line 1 is the header)")
+      ->required();
+  g_rerun->add_option("--out", o.rerun_out, "output folder (created); default ./ebug-run");
+  g_rerun->add_flag("--quiet", o.quiet, "no progress lines on stderr");
 }
 
 bool sweep_command_wanted() {
@@ -286,6 +341,7 @@ bool sweep_command_wanted() {
 }
 
 int run_sweep_command() {
+  if (g_rerun->parsed()) return run_rerun(g_options);
   return g_merge->parsed() ? run_merge(g_options) : run_sweep_only(g_options);
 }
 

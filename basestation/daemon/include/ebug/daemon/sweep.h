@@ -45,6 +45,8 @@
 
 namespace ebug::basestation::daemon {
 
+class ArenaSim;
+
 enum class Experiment : uint8_t { kNoise, kWidth, kSpeed };
 
 const char* experiment_name(Experiment experiment);  // "noise", "width", "speed"
@@ -167,6 +169,9 @@ bool broke_past_exit(const TrialResult& result);
 DaemonConfig trial_config(const SweepSpec& spec, const TrialKey& key);
 // Runs one trial to its end (rebuilt or the time limit), without per-step output.
 TrialResult run_trial(const SweepSpec& spec, const TrialKey& key);
+// The result of trial `key` from its simulation, run to its end on trial_config(spec, key) (run_trial's,
+// or `sweep rerun`'s with a single run's outputs).
+TrialResult trial_result(const SweepSpec& spec, const TrialKey& key, const ArenaSim& sim);
 
 // --shard K/N: series i (canonical order, from 0) belongs to shard (i mod N) + 1.
 struct Shard {
