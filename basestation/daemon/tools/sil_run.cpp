@@ -31,8 +31,11 @@ void log_progress(const ArenaSim& sim) {
     if (robot.robot_id == sim.config().run.leader_id) {
       leader = &robot;
     }
-    modes += (modes.empty() ? "" : " ") + std::to_string(robot.robot_id) + ":" +
-             ebug::core::control_mode_name(robot.output.mode);
+    // Appended piece by piece: GCC 12 at -O3 takes `"" + std::string` for an overlapping copy (-Wrestrict).
+    if (!modes.empty()) modes += ' ';
+    modes += std::to_string(robot.robot_id);
+    modes += ':';
+    modes += ebug::core::control_mode_name(robot.output.mode);
   }
   spdlog::info("t={:6.1f} s  leader ({:6.0f}, {:5.0f}) mm  l={:3.0f} mm  modes {}", sim.now_ms() / 1000.0,
                leader->pose.x_mm, leader->pose.y_mm, leader->output.l_constraint_mm, modes);
