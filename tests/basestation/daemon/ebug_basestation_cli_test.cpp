@@ -4,6 +4,7 @@
 
 #include "ebug/daemon/view_record.h"
 #include "ebug/hil/session_log.h"
+#include "temp_files.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -38,17 +39,11 @@ CliResult run_cli(const std::string& arguments) {
 }
 
 std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return ebug::basestation::daemon::read_file_text(path);
 }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("ebug-basestation-test-" + name + "-" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  return dir;
+  return ebug::basestation::daemon::fresh_temp_path("basestation-" + name);
 }
 
 fs::path write_config(const std::string& name, const std::string& text) {

@@ -17,6 +17,7 @@
 #include "child_process.h"
 #include "ebug/daemon/sweep.h"
 #include "ebug/daemon/sweep_report.h"
+#include "temp_files.h"
 
 namespace ebug::basestation::daemon {
 namespace {
@@ -24,20 +25,6 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kCourses = std::string(EBUG_DAEMON_EXAMPLES_DIR) + "/courses";
-
-fs::path fresh_path(const std::string& name) {
-  const fs::path path =
-      fs::temp_directory_path() / ("ebug-sweep-course-test-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(path);
-  return path;
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
@@ -72,7 +59,7 @@ TEST(SweepCourse, TrialsRunOnTheFilesCourseAndItsTextIsInTheSettings) {
   const std::string file = kCourses + "/posts.toml";
   load_sweep_course(file, &spec);
   EXPECT_EQ(spec.course_name, "posts.toml");
-  EXPECT_EQ(spec.course_toml, read_text(file));
+  EXPECT_EQ(spec.course_toml, read_file_text(file));
   EXPECT_EQ(sweep_course_label(spec), "course posts.toml");
 
   const TrialKey key{sweep_series(spec)[0], 0, 0};
@@ -87,12 +74,12 @@ TEST(SweepCourse, TrialsRunOnTheFilesCourseAndItsTextIsInTheSettings) {
   EXPECT_EQ(funnel.arena.obstacles.size(), 2u);
   EXPECT_NE(funnel.course.exit_x_mm, config.course.exit_x_mm);
 
-  const fs::path dir = fresh_path("settings");
+  const fs::path dir = fresh_temp_path("sweep-course-settings");
   SweepRunOptions run;
   run.jobs = 1;
   const std::vector<TrialResult> rows = run_sweep(spec, dir, run);
   ASSERT_EQ(rows.size(), spec.shapes.size());
-  const nlohmann::json settings = nlohmann::json::parse(read_text(dir / "sweep.json"))["settings"];
+  const nlohmann::json settings = nlohmann::json::parse(read_file_text(dir / "sweep.json"))["settings"];
   EXPECT_EQ(settings["course"]["name"], "posts.toml");
   EXPECT_EQ(settings["course"]["toml"], spec.course_toml);
   const nlohmann::json summary = nlohmann::json::parse(sweep_summary_json(spec, rows));
@@ -103,11 +90,11 @@ TEST(SweepCourse, TrialsRunOnTheFilesCourseAndItsTextIsInTheSettings) {
 }
 
 TEST(SweepCourse, AFolderOfAnotherCourseIsRefusedAndAMergeNeedsNoFile) {
-  const fs::path course = fresh_path("course.toml");
-  write_text(course, read_text(kCourses + "/door.toml"));
+  const fs::path course = fresh_temp_path("sweep-course-course.toml");
+  write_text(course, read_file_text(kCourses + "/door.toml"));
   SweepSpec spec = short_noise_spec();
   load_sweep_course(course.string(), &spec);
-  const fs::path dir = fresh_path("other-course");
+  const fs::path dir = fresh_temp_path("sweep-course-other-course");
   SweepRunOptions run;
   run.jobs = 1;
   run_sweep(spec, dir, run);
@@ -120,7 +107,7 @@ TEST(SweepCourse, AFolderOfAnotherCourseIsRefusedAndAMergeNeedsNoFile) {
   load_sweep_course(kCourses + "/posts.toml", &posts);
   expect_config_error([&] { check_same_settings(dir / "sweep.json", posts); },
                       {"settings.course", "posts.toml"}, "another course resumed the folder");
-  write_text(course, read_text(kCourses + "/door.toml") + "\n# edited\n");
+  write_text(course, read_file_text(kCourses + "/door.toml") + "\n# edited\n");
   SweepSpec edited = short_noise_spec();
   load_sweep_course(course.string(), &edited);
   expect_config_error([&] { check_same_settings(dir / "sweep.json", edited); }, {"another text of it"},
@@ -132,7 +119,7 @@ TEST(SweepCourse, AFolderOfAnotherCourseIsRefusedAndAMergeNeedsNoFile) {
   EXPECT_EQ(read_back.course_toml, spec.course_toml);
   EXPECT_EQ(read_back.course_name, spec.course_name);
   EXPECT_NO_THROW(check_same_settings(dir / "sweep.json", read_back));
-  const fs::path merged = fresh_path("merged");
+  const fs::path merged = fresh_temp_path("sweep-course-merged");
   SweepSpec merged_spec;
   const std::vector<TrialResult> rows = merge_sweeps({dir}, merged, &merged_spec);
   EXPECT_EQ(rows.size(), spec.shapes.size());
@@ -142,8 +129,8 @@ TEST(SweepCourse, AFolderOfAnotherCourseIsRefusedAndAMergeNeedsNoFile) {
 }
 
 TEST(SweepCourse, BadCoursesAreRefusedNamingTheFile) {
-  const fs::path file = fresh_path("bad.toml");
-  const std::string posts = read_text(kCourses + "/posts.toml");
+  const fs::path file = fresh_temp_path("sweep-course-bad.toml");
+  const std::string posts = read_file_text(kCourses + "/posts.toml");
   auto refused = [&](const std::string& text, const std::vector<std::string>& parts, const char* what,
                      std::vector<Experiment> experiments = {Experiment::kNoise}) {
     write_text(file, text);
@@ -174,8 +161,8 @@ TEST(SweepCourse, BadCoursesAreRefusedNamingTheFile) {
 }
 
 TEST(SweepCourse, TheCommandLineTakesACourseAndRefusesABadOne) {
-  const fs::path dir = fresh_path("cli");
-  const fs::path out = fresh_path("cli-stdout");
+  const fs::path dir = fresh_temp_path("sweep-course-cli");
+  const fs::path out = fresh_temp_path("sweep-course-cli-stdout");
   const std::vector<std::string> base = {"sweep",
                                          "--config",
                                          kCourses + "/corridor.toml",
@@ -196,17 +183,17 @@ TEST(SweepCourse, TheCommandLineTakesACourseAndRefusesABadOne) {
                                          "--out",
                                          dir.string()};
   Child ok = start(base, out);
-  EXPECT_EQ(ok.wait_exit(), 0) << ok.stderr_text << read_text(out);
-  EXPECT_NE(read_text(dir / "sweep.json").find("corridor.toml"), std::string::npos);
+  EXPECT_EQ(ok.wait_exit(), 0) << ok.stderr_text << read_file_text(out);
+  EXPECT_NE(read_file_text(dir / "sweep.json").find("corridor.toml"), std::string::npos);
   std::vector<std::string> width = base;
   width[8] = "noise,width";
   Child refused = start(width, out);
   EXPECT_EQ(refused.wait_exit(), 2);
-  const std::string text = refused.stderr_text + read_text(out);
+  const std::string text = refused.stderr_text + read_file_text(out);
   EXPECT_NE(text.find("corridor.toml: the width experiment"), std::string::npos) << text;
   Child missing = start({"sweep", "--config", "/nonexistent/course.toml", "--out", dir.string()}, out);
   EXPECT_EQ(missing.wait_exit(), 2);
-  EXPECT_NE((missing.stderr_text + read_text(out)).find("/nonexistent/course.toml"), std::string::npos);
+  EXPECT_NE((missing.stderr_text + read_file_text(out)).find("/nonexistent/course.toml"), std::string::npos);
   fs::remove_all(dir);
   fs::remove(out);
 }

@@ -13,25 +13,12 @@
 
 #include "child_process.h"
 #include "ebug/daemon/sweep.h"
+#include "temp_files.h"
 
 namespace ebug::basestation::daemon {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path fresh_path(const std::string& name) {
-  const fs::path path =
-      fs::temp_directory_path() / ("ebug-sweep-rerun-test-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(path);
-  return path;
-}
-
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 struct Tool {
   int status;
@@ -39,17 +26,17 @@ struct Tool {
 };
 
 Tool run_tool(const std::vector<std::string>& arguments) {
-  const fs::path out = fresh_path("stdout");
+  const fs::path out = fresh_temp_path("sweep-rerun-stdout");
   Child child = start(arguments, out);
   const int status = child.wait_exit();
-  Tool tool{status, child.stderr_text + read_text(out)};
+  Tool tool{status, child.stderr_text + read_file_text(out)};
   fs::remove(out);
   return tool;
 }
 
 // Two trials of the line at eta 0 and 0.05, 10 simulated seconds each.
 fs::path small_sweep(const std::string& name) {
-  const fs::path dir = fresh_path(name);
+  const fs::path dir = fresh_temp_path("sweep-rerun-" + name);
   const Tool sweep = run_tool({"sweep", "--experiments", "noise", "--shapes", "line", "--controllers",
                                "improved", "--noise-step", "0.05", "--noise-max", "0.05", "--trials", "1",
                                "--duration-s", "10", "--no-plots", "--quiet", "--out", dir.string()});
@@ -59,7 +46,7 @@ fs::path small_sweep(const std::string& name) {
 
 TEST(SweepRerun, ARowRerunsAsASingleRunWithItsOutputsAndComesOutAsTheRow) {
   const fs::path dir = small_sweep("same");
-  const fs::path out = fresh_path("same-out");
+  const fs::path out = fresh_temp_path("sweep-rerun-same-out");
   const Tool rerun = run_tool({"sweep", "rerun", dir.string(), "3", "--out", out.string()});
   ASSERT_EQ(rerun.status, 0) << rerun.output;
   EXPECT_NE(rerun.output.find("the rerun came out as the row"), std::string::npos) << rerun.output;
@@ -70,7 +57,7 @@ TEST(SweepRerun, ARowRerunsAsASingleRunWithItsOutputsAndComesOutAsTheRow) {
   // The single run's summary is the row's trial: its noise, its deviation.
   const std::vector<TrialResult> rows = read_trials_csv(dir / "trials.csv");
   ASSERT_EQ(rows.size(), 2u);
-  const nlohmann::json summary = nlohmann::json::parse(read_text(out / "summary.json"));
+  const nlohmann::json summary = nlohmann::json::parse(read_file_text(out / "summary.json"));
   EXPECT_DOUBLE_EQ(summary["settings"]["noise_eta"].get<double>(), 0.05);
   EXPECT_NEAR(summary["result"]["course_fp_deviation_mm"]["mean"].get<double>(), rows[1].deviation_mean_mm,
               0.05);
@@ -82,7 +69,7 @@ TEST(SweepRerun, ARowRerunsAsASingleRunWithItsOutputsAndComesOutAsTheRow) {
 TEST(SweepRerun, ARowThatDoesNotComeOutSaysSo) {
   const fs::path dir = small_sweep("other");
   // The row as another build might have written it: another deviation.
-  std::string text = read_text(dir / "trials.csv");
+  std::string text = read_file_text(dir / "trials.csv");
   const std::vector<TrialResult> rows = read_trials_csv(dir / "trials.csv");
   ASSERT_EQ(rows.size(), 2u);
   const std::string row = trial_csv_row(rows[0]);
@@ -90,7 +77,7 @@ TEST(SweepRerun, ARowThatDoesNotComeOutSaysSo) {
   changed.deviation_mean_mm += 1.0;
   text.replace(text.find(row), row.size(), trial_csv_row(changed));
   std::ofstream(dir / "trials.csv", std::ios::binary) << text;
-  const fs::path out = fresh_path("other-out");
+  const fs::path out = fresh_temp_path("sweep-rerun-other-out");
   const Tool rerun = run_tool({"sweep", "rerun", dir.string(), "2", "--out", out.string(), "--quiet"});
   EXPECT_EQ(rerun.status, 0) << rerun.output;
   EXPECT_NE(rerun.output.find("the rerun did not come out as the row"), std::string::npos) << rerun.output;

@@ -20,6 +20,7 @@
 #include "child_process.h"
 #include "ebug/daemon/sweep.h"
 #include "ebug/daemon/sweep_report.h"
+#include "temp_files.h"
 
 namespace ebug::basestation::daemon {
 namespace {
@@ -27,17 +28,11 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path dir =
-      fs::temp_directory_path() / ("ebug-sweep-test-" + name + "-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  return dir;
+  return fresh_temp_path("sweep-" + name);
 }
 
 std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return read_file_text(path);
 }
 
 // Two values of eta (0, 0.05) x 2 trials x 2 shapes, the improved controller: 8 trials of 12 simulated
