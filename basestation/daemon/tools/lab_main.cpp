@@ -157,6 +157,10 @@ int run_lab(const LabOptions& options, const DaemonConfig& config) {
   if (options.web) web = start_live_view(feed, arena_json, *options.web, true);
   // The view records (view_record.h): what `ebug-basestation view` replays.
   log->append(view_arena_record(arena_json, lab.now_ms()));
+  // The state before the first poll too: the replay then starts at start-up however late a loaded
+  // machine gets to the loop (a first poll that came late could finish the start-up; the rehearsal's
+  // live-view test saw its first record "running" with two sweeps beside it).
+  log->append(view_state_record(live_snapshot(lab, live_control.paused())));
   uint32_t next_status_ms = 0;
   int stop_signals = 0;
   uint32_t published_due_ms = UINT32_MAX;  // a snapshot after each control period
