@@ -25,7 +25,6 @@ namespace ebug::basestation::daemon {
 namespace {
 
 constexpr uint32_t kStatusPeriodMs = 1000;
-constexpr float kKeyboardMaxOmegaRadS = 1.0f;
 
 void log_events(LabRun& lab) {
   for (const LabEvent& event : lab.take_events()) {

@@ -13,6 +13,10 @@
 
 namespace ebug::basestation::daemon {
 
+// The leader's turn rate under the arrow keys, in the terminal (lab run) and in the live view's page (both
+// runs).
+constexpr float kKeyboardMaxOmegaRadS = 1.0f;
+
 struct LabOptions {
   std::string out_dir;
   bool rehearsal = false;         // the SIL world behind the edges, on the wall clock

@@ -22,8 +22,6 @@ namespace ebug::basestation::daemon {
 
 namespace {
 
-constexpr float kKeyboardMaxOmegaRadS = 1.0f;  // the page's arrow keys, as lab_main.cpp's
-
 void log_progress(const ArenaSim& sim) {
   std::string modes;
   const SimRobot* leader = nullptr;
