@@ -212,14 +212,15 @@ int run_rerun(const SweepOptions& o) {
                  controller_option_name(row.key.series.controller), shape_option_name(row.key.series.shape),
                  row.value, row.seed);
   }
+  const std::string expected = trial_csv_row(row);
   bool reproduced = false;
   run_sil_arena(trial_config(spec, row.key), sil, [&](const ArenaSim& sim) {
     const std::string rerun = trial_csv_row(trial_result(spec, row.key, sim));
-    reproduced = rerun == trial_csv_row(row);
+    reproduced = rerun == expected;
     if (!reproduced) {
       spdlog::warn(
           "the rerun did not come out as the row (a sweep of another build?):\n  row:   {}\n  rerun: {}",
-          trial_csv_row(row), rerun);
+          expected, rerun);
     }
   });
   if (reproduced && !o.quiet) spdlog::info("the rerun came out as the row");
