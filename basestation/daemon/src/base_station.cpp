@@ -83,7 +83,7 @@ core::LeaderCommand BaseStation::leader_command(const core::PlanarPose& pose) co
   // Arrived (within R_dzone, where kDestination stops driving): the operator stops the leader, so it
   // stands still instead of turning on the spot while the followers close up.
   command.kind = leader_arrived_ ? core::LeaderCommandKind::kStop : core::LeaderCommandKind::kDestination;
-  command.v_mm_s = static_cast<float>(config_.course.leader_speed_mm_s);
+  command.v_mm_s = static_cast<float>(leader_speed_mm_s_);
   command.destination_range_mm = static_cast<float>(to_goal.norm());
   command.destination_bearing_rad =
       core::wrap_rad(static_cast<float>(std::atan2(to_goal.y(), to_goal.x()) - pose.theta_rad));
@@ -166,6 +166,7 @@ int BaseStation::tick(uint32_t now_ms) {
   hand_silent_robots_to_rebuild(now_ms);
   laser_->set_world(tracked_);
 
+  update_leader_speed();
   const std::vector<RobotControl>& robots = control_.robots();
   ControlInputs inputs;
   inputs.observations.resize(robots.size());
@@ -194,6 +195,31 @@ int BaseStation::tick(uint32_t now_ms) {
     return 0;  // the controllers run on the robots; their errors come back in TELEMETRY
   }
   return command_offboard(now_ms, inputs);
+}
+
+std::vector<RobotPlace> BaseStation::robot_places() const {
+  std::vector<RobotPlace> places;
+  if (config_.run.mode == ControlMode::kOnboard) {
+    for (const RobotLink& link : links_.robots()) {
+      if (!link.telemetry) continue;
+      places.push_back(RobotPlace{link.robot_id, link.telemetry->fp_index, link.telemetry->shape_index,
+                                  static_cast<double>(config_.params.l_constraint0_mm)});
+    }
+    return places;
+  }
+  for (const RobotControl& robot : control_.robots()) {
+    places.push_back(RobotPlace{robot.robot_id, robot.state.fp, robot.state.shape_index,
+                                static_cast<double>(robot.output.l_constraint_mm)});
+  }
+  return places;
+}
+
+void BaseStation::update_leader_speed() {
+  leader_speed_mm_s_ = config_.course.leader_speed_mm_s;
+  if (!leader_waits(config_.run)) return;
+  const std::vector<RobotPlace> places = robot_places();
+  const std::vector<FollowerLinks> followers = follower_links(tracked_, places, shapes_);
+  leader_speed_mm_s_ *= leader_speed_factor(followers, config_.params);
 }
 
 void BaseStation::update_leader_arrival() {
@@ -293,8 +319,8 @@ void BaseStation::command_onboard(uint32_t now_ms, const ControlInputs& inputs) 
       links_.unicast(drive, i, now_us);
     } else {
       const int seen = tracked_.robot_index(links[i].robot_id);
-      links_.unicast(leader_goal(config_, tracked_.robots[static_cast<size_t>(seen)].pose, leader_target_mm(),
-                                 leader_arrived_),
+      links_.unicast(leader_goal(tracked_.robots[static_cast<size_t>(seen)].pose, leader_target_mm(),
+                                 leader_arrived_ ? 0.0 : leader_speed_mm_s_),
                      i, now_us);
     }
   }

@@ -118,6 +118,7 @@ void read_run(const toml::table& table, const std::string& file, RunSettings* ru
     }
     run->controller = *parsed;
   }
+  if (const auto waits = fields.optional_bool("leader_waits")) run->leader_waits = *waits;
   read_lab_run_settings(&fields, &run->lab);
   fields.reject_unknown();
 }
@@ -327,6 +328,10 @@ const char* control_mode_option_name(ControlMode mode) {
       break;
   }
   return "offboard";
+}
+
+bool leader_waits(const RunSettings& run) {
+  return run.leader_waits.value_or(run.controller == core::ControllerVariant::kImproved);
 }
 
 const char* controller_option_name(core::ControllerVariant variant) {

@@ -31,8 +31,8 @@ protocol::Config robot_config(const DaemonConfig& config, protocol::RobotMode mo
   return message;
 }
 
-protocol::Goal leader_goal(const DaemonConfig& config, const core::PlanarPose& leader,
-                           const tracking::Vec2& target_mm, bool arrived) {
+protocol::Goal leader_goal(const core::PlanarPose& leader, const tracking::Vec2& target_mm,
+                           double speed_mm_s) {
   const tracking::Vec2 to_goal = target_mm - tracking::position_mm(leader);
   const double c = std::cos(leader.theta_rad);
   const double s = std::sin(leader.theta_rad);
@@ -40,7 +40,7 @@ protocol::Goal leader_goal(const DaemonConfig& config, const core::PlanarPose& l
   goal.x_mm = static_cast<float>(c * to_goal.x() + s * to_goal.y());
   goal.y_mm = static_cast<float>(-s * to_goal.x() + c * to_goal.y());
   goal.heading_rad = 0.0f;
-  goal.speed_mm_s = arrived ? 0.0f : static_cast<float>(config.course.leader_speed_mm_s);
+  goal.speed_mm_s = static_cast<float>(speed_mm_s);
   return goal;
 }
 

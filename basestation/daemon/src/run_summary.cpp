@@ -89,6 +89,7 @@ std::string summary_json(const ArenaSim& sim) {
       {"robots", config.arena.robots.size()},
       {"leader_id", config.run.leader_id},
       {"leader_speed_mm_s", config.course.leader_speed_mm_s},
+      {"leader_waits", leader_waits(config.run)},
       {"noise_eta", config.arena.scan.eta},
       {"seed", config.arena.scan.seed},
       {"control_period_ms", config.run.control_period_ms},

@@ -91,6 +91,7 @@ DaemonConfig base_config(const SweepSpec& spec, const SeriesKey& series) {
     }
   }
   config.run.mode = spec.mode;
+  config.run.leader_waits = spec.leader_waits;
   config.run.duration_s = spec.duration_s;
   return config;
 }
@@ -319,6 +320,8 @@ nlohmann::json settings_of(const SweepSpec& spec) {
   settings["duration_s"] = spec.duration_s;
   settings["start_jitter_mm"] = spec.start_jitter_mm;
   settings["start_jitter_deg"] = spec.start_jitter_deg;
+  // Written only when set, so that the folders of sweeps before the setting still resume.
+  if (spec.leader_waits) settings["leader_waits"] = *spec.leader_waits;
   nlohmann::json options = nlohmann::json::object();
   for (const SweepOption& option : spec.options)
     options[core::param_info(option.id).name] = option.on ? 1 : 0;
@@ -787,6 +790,7 @@ SweepSpec spec_from_settings_file(const std::filesystem::path& sweep_json) {
     spec.duration_s = s.at("duration_s").get<double>();
     spec.start_jitter_mm = s.at("start_jitter_mm").get<double>();
     spec.start_jitter_deg = s.at("start_jitter_deg").get<double>();
+    if (s.contains("leader_waits")) spec.leader_waits = s.at("leader_waits").get<bool>();
     if (!s.contains("options")) {
       throw ConfigError(sweep_json.string() +
                         ": settings.options is missing (a sweep.json of an ebug-basestation older than "

@@ -40,6 +40,7 @@ struct SweepOptions {
   double speed_step = 20.0;
   double speed_max = 290.0;
   std::string mode = "offboard";
+  std::string leader_waits;  // "on", "off"; empty: by the controller
   double duration_s = 90.0;
   double jitter_mm = 10.0;
   double jitter_deg = 5.0;
@@ -135,6 +136,7 @@ SweepSpec spec_from_options(const SweepOptions& o) {
   spec.duration_s = o.duration_s;
   spec.start_jitter_mm = o.jitter_mm;
   spec.start_jitter_deg = o.jitter_deg;
+  if (!o.leader_waits.empty()) spec.leader_waits = o.leader_waits == "on";
   std::string problem;
   const std::optional<std::vector<SweepOption>> options = parse_sweep_options(o.options, &problem);
   if (!options) throw ConfigError("--option " + problem);
@@ -294,6 +296,12 @@ void add_sweep_command(CLI::App* app) {
       ->add_option("--mode", o.mode,
                    "where the controllers run (as ebug-basestation --mode); default offboard")
       ->check(CLI::IsMember({"offboard", "onboard", "stock"}));
+  g_sweep
+      ->add_option("--leader-waits", o.leader_waits,
+                   "on|off: the base station slows the leader while a follower is near losing its LLs ([run] "
+                   "leader_waits, docs/algorithm.md) in every trial; part of the settings (sweep.json); "
+                   "default by the controller (on with improved, off with paper)")
+      ->check(CLI::IsMember({"on", "off"}));
   tools::add_number(g_sweep, "--duration-s", o.duration_s, "simulated time limit of each trial; default 90",
                     0.05, 86400.0);
   tools::add_number(g_sweep, "--start-jitter-mm", o.jitter_mm,

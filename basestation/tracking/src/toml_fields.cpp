@@ -89,6 +89,17 @@ int64_t TomlFields::integer(std::string_view key, int64_t min, int64_t max) {
   fail(nullptr, key, "missing (required)");
 }
 
+std::optional<bool> TomlFields::optional_bool(std::string_view key) {
+  const toml::node* node = find(key);
+  if (node == nullptr) {
+    return std::nullopt;
+  }
+  if (!node->is_boolean()) {
+    fail(node, key, "expected true or false");
+  }
+  return node->as_boolean()->get();
+}
+
 std::optional<std::string> TomlFields::optional_string(std::string_view key) {
   const toml::node* node = find(key);
   if (node == nullptr) {

@@ -585,10 +585,13 @@ TEST(SweepScenes, FeedForwardTrialsThatJammedAtTheNeckComplete) {
 // 140 mm gap (seed 2) its two followers, abreast on their FPs, reached the taper together and jammed
 // there: the morph into the line waited until one was held up. At 150 mm/s (seed 2) the line kept the
 // robots' FP indices and the robot on FP 2, beside the taper, lost its LLs. Each breaks with its option
-// off (the scene is the one that showed it) and completes cleanly with the set.
+// off (the scene is the one that showed it) and completes cleanly with the set. The scenes were found with
+// the leader at the course's speed: a leader that waits for its formation (leader_wait.h) keeps the 110 mm/s
+// one from breaking even without the option, so they run without it.
 void expect_scene_needs_option(const TrialKey& key, core::ParamId option) {
   SweepSpec spec;
   spec.controllers = {core::ControllerVariant::kImproved};
+  spec.leader_waits = false;
   const std::string scene = expect_clean_trial(spec, key);
   spec.options = {SweepOption{option, false}};
   EXPECT_GT(run_trial(spec, key).breaks, 0) << scene << " without the option";

@@ -22,6 +22,7 @@
 
 #include "ebug/core/shape.h"
 #include "ebug/daemon/daemon_config.h"
+#include "ebug/daemon/leader_wait.h"
 #include "ebug/daemon/offboard_control.h"
 #include "ebug/daemon/pose_source.h"
 #include "ebug/daemon/robot_links.h"
@@ -61,6 +62,9 @@ class BaseStation {
   int64_t observation_overflows() const { return observation_overflows_; }
   int64_t unseen_robot_periods() const { return unseen_robot_periods_; }
   bool leader_arrived() const { return leader_arrived_; }
+  // The leader's speed of the last tick: the course's, times the wait for its formation (leader_wait.h)
+  // when [run] leader_waits is on.
+  double leader_speed_mm_s() const { return leader_speed_mm_s_; }
   // Where the leader heads now: the first of the course's waypoints it has not passed, then the
   // destination; how many it has passed.
   tracking::Vec2 leader_target_mm() const;
@@ -85,6 +89,8 @@ class BaseStation {
   void hand_silent_robots_to_rebuild(uint32_t now_ms);
   void report_tracking_changes();
   void update_leader_arrival();
+  std::vector<RobotPlace> robot_places() const;  // each robot's FP as the base station knows it
+  void update_leader_speed();
   int command_offboard(uint32_t now_ms, ControlInputs& inputs);
   void command_onboard(uint32_t now_ms, const ControlInputs& inputs);
   core::LeaderCommand leader_command(const core::PlanarPose& pose) const;
@@ -101,6 +107,7 @@ class BaseStation {
   tracking::World tracked_;
   bool formation_command_pending_ = true;  // until the leader's controller has taken it
   bool leader_arrived_ = false;
+  double leader_speed_mm_s_ = 0.0;
   size_t waypoints_passed_ = 0;
   int64_t observation_overflows_ = 0;
   int64_t unseen_robot_periods_ = 0;

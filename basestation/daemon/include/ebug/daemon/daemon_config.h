@@ -80,6 +80,9 @@ struct RunSettings {
   // Sets the core's options in `params` (params_set_variant) before [params] is read, so a [params] entry
   // can still set one option by name.
   core::ControllerVariant controller = core::ControllerVariant::kImproved;
+  // The base station slows the leader while a follower is near losing its LLs (leader_wait.h); none:
+  // on with the improved controller, off with the paper's (whose leader keeps the course's speed).
+  std::optional<bool> leader_waits;
   core::ShapeKind shape = core::ShapeKind::kWedge;  // the starting shape (Fig. 8)
   int robots = 3;
   double duration_s = 90.0;         // simulated time limit
@@ -97,6 +100,9 @@ struct RunSettings {
   bool realtime = false;  // pace the virtual clock to the wall clock
   LabRunSettings lab;     // start-up and stop of a lab run (lab_settings.h)
 };
+
+// Whether the base station's leader waits for its formation: [run] leader_waits, else by the controller.
+bool leader_waits(const RunSettings& run);
 
 // What the SIL camera is: `kModel` hands over the true marker poses with the noise below
 // (simulated_camera.h, fast); `kRender` renders each frame and reads it with the real vision code

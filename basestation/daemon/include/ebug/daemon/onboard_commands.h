@@ -24,10 +24,10 @@ protocol::FormationShape formation_shape_message(const core::ShapeTable& shapes,
 protocol::Config robot_config(const DaemonConfig& config, protocol::RobotMode mode, bool leads);
 
 // The leader's target (the next waypoint, or the destination: BaseStation::leader_target_mm) relative
-// to its tracked pose (x ahead, y to the left), at the course's speed; speed 0 once it has arrived at
-// the destination (the operator stops it).
-protocol::Goal leader_goal(const DaemonConfig& config, const core::PlanarPose& leader,
-                           const tracking::Vec2& target_mm, bool arrived);
+// to its tracked pose (x ahead, y to the left), at `speed_mm_s` (BaseStation::leader_speed_mm_s: 0 once
+// it has arrived at the destination, the operator stopping it, or while it waits for its formation).
+protocol::Goal leader_goal(const core::PlanarPose& leader, const tracking::Vec2& target_mm,
+                           double speed_mm_s);
 
 }  // namespace ebug::basestation::daemon
 

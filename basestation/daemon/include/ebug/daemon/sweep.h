@@ -93,6 +93,8 @@ struct SweepSpec {
   SweepAxis width{240.0, -20.0, 120.0};  // funnel gap, mm: down to the body's diameter
   SweepAxis speed{70.0, 20.0, 290.0};    // leader speed, mm/s: up to just under v_max (300)
   ControlMode mode = ControlMode::kOffboard;
+  // [run] leader_waits in every trial (leader_wait.h); none: by each controller (daemon_config.h).
+  std::optional<bool> leader_waits;
   double duration_s = 90.0;       // simulated time limit of each trial
   double start_jitter_mm = 10.0;  // each start coordinate moves by up to this much
   double start_jitter_deg = 5.0;  // and each start heading

@@ -43,6 +43,7 @@ class TomlFields {
   std::optional<int64_t> optional_integer(std::string_view key, int64_t min, int64_t max);
   int64_t integer(std::string_view key, int64_t min, int64_t max);  // required
   std::optional<std::string> optional_string(std::string_view key);
+  std::optional<bool> optional_bool(std::string_view key);  // TOML's true or false
 
   // One of `choices` (name -> value).
   template <typename T>
