@@ -763,6 +763,14 @@ void check_same_settings(const std::filesystem::path& sweep_json, const SweepSpe
           ": the folder holds another sweep (use another --out, or the same settings)");
     }
   }
+  // A setting only written when set (leader_waits) is in their settings and not in ours: also another sweep.
+  for (const auto& [name, value] : theirs.items()) {
+    if (!ours.contains(name)) {
+      throw ConfigError(sweep_json.string() + ": settings." + name + " is " + value.dump() +
+                        ", this sweep does not set it: the folder holds another sweep (use another --out, "
+                        "or the same settings)");
+    }
+  }
 }
 
 SweepSpec spec_from_settings_file(const std::filesystem::path& sweep_json) {

@@ -609,6 +609,46 @@ TEST(SweepScenes, ReassignedFpsTakeTheTriangleThroughAt150) {
   expect_scene_needs_option(TrialKey{speed, 4, 1}, core::ParamId::kMorphReassignsFps);
 }
 
+// sweep --leader-waits: part of the settings when set (so a folder of the other setting is refused and a
+// rerun reads it back), left out when not (the folders of sweeps before the setting still resume).
+TEST(SweepLeaderWaits, IsPartOfTheSettingsWhenSet) {
+  const SweepSpec by_controller = tiny_spec();
+  EXPECT_EQ(sweep_settings_json(by_controller).find("leader_waits"), std::string::npos);
+  SweepSpec off = tiny_spec();
+  off.leader_waits = false;
+  EXPECT_NE(sweep_settings_json(off).find("\"leader_waits\": false"), std::string::npos);
+
+  SweepRunOptions options;
+  options.trial_runner = bookkeeping_trial;
+  const fs::path dir = fresh_dir("leader-waits");
+  run_sweep(off, dir, options);
+  const SweepSpec read_back = spec_from_settings_file(dir / "sweep.json");
+  ASSERT_TRUE(read_back.leader_waits.has_value());
+  EXPECT_FALSE(*read_back.leader_waits);
+  EXPECT_NO_THROW(check_same_settings(dir / "sweep.json", read_back));
+  expect_config_error([&] { check_same_settings(dir / "sweep.json", by_controller); },
+                      "settings.leader_waits is false, this sweep does not set it",
+                      "a folder swept with it off");
+  SweepSpec on = tiny_spec();
+  on.leader_waits = true;
+  expect_config_error([&] { check_same_settings(dir / "sweep.json", on); }, "settings.leader_waits is false",
+                      "a folder swept with it off, resumed with it on");
+  fs::remove_all(dir);
+}
+
+// What a trial runs with: the sweep's setting, else the controller's default.
+TEST(SweepLeaderWaits, ReachesTheTrialsRunSettings) {
+  SweepSpec spec = tiny_spec();
+  const SeriesKey improved{Experiment::kNoise, core::ControllerVariant::kImproved, core::ShapeKind::kLine};
+  const SeriesKey paper{Experiment::kNoise, core::ControllerVariant::kPaper, core::ShapeKind::kLine};
+  EXPECT_TRUE(leader_waits(trial_config(spec, TrialKey{improved, 0, 0}).run));
+  EXPECT_FALSE(leader_waits(trial_config(spec, TrialKey{paper, 0, 0}).run));
+  spec.leader_waits = false;
+  EXPECT_FALSE(leader_waits(trial_config(spec, TrialKey{improved, 0, 0}).run));
+  spec.leader_waits = true;
+  EXPECT_TRUE(leader_waits(trial_config(spec, TrialKey{paper, 0, 0}).run));
+}
+
 TEST(SweepOptions, RowsSummaryAndPlotsNameTheOptions) {
   const std::string a = option_name(table_options()[0]);
   const std::string b = option_name(table_options()[1]);
