@@ -107,6 +107,10 @@ int ArenaSim::step() {
   sample_world();
 
   const double dt_s = static_cast<double>(config_.run.control_period_ms) / 1000.0;
+  const double course_speed_mm_s = config_.course.leader_speed_mm_s;
+  if (!stop_requested_ && !base_station_->leader_arrived() && !base_station_->leader_drive()) {
+    leader_wait_s_ += dt_s * (1.0 - base_station_->leader_speed_mm_s() / course_speed_mm_s);
+  }
   const std::vector<RobotControl>& control = base_station_->control().robots();
   std::vector<RobotSample> samples;
   for (size_t i = 0; i < robots_.size(); ++i) {

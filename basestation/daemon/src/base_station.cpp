@@ -219,7 +219,21 @@ void BaseStation::update_leader_speed() {
   if (!leader_waits(config_.run)) return;
   const std::vector<RobotPlace> places = robot_places();
   const std::vector<FollowerLinks> followers = follower_links(tracked_, places, shapes_);
-  leader_speed_mm_s_ *= leader_speed_factor(followers, config_.params);
+  const LeaderWait wait = leader_wait(followers, config_.params);
+  leader_speed_mm_s_ *= wait.factor;
+  // Said when the leader is down to half its speed and when it is back at full speed (not at every
+  // change), so that the log explains a leader that stops without a line per period.
+  if (!leader_held_ && wait.factor < 0.5) {
+    leader_held_ = true;
+    events_.push_back(
+        "leader slowed for robot " + std::to_string(wait.follower_id) + ": its link is " +
+        std::to_string(static_cast<int>(wait.link_mm)) + " mm, lost at " +
+        std::to_string(static_cast<int>(config_.params.r_scan_mm + config_.params.body_diameter_mm)) +
+        " mm ([run] leader_waits)");
+  } else if (leader_held_ && wait.factor >= 1.0) {
+    leader_held_ = false;
+    events_.push_back("leader back at the course's speed");
+  }
 }
 
 void BaseStation::update_leader_arrival() {

@@ -12,17 +12,24 @@ double link_slack(const LeaderLink& link, double lost_mm, double body_diameter_m
   return std::clamp((stop_at_mm - link.distance_mm) / band_mm, 0.0, 1.0);
 }
 
-double leader_speed_factor(std::span<const FollowerLinks> followers, const core::Params& params) {
+LeaderWait leader_wait(std::span<const FollowerLinks> followers, const core::Params& params) {
   const double body_mm = static_cast<double>(params.body_diameter_mm);
   const double lost_mm = static_cast<double>(params.r_scan_mm) + body_mm;
-  double factor = 1.0;
-  for (const FollowerLinks& links : followers) {
-    if (links.empty()) continue;
-    double best = 0.0;
-    for (const LeaderLink& link : links) best = std::max(best, link_slack(link, lost_mm, body_mm));
-    factor = std::min(factor, best);
+  LeaderWait wait;
+  for (const FollowerLinks& follower : followers) {
+    if (follower.links.empty()) continue;
+    double best = -1.0;
+    double best_link_mm = 0.0;
+    for (const LeaderLink& link : follower.links) {
+      const double slack = link_slack(link, lost_mm, body_mm);
+      if (slack > best) {
+        best = slack;
+        best_link_mm = link.distance_mm;
+      }
+    }
+    if (best < wait.factor) wait = LeaderWait{best, follower.robot_id, best_link_mm};
   }
-  return factor;
+  return wait;
 }
 
 namespace {
@@ -46,7 +53,8 @@ std::vector<FollowerLinks> follower_links(const tracking::World& world, std::spa
     const int self = world.robot_index(place.robot_id);
     if (self < 0) continue;
     const tracking::Vec2 at_mm = tracking::position_mm(world.robots[static_cast<size_t>(self)].pose);
-    FollowerLinks links;
+    FollowerLinks follower;
+    follower.robot_id = place.robot_id;
     for (uint8_t i = 0; i < spec.leader_count; ++i) {
       const RobotPlace* leader = holder_of(places, spec.leaders[i].leader_fp, place.shape_index);
       if (leader == nullptr) continue;
@@ -55,9 +63,9 @@ std::vector<FollowerLinks> follower_links(const tracking::World& world, std::spa
       LeaderLink link;
       link.distance_mm = (tracking::position_mm(world.robots[static_cast<size_t>(seen)].pose) - at_mm).norm();
       link.constraint_mm = static_cast<double>(spec.leaders[i].distance_factor) * place.l_mm;
-      links.push_back(link);
+      follower.links.push_back(link);
     }
-    followers.push_back(std::move(links));
+    followers.push_back(std::move(follower));
   }
   return followers;
 }

@@ -17,6 +17,7 @@ protocol::FormationShape formation_shape_message(const core::ShapeTable& shapes,
   message.table_count = shapes.count;
   message.kind = shape.kind;
   message.fp_count = shape.fp_count;
+  if (shape.kind == core::ShapeKind::kCustom && shape.custom != nullptr) message.custom = *shape.custom;
   return message;
 }
 

@@ -151,6 +151,7 @@ std::string summary_json(const ArenaSim& sim) {
         {"window_from_s", optional_seconds(formation.funnel_entry_s)},
         {"window_to_s", optional_seconds(formation.deviation_window_end_s)},
         {"window_end_x_mm", tenth(formation.deviation_window_end_x_mm)}}},
+      {"leader_wait_s", std::round(sim.leader_wait_s() * 100.0) / 100.0},
       {"morphs", formation.morphs},
       {"final_shape", shape_option_name(static_cast<core::ShapeKind>(formation.final_shape_index))},
       {"back_in_start_shape", formation.final_shape_index == static_cast<uint8_t>(config.run.shape)},
@@ -207,6 +208,10 @@ std::string summary_text(const ArenaSim& sim, const std::filesystem::path& out_d
       "  FP deviation       mean %.1f mm, max %.1f mm (%lld samples, leader entry to exit + 2 l(0))\n",
       formation.mean_fp_deviation_mm, formation.max_fp_deviation_mm,
       static_cast<long long>(formation.deviation_samples));
+  text << line;
+  std::snprintf(line, sizeof line,
+                "  leader waited      %.2f s (lost to its formation: [run] leader_waits %s)\n",
+                sim.leader_wait_s(), leader_waits(config.run) ? "on" : "off");
   text << line;
   std::snprintf(line, sizeof line, "  morphs             %d (final shape %s%s)\n", formation.morphs,
                 shape_option_name(static_cast<core::ShapeKind>(formation.final_shape_index)),

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string>
 #include <vector>
 
 #include "arena_runs.h"
@@ -41,18 +42,23 @@ core::Params params_of_table_one() {
   return params;
 }
 
-TEST(LeaderSpeedFactor, TheFollowerNearestToBreakingSetsItThroughItsBestLink) {
+TEST(LeaderWaitFactor, TheFollowerNearestToBreakingSetsItThroughItsBestLink) {
   const core::Params params = params_of_table_one();
-  // Follower A sees one LL at 600 mm (slack 0.5); follower B two, one nearly lost and one close, so it is
-  // safe (a break is losing every LL).
-  const std::vector<FollowerLinks> followers{{{600.0, 360.0}}, {{659.0, 360.0}, {300.0, 509.0}}};
-  EXPECT_DOUBLE_EQ(leader_speed_factor(followers, params), 0.5);
+  // Robot 1 sees one LL at 600 mm (slack 0.5); robot 2 two, one nearly lost and one close, so it is safe
+  // (a break is losing every LL).
+  const std::vector<FollowerLinks> followers{{1, {{600.0, 360.0}}}, {2, {{659.0, 360.0}, {300.0, 509.0}}}};
+  const LeaderWait wait = leader_wait(followers, params);
+  EXPECT_DOUBLE_EQ(wait.factor, 0.5);
+  EXPECT_EQ(wait.follower_id, 1);
+  EXPECT_DOUBLE_EQ(wait.link_mm, 600.0);
 }
 
-TEST(LeaderSpeedFactor, FollowersWithoutATrackedLeaderDoNotHoldTheLeader) {
+TEST(LeaderWaitFactor, FollowersWithoutATrackedLeaderDoNotHoldTheLeader) {
   const core::Params params = params_of_table_one();
-  EXPECT_DOUBLE_EQ(leader_speed_factor(std::vector<FollowerLinks>{}, params), 1.0);
-  EXPECT_DOUBLE_EQ(leader_speed_factor(std::vector<FollowerLinks>{{}, {{300.0, 360.0}}}, params), 1.0);
+  EXPECT_DOUBLE_EQ(leader_wait(std::vector<FollowerLinks>{}, params).factor, 1.0);
+  const LeaderWait wait = leader_wait(std::vector<FollowerLinks>{{1, {}}, {2, {{300.0, 360.0}}}}, params);
+  EXPECT_DOUBLE_EQ(wait.factor, 1.0);
+  EXPECT_EQ(wait.follower_id, core::kNoRobot);
 }
 
 tracking::RobotBody body_at(uint8_t id, double x_mm, double y_mm) {
@@ -72,12 +78,14 @@ TEST(FollowerLinks, ReadsEachFollowersLeadersFromTheShapeAndTheTrackedPoses) {
   const std::vector<RobotPlace> line{{0, 0, 0, 360.0}, {1, 1, 0, 360.0}, {2, 2, 0, 300.0}};
   const std::vector<FollowerLinks> links = follower_links(world, line, shapes);
   ASSERT_EQ(links.size(), 2u);
-  ASSERT_EQ(links[0].size(), 1u);
-  EXPECT_DOUBLE_EQ(links[0][0].distance_mm, 400.0);
-  EXPECT_DOUBLE_EQ(links[0][0].constraint_mm, 360.0);
-  ASSERT_EQ(links[1].size(), 1u);
-  EXPECT_DOUBLE_EQ(links[1][0].distance_mm, 500.0);
-  EXPECT_DOUBLE_EQ(links[1][0].constraint_mm, 300.0);
+  EXPECT_EQ(links[0].robot_id, 1);
+  ASSERT_EQ(links[0].links.size(), 1u);
+  EXPECT_DOUBLE_EQ(links[0].links[0].distance_mm, 400.0);
+  EXPECT_DOUBLE_EQ(links[0].links[0].constraint_mm, 360.0);
+  EXPECT_EQ(links[1].robot_id, 2);
+  ASSERT_EQ(links[1].links.size(), 1u);
+  EXPECT_DOUBLE_EQ(links[1].links[0].distance_mm, 500.0);
+  EXPECT_DOUBLE_EQ(links[1].links[0].constraint_mm, 300.0);
 }
 
 TEST(FollowerLinks, LeavesOutLeadersOfAnotherShapeUntrackedOnesAndUnassignedRobots) {
@@ -91,7 +99,8 @@ TEST(FollowerLinks, LeavesOutLeadersOfAnotherShapeUntrackedOnesAndUnassignedRobo
       {0, 0, 0, 360.0}, {1, 1, 1, 360.0}, {2, 2, 0, 360.0}, {3, core::kNoFp, 0, 360.0}};
   const std::vector<FollowerLinks> links = follower_links(world, places, shapes);
   ASSERT_EQ(links.size(), 1u);  // robot 1 only: robot 2 untracked, robot 3 without an FP
-  EXPECT_TRUE(links[0].empty());
+  EXPECT_EQ(links[0].robot_id, 1);
+  EXPECT_TRUE(links[0].links.empty());
 }
 
 TEST(LeaderWaitsSetting, OnWithTheImprovedControllerOffWithThePapersAndSetByName) {
@@ -117,16 +126,42 @@ DaemonConfig fast_right_triangle(bool waits) {
   return config;
 }
 
+// The log says when the leader is held for its formation, naming the follower, and when it is released;
+// once each way, not every period.
+TEST(LeaderWaits, TheLogSaysWhenTheLeaderIsHeldAndReleased) {
+  const auto sim = testing::start_run(fast_right_triangle(true));
+  std::vector<std::string> events;
+  while (!sim->done()) {
+    sim->step();
+    for (std::string& event : sim->take_events()) events.push_back(std::move(event));
+  }
+  const auto held = std::find_if(events.begin(), events.end(), [](const std::string& e) {
+    return e.starts_with("leader slowed for robot ");
+  });
+  ASSERT_NE(held, events.end());
+  EXPECT_NE(held->find("lost at 720 mm"), std::string::npos) << *held;
+  const auto released = std::find(held, events.end(), "leader back at the course's speed");
+  EXPECT_NE(released, events.end());
+  const auto count = std::count_if(events.begin(), events.end(), [](const std::string& e) {
+    return e.starts_with("leader slowed for robot ");
+  });
+  EXPECT_LE(count, 5) << "said once per hold";
+}
+
 TEST(LeaderWaits, AFastRightTriangleBreaksWithoutItAndCompletesWithIt) {
   const auto alone = testing::run_until_done(fast_right_triangle(false));
   EXPECT_GT(alone->formation().breaks, 0);
   EXPECT_FALSE(alone->formation().rebuilt_s.has_value());
+  EXPECT_DOUBLE_EQ(alone->leader_wait_s(), 0.0);
 
   const auto waiting = testing::run_until_done(fast_right_triangle(true));
   EXPECT_EQ(waiting->formation().breaks, 0);
   EXPECT_TRUE(waiting->formation().rebuilt_s.has_value());
   EXPECT_EQ(waiting->collisions().robot_obstacle(), 0);
   EXPECT_EQ(waiting->collisions().robot_robot(), 0);
+  // The time it lost: more than nothing, less than the run.
+  EXPECT_GT(waiting->leader_wait_s(), 0.5);
+  EXPECT_LT(waiting->leader_wait_s(), static_cast<double>(waiting->now_ms()) / 1000.0);
 }
 
 // Onboard the base station knows each robot's FP from its TELEMETRY: the leader's GOAL slows too.

@@ -72,6 +72,9 @@ class ArenaSim {
   const FormationSummary& formation() const { return metrics_.summary(); }
   const core::ShapeTable& shapes() const { return shapes_; }
   int64_t controller_errors() const { return controller_errors_; }
+  // The time the leader lost waiting for its formation ([run] leader_waits, leader_wait.h): the integral of
+  // 1 - its speed / the course's speed while it drives to the destination (not arrived, not driven by hand).
+  double leader_wait_s() const { return leader_wait_s_; }
   // Robots whose centre has been outside the arena's rectangle at some step (nothing stops them there:
   // the arena's edge is not an obstacle).
   int robots_left_arena() const;
@@ -109,6 +112,7 @@ class ArenaSim {
   uint32_t now_ms_ = 0;
   std::vector<uint8_t> left_arena_;  // per robot index, latched
   int64_t controller_errors_ = 0;
+  double leader_wait_s_ = 0.0;
   bool stop_requested_ = false;
   uint32_t stop_periods_ = 0;  // periods since the stop request
 };

@@ -108,6 +108,7 @@ class BaseStation {
   bool formation_command_pending_ = true;  // until the leader's controller has taken it
   bool leader_arrived_ = false;
   double leader_speed_mm_s_ = 0.0;
+  bool leader_held_ = false;  // below half its speed for its formation (said in the events)
   size_t waypoints_passed_ = 0;
   int64_t observation_overflows_ = 0;
   int64_t unseen_robot_periods_ = 0;

@@ -33,7 +33,10 @@ struct LeaderLink {
 };
 
 // The links of one follower to the LLs of its FP that are tracked.
-using FollowerLinks = std::vector<LeaderLink>;
+struct FollowerLinks {
+  uint8_t robot_id = 0;
+  std::vector<LeaderLink> links;
+};
 
 // Where a robot is in the formation, as the base station last knew it.
 struct RobotPlace {
@@ -48,9 +51,14 @@ struct RobotPlace {
 // One link's slack (above); `lost_mm` = R_scan + body diameter.
 double link_slack(const LeaderLink& link, double lost_mm, double body_diameter_mm);
 
-// The factor on the FL's speed, in [0, 1]: the smallest follower's best link slack (1 with no follower
-// that has a tracked LL).
-double leader_speed_factor(std::span<const FollowerLinks> followers, const core::Params& params);
+struct LeaderWait {
+  double factor = 1.0;                   // on the FL's speed, in [0, 1]
+  uint8_t follower_id = core::kNoRobot;  // the follower that sets it (kNoRobot: none, factor 1)
+  double link_mm = 0.0;                  // that follower's best link, centre to centre
+};
+
+// The smallest follower's best link slack (factor 1 with no follower that has a tracked LL).
+LeaderWait leader_wait(std::span<const FollowerLinks> followers, const core::Params& params);
 
 // Each follower's links: robots with an FP other than the FL's, whose FP's LLs are held by robots of the
 // same shape index, both tracked in `world`; the constraint at the follower's l_mm.

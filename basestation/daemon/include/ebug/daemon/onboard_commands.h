@@ -15,7 +15,8 @@
 
 namespace ebug::basestation::daemon {
 
-// Entry `index` of the run's shape table, as FORMATION_SHAPE (built-in shapes by kind and size).
+// Entry `index` of the run's shape table, as FORMATION_SHAPE: a built-in shape by kind and size, a custom
+// one with its FPs (the robot stores it in a custom slot).
 protocol::FormationShape formation_shape_message(const core::ShapeTable& shapes, uint8_t index);
 
 // `mode` (offboard or onboard) at the run's control rate, TELEMETRY at 2 Hz (the rate the radio
