@@ -9,12 +9,17 @@ namespace core {
 
 float wrap_rad(float angle_rad) {
   // Nearly every input is a sum or difference of two wrapped angles, within (-3pi, 3pi]: there one
-  // add or subtract of 2pi is exact (Sterbenz) and gives what fmodf would, without its cost on the AVR
-  // (hundreds of cycles). Anything else (and NaN) goes through fmodf, then the same two branches map
-  // the result onto (-pi, pi].
+  // add or subtract of 2pi is exact (Sterbenz), without fmodf's cost on the AVR (hundreds of cycles).
+  // Anything else has its whole turns taken off (to within a few float steps of the input: fmodf's
+  // exactness is not worth its 168 B of AVR flash), then the same two branches map the result onto
+  // (-pi, pi]. Infinity and NaN give NaN, as fmodf does; beyond 1e7 rad a float holds no fraction of a
+  // turn, and the turn count would not fit an int32_t: 0 there.
   float wrapped = angle_rad;
   if (!(wrapped > -3.0f * kPi && wrapped <= 3.0f * kPi)) {
-    wrapped = fmodf(wrapped, kTwoPi);
+    if (!(fabsf(wrapped) < 1.0e7f)) {
+      return wrapped - wrapped;
+    }
+    wrapped -= kTwoPi * static_cast<float>(static_cast<int32_t>(wrapped * (1.0f / kTwoPi)));
   }
   if (wrapped <= -kPi) {
     wrapped += kTwoPi;
