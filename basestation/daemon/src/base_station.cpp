@@ -6,6 +6,7 @@
 
 #include "ebug/core/angle.h"
 #include "ebug/daemon/onboard_commands.h"
+#include "ebug/firmware/app.h"
 #include "ebug/protocol/sense_convert.h"
 
 namespace ebug::basestation::daemon {
@@ -197,19 +198,25 @@ int BaseStation::tick(uint32_t now_ms) {
   return command_offboard(now_ms, inputs);
 }
 
+core::ControllerOutput reported_output(const RobotLink& link, const core::Params& params) {
+  core::ControllerOutput out{};
+  out.fp_index = link.telemetry ? link.telemetry->fp_index : core::kNoFp;
+  out.shape_index = link.telemetry ? link.telemetry->shape_index : 0;
+  out.l_constraint_mm = params.l_constraint0_mm;
+  out.ll_lost = link.telemetry && (link.telemetry->fault_flags & firmware::kFaultLeaderLost) != 0;
+  return out;
+}
+
 std::vector<RobotPlace> BaseStation::robot_places() const {
   std::vector<RobotPlace> places;
+  auto add = [&places](uint8_t robot_id, const core::ControllerOutput& out) {
+    places.push_back(
+        RobotPlace{robot_id, out.fp_index, out.shape_index, static_cast<double>(out.l_constraint_mm)});
+  };
   if (config_.run.mode == ControlMode::kOnboard) {
-    for (const RobotLink& link : links_.robots()) {
-      if (!link.telemetry) continue;
-      places.push_back(RobotPlace{link.robot_id, link.telemetry->fp_index, link.telemetry->shape_index,
-                                  static_cast<double>(config_.params.l_constraint0_mm)});
-    }
-    return places;
-  }
-  for (const RobotControl& robot : control_.robots()) {
-    places.push_back(RobotPlace{robot.robot_id, robot.state.fp, robot.state.shape_index,
-                                static_cast<double>(robot.output.l_constraint_mm)});
+    for (const RobotLink& link : links_.robots()) add(link.robot_id, reported_output(link, config_.params));
+  } else {
+    for (const RobotControl& robot : control_.robots()) add(robot.robot_id, robot.output);
   }
   return places;
 }
@@ -225,11 +232,10 @@ void BaseStation::update_leader_speed() {
   // change), so that the log explains a leader that stops without a line per period.
   if (!leader_held_ && wait.factor < 0.5) {
     leader_held_ = true;
-    events_.push_back(
-        "leader slowed for robot " + std::to_string(wait.follower_id) + ": its link is " +
-        std::to_string(static_cast<int>(wait.link_mm)) + " mm, lost at " +
-        std::to_string(static_cast<int>(config_.params.r_scan_mm + config_.params.body_diameter_mm)) +
-        " mm ([run] leader_waits)");
+    events_.push_back("leader slowed for robot " + std::to_string(wait.follower_id) + ": its link is " +
+                      std::to_string(static_cast<int>(wait.link_mm)) + " mm, lost at " +
+                      std::to_string(static_cast<int>(lost_distance_mm(config_.params))) +
+                      " mm ([run] leader_waits)");
   } else if (leader_held_ && wait.factor >= 1.0) {
     leader_held_ = false;
     events_.push_back("leader back at the course's speed");

@@ -266,13 +266,8 @@ void LabRun::record_metrics() {
     if (!last_pose_[i]) return;  // not measurable until every robot taking part has been seen
     const core::ControllerOutput* output = &control[i].output;
     if (config_.run.mode == ControlMode::kOnboard) {
-      core::ControllerOutput& out = onboard[i];
-      out = core::ControllerOutput{};
-      out.fp_index = links[i].telemetry ? links[i].telemetry->fp_index : core::kNoFp;
-      out.shape_index = links[i].telemetry ? links[i].telemetry->shape_index : 0;
-      out.l_constraint_mm = config_.params.l_constraint0_mm;  // TELEMETRY does not carry it
-      out.ll_lost = links[i].telemetry && (links[i].telemetry->fault_flags & firmware::kFaultLeaderLost) != 0;
-      output = &out;
+      onboard[i] = reported_output(links[i], config_.params);
+      output = &onboard[i];
     }
     samples.push_back(RobotSample{links[i].robot_id, *last_pose_[i], output});
   }

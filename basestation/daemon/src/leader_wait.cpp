@@ -4,6 +4,10 @@
 
 namespace ebug::basestation::daemon {
 
+double lost_distance_mm(const core::Params& params) {
+  return static_cast<double>(params.r_scan_mm) + static_cast<double>(params.body_diameter_mm);
+}
+
 double link_slack(const LeaderLink& link, double lost_mm, double body_diameter_mm) {
   const double slow_from_mm = link.constraint_mm + 0.5 * (lost_mm - link.constraint_mm);
   const double stop_at_mm = lost_mm - 0.5 * body_diameter_mm;
@@ -14,7 +18,7 @@ double link_slack(const LeaderLink& link, double lost_mm, double body_diameter_m
 
 LeaderWait leader_wait(std::span<const FollowerLinks> followers, const core::Params& params) {
   const double body_mm = static_cast<double>(params.body_diameter_mm);
-  const double lost_mm = static_cast<double>(params.r_scan_mm) + body_mm;
+  const double lost_mm = lost_distance_mm(params);
   LeaderWait wait;
   for (const FollowerLinks& follower : followers) {
     if (follower.links.empty()) continue;

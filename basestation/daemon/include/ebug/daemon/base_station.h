@@ -127,6 +127,10 @@ class BaseStation {
 // The robots' ids in configuration order.
 std::vector<uint8_t> robot_ids(const DaemonConfig& config);
 
+// Onboard, what a robot's TELEMETRY says of its controller's output: its FP, shape and lost-leader flag
+// (no FP before the first TELEMETRY). TELEMETRY does not carry l_constraint(t): l_constraint(0) stands in.
+core::ControllerOutput reported_output(const RobotLink& link, const core::Params& params);
+
 }  // namespace ebug::basestation::daemon
 
 #endif

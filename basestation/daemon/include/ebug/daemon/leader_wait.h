@@ -48,7 +48,10 @@ struct RobotPlace {
   double l_mm = 0.0;
 };
 
-// One link's slack (above); `lost_mm` = R_scan + body diameter.
+// Where a follower loses an LL, centre to centre: R_scan from the body edge, plus one body.
+double lost_distance_mm(const core::Params& params);
+
+// One link's slack (above); `lost_mm` = lost_distance_mm().
 double link_slack(const LeaderLink& link, double lost_mm, double body_diameter_mm);
 
 struct LeaderWait {
