@@ -49,6 +49,7 @@ struct Point {
   int failed = 0;
   int with_collision = 0;
   int collisions = 0;
+  int left_arena = 0;  // trials in which a robot's centre left the arena rectangle (its edge is no wall)
   Stat deviation_mm;
   Stat completion_s;
   Stat all_past_exit_s;
@@ -135,6 +136,7 @@ std::vector<Series> aggregate(const SweepSpec& spec, const std::vector<TrialResu
         const int contacts = r->collisions_robot_obstacle + r->collisions_robot_robot;
         p.collisions += contacts;
         p.with_collision += contacts > 0 ? 1 : 0;
+        p.left_arena += r->robots_left_arena > 0 ? 1 : 0;
         deviation.push_back(r->deviation_mean_mm);
         if (r->completion_time_s) completion.push_back(*r->completion_time_s);
         if (r->all_past_exit_s) past_exit.push_back(*r->all_past_exit_s);
@@ -228,6 +230,7 @@ std::string sweep_summary_json(const SweepSpec& spec, const std::vector<TrialRes
       j["failed"] = p.failed;
       j["with_collision"] = p.with_collision;
       j["collisions"] = p.collisions;
+      j["left_arena"] = p.left_arena;
       j["deviation_mm"] = stat_json(p.deviation_mm);
       j["completion_time_s"] = stat_json(p.completion_s);
       j["all_past_exit_s"] = stat_json(p.all_past_exit_s);
@@ -242,16 +245,19 @@ std::string sweep_summary_json(const SweepSpec& spec, const std::vector<TrialRes
   document["series"] = series_json;
   nlohmann::ordered_json totals;
   for (core::ControllerVariant c : spec.controllers) {
-    int trials = 0, collisions = 0, with_collision = 0;
+    int trials = 0, collisions = 0, with_collision = 0, left_arena = 0;
     for (const TrialResult& row : rows) {
       if (row.key.series.controller != c) continue;
       ++trials;
       const int contacts = row.collisions_robot_obstacle + row.collisions_robot_robot;
       collisions += contacts;
       with_collision += contacts > 0 ? 1 : 0;
+      left_arena += row.robots_left_arena > 0 ? 1 : 0;
     }
-    totals[controller_option_name(c)] = {
-        {"trials", trials}, {"collisions", collisions}, {"with_collision", with_collision}};
+    totals[controller_option_name(c)] = {{"trials", trials},
+                                         {"collisions", collisions},
+                                         {"with_collision", with_collision},
+                                         {"left_arena", left_arena}};
   }
   document["totals"] = totals;
   return document.dump(2) + "\n";

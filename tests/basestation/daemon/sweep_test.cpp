@@ -305,6 +305,32 @@ TEST(Sweep, ThePhysicalLimitIsTheLeadersOwnTimePlusTheDepthAtTheFormationSpeed) 
   EXPECT_TRUE(points[1]["physical_limit_s"].is_null());
 }
 
+// The door's held-out trials that did not complete all had a robot escape past the arena's edge, which
+// is no wall: the summary counts such trials per value and per controller, as it counts contacts.
+TEST(Sweep, CountsTheTrialsInWhichARobotLeftTheArena) {
+  SweepSpec spec = tiny_spec();
+  spec.shapes = {core::ShapeKind::kLine};
+  std::vector<TrialResult> rows;
+  for (int value = 0; value < 2; ++value) {
+    for (int trial = 0; trial < 2; ++trial) {
+      TrialResult row;
+      row.key =
+          TrialKey{SeriesKey{Experiment::kNoise, core::ControllerVariant::kImproved, core::ShapeKind::kLine},
+                   value, trial};
+      // Value 0: one trial with a robot off the arena; value 1: both, one of them with two robots.
+      row.robots_left_arena = value == 0 ? trial : 1 + trial;
+      rows.push_back(row);
+    }
+  }
+  const nlohmann::json summary = nlohmann::json::parse(sweep_summary_json(spec, rows));
+  const nlohmann::json& points = summary["series"][0]["points"];
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0]["left_arena"].get<int>(), 1);
+  EXPECT_EQ(points[1]["left_arena"].get<int>(), 2);
+  EXPECT_EQ(summary["totals"]["improved"]["left_arena"].get<int>(), 3);
+  EXPECT_EQ(summary["totals"]["improved"]["trials"].get<int>(), 4);
+}
+
 TEST(Sweep, SeriesWithoutBreaksRunsToItsLimit) {
   SweepSpec spec = tiny_spec();
   spec.shapes = {core::ShapeKind::kLine};
