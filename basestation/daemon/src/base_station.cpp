@@ -60,7 +60,9 @@ BaseStation::BaseStation(const DaemonConfig& config, const core::ShapeTable& sha
       tracked_robot_(config.arena.robots.size(), false),
       tracking_lost_(config.arena.robots.size(), false),
       hellos_configured_(config.arena.robots.size(), 0),
-      shape_(config.run.shape) {
+      shape_(config.run.shape),
+      trail_(config.params),
+      lost_(config.params) {
   links_.set_signing(signing_.get());
   links_.set_unicast_retries(config.radio ? config.radio->unicast_retries
                                           : RadioPortSettings{}.unicast_retries);
@@ -88,6 +90,12 @@ core::LeaderCommand BaseStation::leader_command(const core::PlanarPose& pose) co
   command.destination_range_mm = static_cast<float>(to_goal.norm());
   command.destination_bearing_rad =
       core::wrap_rad(static_cast<float>(std::atan2(to_goal.y(), to_goal.x()) - pose.theta_rad));
+  if (trail_point_ && !leader_drive_) {  // back along its path: the destination stays the election bid
+    const core::LeaderCommand back = trail_drive(pose, *trail_point_, leader_speed_mm_s_, config_.params);
+    command.kind = back.kind;
+    command.v_mm_s = back.v_mm_s;
+    command.omega_rad_s = back.omega_rad_s;
+  }
   if (leader_drive_) {  // the destination stays every robot's FL-election bid
     command.kind = core::LeaderCommandKind::kVelocity;
     command.v_mm_s = leader_drive_->v_mm_s;
@@ -168,6 +176,7 @@ int BaseStation::tick(uint32_t now_ms) {
   laser_->set_world(tracked_);
 
   update_leader_speed();
+  update_leader_return(now_ms);
   const std::vector<RobotControl>& robots = control_.robots();
   ControlInputs inputs;
   inputs.observations.resize(robots.size());
@@ -242,6 +251,67 @@ void BaseStation::update_leader_speed() {
   }
 }
 
+void BaseStation::update_leader_return(uint32_t now_ms) {
+  trail_point_.reset();
+  if (!leader_returns(config_.run) || leader_drive_) return;
+  const std::vector<RobotControl>& robots = control_.robots();
+  std::vector<FollowerState> followers;
+  for (size_t i = 0; i < robots.size(); ++i) {
+    const RobotControl& robot = robots[i];
+    if (robot.robot_id == config_.run.leader_id) continue;
+    followers.push_back(
+        FollowerState{robot.robot_id, tracked_.robot_index(robot.robot_id) >= 0 && !silent_[i],
+                      robot.output.fp_index != core::kNoFp, robot.output.assigning, robot.output.no_free_fp});
+  }
+  lost_.update(followers, now_ms);
+  const int seen = tracked_.robot_index(config_.run.leader_id);
+  if (seen < 0) return;  // nothing to steer by: the leader's own controller stops it (not driven)
+  const uint8_t lost_id = formation_command_pending_ ? core::kNoRobot : lost_.first_lost();
+  const LeaderTrail::Phase before = trail_.phase();
+  trail_point_ = trail_.update(tracking::position_mm(tracked_.robots[static_cast<size_t>(seen)].pose),
+                               lost_id != core::kNoRobot);
+  const LeaderTrail::Phase after = trail_.phase();
+  if (after == before) return;
+  if (after == LeaderTrail::Phase::kBack) {
+    if (before == LeaderTrail::Phase::kCourse) ++leader_returns_;
+    returning_for_ = lost_id;
+    events_.push_back("leader going back along its path for robot " + std::to_string(lost_id) +
+                      ": no FP for " + std::to_string(config_.params.t_lost_ms) +
+                      " ms ([run] leader_returns)");
+    return;
+  }
+  if (before == LeaderTrail::Phase::kBack) {
+    events_.push_back("robot " + std::to_string(returning_for_) +
+                      " has an FP again: the leader drives forwards along its path");
+  }
+  if (after == LeaderTrail::Phase::kCourse) events_.push_back("leader back on its course");
+}
+
+void BaseStation::ask_lost_follower_to_rejoin(uint32_t now_ms, ControlInputs& inputs) {
+  if (!leader_returns(config_.run) || formation_command_pending_) return;
+  const std::vector<RobotControl>& robots = control_.robots();
+  for (const RobotControl& robot : robots) {
+    if (robot.output.assigning) return;  // a session runs: it may give the lost robot its FP anyway
+  }
+  auto holds_fp = [&robots](uint8_t robot_id) {
+    for (const RobotControl& robot : robots) {
+      if (robot.robot_id == robot_id) return robot.output.fp_index != core::kNoFp;
+    }
+    return false;
+  };
+  for (size_t i = 0; i < robots.size(); ++i) {
+    const uint8_t id = robots[i].robot_id;
+    if (!inputs.observations[i] || !lost_.may_ask(id, now_ms)) continue;
+    if (!sees_fp_holder(*inputs.observations[i], config_.params, holds_fp)) continue;
+    inputs.command = core::FormationCommand{core::FormationCommandKind::kJoin, 0, id};
+    lost_.asked(id, now_ms);
+    ++rejoin_requests_;
+    events_.push_back("robot " + std::to_string(id) +
+                      " asked to rejoin (§4, a robot added): it sees a robot that holds an FP");
+    return;  // one command per period
+  }
+}
+
 void BaseStation::update_leader_arrival() {
   const int seen = tracked_.robot_index(config_.run.leader_id);
   if (seen < 0) return;
@@ -271,6 +341,7 @@ int BaseStation::command_offboard(uint32_t now_ms, ControlInputs& inputs) {
     inputs.command = core::FormationCommand{core::FormationCommandKind::kAssign, static_cast<uint8_t>(shape_),
                                             config_.run.leader_id};
   }
+  ask_lost_follower_to_rejoin(now_ms, inputs);
   const int errors = control_.step(now_ms, inputs);
   protocol::DriveBatch batch{};
   batch.ttl_ms = config_.run.drive_ttl_ms;

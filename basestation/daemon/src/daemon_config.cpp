@@ -119,6 +119,7 @@ void read_run(const toml::table& table, const std::string& file, RunSettings* ru
     run->controller = *parsed;
   }
   if (const auto waits = fields.optional_bool("leader_waits")) run->leader_waits = *waits;
+  if (const auto returns = fields.optional_bool("leader_returns")) run->leader_returns = *returns;
   read_lab_run_settings(&fields, &run->lab);
   fields.reject_unknown();
 }
@@ -332,6 +333,11 @@ const char* control_mode_option_name(ControlMode mode) {
 
 bool leader_waits(const RunSettings& run) {
   return run.leader_waits.value_or(run.controller == core::ControllerVariant::kImproved);
+}
+
+bool leader_returns(const RunSettings& run) {
+  return run.mode != ControlMode::kOnboard &&
+         run.leader_returns.value_or(run.controller == core::ControllerVariant::kImproved);
 }
 
 const char* controller_option_name(core::ControllerVariant variant) {

@@ -90,6 +90,7 @@ std::string summary_json(const ArenaSim& sim) {
       {"leader_id", config.run.leader_id},
       {"leader_speed_mm_s", config.course.leader_speed_mm_s},
       {"leader_waits", leader_waits(config.run)},
+      {"leader_returns", leader_returns(config.run)},
       {"noise_eta", config.arena.scan.eta},
       {"seed", config.arena.scan.seed},
       {"control_period_ms", config.run.control_period_ms},
@@ -152,6 +153,8 @@ std::string summary_json(const ArenaSim& sim) {
         {"window_to_s", optional_seconds(formation.deviation_window_end_s)},
         {"window_end_x_mm", tenth(formation.deviation_window_end_x_mm)}}},
       {"leader_wait_s", std::round(sim.leader_wait_s() * 100.0) / 100.0},
+      {"leader_returns", sim.base_station().leader_return_count()},
+      {"rejoin_requests", sim.base_station().rejoin_requests()},
       {"morphs", formation.morphs},
       {"final_shape", shape_option_name(static_cast<core::ShapeKind>(formation.final_shape_index))},
       {"back_in_start_shape", formation.final_shape_index == static_cast<uint8_t>(config.run.shape)},
@@ -212,6 +215,12 @@ std::string summary_text(const ArenaSim& sim, const std::filesystem::path& out_d
   std::snprintf(line, sizeof line,
                 "  leader waited      %.2f s (lost to its formation: [run] leader_waits %s)\n",
                 sim.leader_wait_s(), leader_waits(config.run) ? "on" : "off");
+  text << line;
+  std::snprintf(
+      line, sizeof line,
+      "  leader went back   %d times for a lost follower, %d rejoin requests ([run] leader_returns %s)\n",
+      sim.base_station().leader_return_count(), sim.base_station().rejoin_requests(),
+      leader_returns(config.run) ? "on" : "off");
   text << line;
   std::snprintf(line, sizeof line, "  morphs             %d (final shape %s%s)\n", formation.morphs,
                 shape_option_name(static_cast<core::ShapeKind>(formation.final_shape_index)),

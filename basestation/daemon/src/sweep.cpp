@@ -92,6 +92,7 @@ DaemonConfig base_config(const SweepSpec& spec, const SeriesKey& series) {
   }
   config.run.mode = spec.mode;
   config.run.leader_waits = spec.leader_waits;
+  config.run.leader_returns = spec.leader_returns;
   config.run.duration_s = spec.duration_s;
   return config;
 }
@@ -322,6 +323,7 @@ nlohmann::json settings_of(const SweepSpec& spec) {
   settings["start_jitter_deg"] = spec.start_jitter_deg;
   // Written only when set, so that the folders of sweeps before the setting still resume.
   if (spec.leader_waits) settings["leader_waits"] = *spec.leader_waits;
+  if (spec.leader_returns) settings["leader_returns"] = *spec.leader_returns;
   nlohmann::json options = nlohmann::json::object();
   for (const SweepOption& option : spec.options)
     options[core::param_info(option.id).name] = option.on ? 1 : 0;
@@ -763,7 +765,8 @@ void check_same_settings(const std::filesystem::path& sweep_json, const SweepSpe
           ": the folder holds another sweep (use another --out, or the same settings)");
     }
   }
-  // A setting only written when set (leader_waits) is in their settings and not in ours: also another sweep.
+  // A setting only written when set (leader_waits, leader_returns) is in their settings and not in ours: also
+  // another sweep.
   for (const auto& [name, value] : theirs.items()) {
     if (!ours.contains(name)) {
       throw ConfigError(sweep_json.string() + ": settings." + name + " is " + value.dump() +
@@ -799,6 +802,7 @@ SweepSpec spec_from_settings_file(const std::filesystem::path& sweep_json) {
     spec.start_jitter_mm = s.at("start_jitter_mm").get<double>();
     spec.start_jitter_deg = s.at("start_jitter_deg").get<double>();
     if (s.contains("leader_waits")) spec.leader_waits = s.at("leader_waits").get<bool>();
+    if (s.contains("leader_returns")) spec.leader_returns = s.at("leader_returns").get<bool>();
     if (!s.contains("options")) {
       throw ConfigError(sweep_json.string() +
                         ": settings.options is missing (a sweep.json of an ebug-basestation older than "

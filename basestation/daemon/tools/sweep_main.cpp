@@ -40,7 +40,8 @@ struct SweepOptions {
   double speed_step = 20.0;
   double speed_max = 290.0;
   std::string mode = "offboard";
-  std::string leader_waits;  // "on", "off"; empty: by the controller
+  std::string leader_waits;    // "on", "off"; empty: by the controller
+  std::string leader_returns;  // "on", "off"; empty: by the controller and the mode
   double duration_s = 90.0;
   double jitter_mm = 10.0;
   double jitter_deg = 5.0;
@@ -137,6 +138,7 @@ SweepSpec spec_from_options(const SweepOptions& o) {
   spec.start_jitter_mm = o.jitter_mm;
   spec.start_jitter_deg = o.jitter_deg;
   if (!o.leader_waits.empty()) spec.leader_waits = o.leader_waits == "on";
+  if (!o.leader_returns.empty()) spec.leader_returns = o.leader_returns == "on";
   std::string problem;
   const std::optional<std::vector<SweepOption>> options = parse_sweep_options(o.options, &problem);
   if (!options) throw ConfigError("--option " + problem);
@@ -301,6 +303,13 @@ void add_sweep_command(CLI::App* app) {
                    "on|off: the base station slows the leader while a follower is near losing its LLs ([run] "
                    "leader_waits, docs/algorithm.md) in every trial; part of the settings (sweep.json); "
                    "default by the controller (on with improved, off with paper)")
+      ->check(CLI::IsMember({"on", "off"}));
+  g_sweep
+      ->add_option("--leader-returns", o.leader_returns,
+                   "on|off: the base station drives the leader back along its path for a follower left "
+                   "without an FP and asks that follower to rejoin ([run] leader_returns, docs/algorithm.md) "
+                   "in every trial; part of the settings (sweep.json); default by the controller (on with "
+                   "improved, off with paper); never onboard")
       ->check(CLI::IsMember({"on", "off"}));
   tools::add_number(g_sweep, "--duration-s", o.duration_s, "simulated time limit of each trial; default 90",
                     0.05, 86400.0);

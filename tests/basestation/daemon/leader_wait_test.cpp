@@ -123,6 +123,8 @@ DaemonConfig fast_right_triangle(bool waits) {
   DaemonConfig config = testing::funnel(core::ShapeKind::kColumnOfPairs, 40.0);
   config.course.leader_speed_mm_s = 270.0;
   config.run.leader_waits = waits;
+  // Without going back for its lost follower (leader_return.h), which would also complete the run.
+  config.run.leader_returns = false;
   return config;
 }
 

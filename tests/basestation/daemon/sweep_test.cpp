@@ -675,6 +675,38 @@ TEST(SweepLeaderWaits, ReachesTheTrialsRunSettings) {
   EXPECT_TRUE(leader_waits(trial_config(spec, TrialKey{paper, 0, 0}).run));
 }
 
+// sweep --leader-returns, like --leader-waits: in the settings only when set, refused across settings,
+// and each trial's run setting (by the controller when not set; never onboard).
+TEST(SweepLeaderReturns, IsPartOfTheSettingsWhenSetAndReachesTheTrials) {
+  const SweepSpec by_controller = tiny_spec();
+  EXPECT_EQ(sweep_settings_json(by_controller).find("leader_returns"), std::string::npos);
+  SweepSpec off = tiny_spec();
+  off.leader_returns = false;
+  EXPECT_NE(sweep_settings_json(off).find("\"leader_returns\": false"), std::string::npos);
+  SweepRunOptions options;
+  options.trial_runner = bookkeeping_trial;
+  const fs::path dir = fresh_dir("leader-returns");
+  run_sweep(off, dir, options);
+  const SweepSpec read_back = spec_from_settings_file(dir / "sweep.json");
+  ASSERT_TRUE(read_back.leader_returns.has_value());
+  EXPECT_FALSE(*read_back.leader_returns);
+  EXPECT_NO_THROW(check_same_settings(dir / "sweep.json", read_back));
+  expect_config_error([&] { check_same_settings(dir / "sweep.json", by_controller); },
+                      "settings.leader_returns is false, this sweep does not set it",
+                      "a folder swept with it off");
+  fs::remove_all(dir);
+
+  SweepSpec spec = tiny_spec();
+  const SeriesKey improved{Experiment::kNoise, core::ControllerVariant::kImproved, core::ShapeKind::kLine};
+  const SeriesKey paper{Experiment::kNoise, core::ControllerVariant::kPaper, core::ShapeKind::kLine};
+  EXPECT_TRUE(leader_returns(trial_config(spec, TrialKey{improved, 0, 0}).run));
+  EXPECT_FALSE(leader_returns(trial_config(spec, TrialKey{paper, 0, 0}).run));
+  spec.leader_returns = true;
+  EXPECT_TRUE(leader_returns(trial_config(spec, TrialKey{paper, 0, 0}).run));
+  spec.mode = ControlMode::kOnboard;
+  EXPECT_FALSE(leader_returns(trial_config(spec, TrialKey{improved, 0, 0}).run));
+}
+
 TEST(SweepOptions, RowsSummaryAndPlotsNameTheOptions) {
   const std::string a = option_name(table_options()[0]);
   const std::string b = option_name(table_options()[1]);

@@ -22,6 +22,7 @@
 
 #include "ebug/core/shape.h"
 #include "ebug/daemon/daemon_config.h"
+#include "ebug/daemon/leader_return.h"
 #include "ebug/daemon/leader_wait.h"
 #include "ebug/daemon/offboard_control.h"
 #include "ebug/daemon/pose_source.h"
@@ -69,6 +70,11 @@ class BaseStation {
   // destination; how many it has passed.
   tracking::Vec2 leader_target_mm() const;
   size_t waypoints_passed() const { return waypoints_passed_; }
+  // [run] leader_returns (leader_return.h): how often the leader went back along its path for a lost
+  // follower, how many rejoin requests (§4 "robot added") went out, and where along its path it is.
+  int leader_return_count() const { return leader_returns_; }
+  int rejoin_requests() const { return rejoin_requests_; }
+  LeaderTrail::Phase trail_phase() const { return trail_.phase(); }
   // Whether robot `robot_index` (configuration order) has been silent past run.robot_silent_ms
   // (stock mode: not acknowledged for that long either).
   bool silent(size_t robot_index, uint32_t now_ms) const;
@@ -91,6 +97,8 @@ class BaseStation {
   void update_leader_arrival();
   std::vector<RobotPlace> robot_places() const;  // each robot's FP as the base station knows it
   void update_leader_speed();
+  void update_leader_return(uint32_t now_ms);
+  void ask_lost_follower_to_rejoin(uint32_t now_ms, ControlInputs& inputs);
   int command_offboard(uint32_t now_ms, ControlInputs& inputs);
   void command_onboard(uint32_t now_ms, const ControlInputs& inputs);
   core::LeaderCommand leader_command(const core::PlanarPose& pose) const;
@@ -122,6 +130,12 @@ class BaseStation {
   std::optional<LeaderDrive> leader_drive_;
   core::ShapeKind shape_;  // the shape the leader assigns
   std::vector<std::optional<core::Observation>> observations_;
+  LeaderTrail trail_;
+  LostFollowers lost_;
+  std::optional<tracking::Vec2> trail_point_;  // where the leader goes back to (none: its course)
+  uint8_t returning_for_ = core::kNoRobot;     // the lost follower it went back for (the log's)
+  int leader_returns_ = 0;
+  int rejoin_requests_ = 0;
 };
 
 // The robots' ids in configuration order.

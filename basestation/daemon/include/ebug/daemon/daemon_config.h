@@ -83,6 +83,10 @@ struct RunSettings {
   // The base station slows the leader while a follower is near losing its LLs (leader_wait.h); none:
   // on with the improved controller, off with the paper's (whose leader keeps the course's speed).
   std::optional<bool> leader_waits;
+  // The base station drives the leader back along its path for a follower left without an FP, and asks
+  // that follower to rejoin once it sees the formation (leader_return.h); none: on with the improved
+  // controller. Offboard and stock only (leader_returns()).
+  std::optional<bool> leader_returns;
   core::ShapeKind shape = core::ShapeKind::kWedge;  // the starting shape (Fig. 8)
   int robots = 3;
   double duration_s = 90.0;         // simulated time limit
@@ -103,6 +107,11 @@ struct RunSettings {
 
 // Whether the base station's leader waits for its formation: [run] leader_waits, else by the controller.
 bool leader_waits(const RunSettings& run);
+
+// Whether the base station's leader goes back for a lost follower: [run] leader_returns, else by the
+// controller; never onboard, where the leader drives itself to its GOAL and no message makes an eBug
+// join (leader_return.h).
+bool leader_returns(const RunSettings& run);
 
 // What the SIL camera is: `kModel` hands over the true marker poses with the noise below
 // (simulated_camera.h, fast); `kRender` renders each frame and reads it with the real vision code

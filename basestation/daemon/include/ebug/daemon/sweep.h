@@ -95,6 +95,8 @@ struct SweepSpec {
   ControlMode mode = ControlMode::kOffboard;
   // [run] leader_waits in every trial (leader_wait.h); none: by each controller (daemon_config.h).
   std::optional<bool> leader_waits;
+  // [run] leader_returns in every trial (leader_return.h); none: by each controller and the mode.
+  std::optional<bool> leader_returns;
   double duration_s = 90.0;       // simulated time limit of each trial
   double start_jitter_mm = 10.0;  // each start coordinate moves by up to this much
   double start_jitter_deg = 5.0;  // and each start heading

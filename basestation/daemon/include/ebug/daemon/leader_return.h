@@ -1,0 +1,138 @@
+// The leader goes back for a lost follower (docs/algorithm.md, "The leader goes back for a lost
+// follower"). A follower that has lost every LL stops (§5's break), and the rebuild of §4 reassigns the
+// FPs from the lost one on; but a robot that sees no FP holder cannot bid, so it stays without an FP
+// while the leader drives on, for good: on the held-out courses nearly every trial that did not complete
+// ended that way (a follower stopped at a wall's corner and lost the leader behind it, or escaped
+// past a wall's end out of sight).
+//
+// The base station sees every robot. While a follower it tracks and hears has had no FP (and no
+// assignment ran) for t_lost_ms, it drives the formation leader (FL) back along the FL's own tracked
+// path, which is known to be passable, until that follower has an FP again; then forwards along the
+// same path to where it turned, and on along the course. A lost follower that sees a robot holding an
+// FP within R_scan is sent §4's "robot added" (the core's kJoin): it asks the FP holders for theirs and
+// the formation rebuilds from the FP nearest to it. A robot whose only FP is missing because the shape
+// has too few (no_free_fp) is not lost.
+//
+// This is a base-station setting ([run] leader_returns), on with the improved controller, for the
+// offboard and stock modes: onboard the FL drives itself to the GOAL it is sent, and the protocol has
+// no message yet that makes an eBug join.
+#ifndef EBUG_DAEMON_LEADER_RETURN_H
+#define EBUG_DAEMON_LEADER_RETURN_H
+
+#include <cstddef>
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "ebug/core/controller.h"
+#include "ebug/core/observation.h"
+#include "ebug/core/params.h"
+#include "ebug/core/planar_pose.h"
+#include "ebug/tracking/pose.h"
+
+namespace ebug::basestation::daemon {
+
+// The FL's tracked path and where along it the FL is sent while a follower is lost.
+class LeaderTrail {
+ public:
+  enum class Phase : uint8_t {
+    kCourse,   // the course's own target (waypoints, destination)
+    kBack,     // back along the path, for a lost follower
+    kForward,  // forwards along the path again, to where it turned back
+  };
+
+  // Points are kept a body radius apart; the FL is sent to the first one beyond R_dzone plus a body
+  // radius, so that it has moved on before it would stop at one (kDestination stops within R_dzone).
+  explicit LeaderTrail(const core::Params& params);
+
+  // Once per period with the FL's tracked position and whether a follower is lost. Returns the point
+  // to drive to (none: the course's own target).
+  std::optional<tracking::Vec2> update(const tracking::Vec2& leader_mm, bool follower_lost);
+
+  Phase phase() const { return phase_; }
+  size_t size() const { return points_.size(); }
+
+  // Bound on the points kept (a long lab run drops the oldest): 65,536 body radii.
+  static constexpr size_t kMaxPoints = size_t{1} << 16;
+
+ private:
+  // The point of the path (up to where it turned) nearest to the leader: where it is along the path.
+  size_t nearest_index(const tracking::Vec2& leader_mm) const;
+
+  std::deque<tracking::Vec2> points_;
+  size_t index_ = 0;       // the point the FL is sent to (kBack, kForward)
+  size_t turn_index_ = 0;  // where it turned back
+  Phase phase_ = Phase::kCourse;
+  double spacing_mm_;
+  double reach_mm_;
+  double resume_gap_mm_ = 0.0;  // after going back: no point within reach of the turn
+};
+
+// The FL's command towards a point of its path: forwards when the point lies ahead of it, backwards
+// (its tail towards the point) when behind, so that it retraces its path without turning on the spot
+// where a wall beside it would stop a turn (the FL's own avoidance, §3.1). K_omega on the bearing, at
+// most `speed_mm_s` times its cosine, as the core's kDestination; within R_dzone it stops.
+core::LeaderCommand trail_drive(const core::PlanarPose& pose, const tracking::Vec2& point, double speed_mm_s,
+                                const core::Params& params);
+
+// What the base station knows of a follower's controller this period.
+struct FollowerState {
+  uint8_t robot_id = 0;
+  bool present = false;  // tracked by the camera and heard on the radio
+  bool has_fp = false;
+  bool assigning = false;   // an assignment session is running on it
+  bool no_free_fp = false;  // the shape has no FP left for it: not lost
+};
+
+// Which followers are lost: without an FP while seen and heard, and no assignment running on it, for
+// t_lost_ms; found again once it has held an FP for t_lost_ms (a follower that rejoins but cannot see
+// its LLs loses that FP again within t_lost_ms, and the leader would turn forwards and back each time).
+// A follower no longer seen or heard is not lost: it may have died, and the rebuild of §4 takes it.
+class LostFollowers {
+ public:
+  explicit LostFollowers(const core::Params& params) : t_lost_ms_(params.t_lost_ms) {}
+
+  // Once per period, one entry per robot other than the FL (any order, ids stable between calls).
+  void update(std::span<const FollowerState> followers, uint32_t now_ms);
+
+  bool lost(uint8_t robot_id) const;
+  // The lost follower of lowest id (kNoRobot: none).
+  uint8_t first_lost() const;
+  // A lost follower without an FP is asked to rejoin at most once per t_lost_ms (a request it cannot
+  // act on, no FP holder answering, must not become a rebuild every period).
+  bool may_ask(uint8_t robot_id, uint32_t now_ms) const;
+  void asked(uint8_t robot_id, uint32_t now_ms);
+
+ private:
+  enum class Holds : uint8_t { kNothing, kNoFp, kFp };  // kNothing: unseen, silent or assigning
+  struct Entry {
+    uint8_t robot_id = 0;
+    Holds holds = Holds::kNothing;
+    uint32_t since_ms = 0;  // of `holds`
+    bool lost = false;
+    std::optional<uint32_t> asked_ms;
+  };
+  const Entry* find(uint8_t robot_id) const;
+  uint32_t t_lost_ms_;
+  std::vector<Entry> entries_;
+};
+
+// Whether `obs` (a lost follower's) shows a robot holding an FP within R_scan; `holds_fp` answers for
+// a robot id.
+template <typename HoldsFp>
+bool sees_fp_holder(const core::Observation& obs, const core::Params& params, HoldsFp&& holds_fp) {
+  for (uint8_t i = 0; i < obs.object_count; ++i) {
+    const core::SensedObject& object = obs.objects[i];
+    if (object.kind == core::ObjectKind::kRobot && object.range_mm <= params.r_scan_mm &&
+        holds_fp(object.robot_id)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace ebug::basestation::daemon
+
+#endif
