@@ -91,7 +91,10 @@ core::LeaderCommand BaseStation::leader_command(const core::PlanarPose& pose) co
   command.destination_bearing_rad =
       core::wrap_rad(static_cast<float>(std::atan2(to_goal.y(), to_goal.x()) - pose.theta_rad));
   if (trail_point_ && !leader_drive_) {  // back along its path: the destination stays the election bid
-    const core::LeaderCommand back = trail_drive(pose, *trail_point_, leader_speed_mm_s_, config_.params);
+    // At most V_lock, wall following's forced speed: retracing is a manoeuvre among walls and the
+    // followers on the path (at 270 mm/s the FL ran into a follower standing on it).
+    const double speed_mm_s = std::min(leader_speed_mm_s_, static_cast<double>(config_.params.v_lock_mm_s));
+    const core::LeaderCommand back = trail_drive(pose, *trail_point_, speed_mm_s, config_.params);
     command.kind = back.kind;
     command.v_mm_s = back.v_mm_s;
     command.omega_rad_s = back.omega_rad_s;

@@ -202,8 +202,8 @@ TEST(SweepCourse, TheCommandLineTakesACourseAndRefusesABadOne) {
 // completes each with every shape, without a break or a contact (docs/experiments.md has both controllers'
 // sweeps of them).
 TEST(SweepCourse, TheImprovedControllerHoldsOnTheHeldOutCoursesAtTheirDefaultSetting) {
-  // The four courses; of their mirror images (*-mirrored.toml) the chicane's is not completed by the
-  // line at its default setting (docs/experiments.md), which the sweeps report.
+  // The four courses; of their mirror images (*-mirrored.toml) the chicane's line breaks at its default
+  // setting (docs/experiments.md) and completes only because the leader goes back for it (LeaderReturns.*).
   for (const char* name : {"posts.toml", "door.toml", "chicane.toml", "corridor.toml"}) {
     SweepSpec spec = short_noise_spec();
     spec.duration_s = 90.0;
