@@ -258,16 +258,31 @@ void BaseStation::update_leader_return(uint32_t now_ms) {
   trail_point_.reset();
   if (!leader_returns(config_.run) || leader_drive_) return;
   const std::vector<RobotControl>& robots = control_.robots();
+  // The FL is whoever holds FP 0: a rebuild that lost the FL elects another (§2.1, closest to the
+  // destination). The path stays (the formation came along it, the new FL among it), and the new FL
+  // takes it up from its point nearest to it. (Nobody holds FP 0 while an assignment runs: the FL stays
+  // the one before.)
+  uint8_t leader_id = trail_leader_id_ != core::kNoRobot ? trail_leader_id_ : config_.run.leader_id;
+  for (const RobotControl& robot : robots) {
+    if (robot.output.fp_index == 0) leader_id = robot.robot_id;
+  }
+  if (leader_id != trail_leader_id_) {
+    const int new_leader = tracked_.robot_index(leader_id);
+    if (trail_leader_id_ != core::kNoRobot && new_leader >= 0) {
+      trail_.take_over(tracking::position_mm(tracked_.robots[static_cast<size_t>(new_leader)].pose));
+    }
+    trail_leader_id_ = leader_id;
+  }
   std::vector<FollowerState> followers;
   for (size_t i = 0; i < robots.size(); ++i) {
     const RobotControl& robot = robots[i];
-    if (robot.robot_id == config_.run.leader_id) continue;
+    if (robot.robot_id == leader_id) continue;
     followers.push_back(
         FollowerState{robot.robot_id, tracked_.robot_index(robot.robot_id) >= 0 && !silent_[i],
                       robot.output.fp_index != core::kNoFp, robot.output.assigning, robot.output.no_free_fp});
   }
   lost_.update(followers, now_ms);
-  const int seen = tracked_.robot_index(config_.run.leader_id);
+  const int seen = tracked_.robot_index(leader_id);
   if (seen < 0) return;  // nothing to steer by: the leader's own controller stops it (not driven)
   const uint8_t lost_id = formation_command_pending_ ? core::kNoRobot : lost_.first_lost();
   const LeaderTrail::Phase before = trail_.phase();

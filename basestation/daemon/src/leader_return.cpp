@@ -46,6 +46,10 @@ std::optional<tracking::Vec2> LeaderTrail::update(const tracking::Vec2& leader_m
   return points_[index_];
 }
 
+void LeaderTrail::take_over(const tracking::Vec2& leader_mm) {
+  if (phase_ != Phase::kCourse) index_ = nearest_index(leader_mm);
+}
+
 size_t LeaderTrail::nearest_index(const tracking::Vec2& leader_mm) const {
   size_t nearest = 0;
   for (size_t i = 1; i <= turn_index_ && i < points_.size(); ++i) {
@@ -97,7 +101,9 @@ void LostFollowers::update(std::span<const FollowerState> followers, uint32_t no
     const bool held = now_ms - it->since_ms >= t_lost_ms_;
     if (holds == Holds::kNoFp && held) it->lost = true;
     if (holds == Holds::kFp && held) it->lost = false;
-    if (holds != Holds::kNoFp) it->asked_ms.reset();
+    // (Not reset by the session a request starts: one that fails must not be asked again at once, or
+    // the formation stands in a session every few periods.)
+    if (holds == Holds::kFp) it->asked_ms.reset();
   }
 }
 

@@ -92,6 +92,19 @@ TEST(LeaderTrail, LostAgainOnTheWayForwardGoesBackFromThere) {
   EXPECT_LE(point->x(), 300.0 - 160.0 + 1e-9);
 }
 
+// An election (the FL lost, another robot leads): the new FL takes the path up from its nearest point
+// instead of from where the old one was sent.
+TEST(LeaderTrail, ANewLeaderTakesThePathUpFromItsNearestPoint) {
+  LeaderTrail trail(params());
+  drive_out(&trail, 600.0);
+  trail.update({600.0, 0.0}, true);  // back: sent to 420 mm
+  trail.take_over({250.0, 30.0});
+  const std::optional<tracking::Vec2> point = trail.update({250.0, 30.0}, true);
+  ASSERT_TRUE(point.has_value());
+  EXPECT_LE(point->x(), 250.0 - 150.0);  // behind the new FL, not at 420 mm ahead of it
+  EXPECT_EQ(trail.phase(), LeaderTrail::Phase::kBack);
+}
+
 TEST(LeaderTrail, ANewLeaderWithoutAPathHasNowhereToGoBackTo) {
   LeaderTrail trail(params());
   EXPECT_FALSE(trail.update({0.0, 0.0}, true).has_value());
@@ -178,6 +191,14 @@ TEST(LostFollowers, ALostFollowerIsAskedToRejoinAtMostOncePerTLost) {
   lost.update(f, 2000);
   EXPECT_TRUE(lost.may_ask(1, 2000));
   EXPECT_FALSE(lost.may_ask(7, 2000));  // unknown robot
+  // The session the request starts, and the robot without an FP again after it: not asked again at once
+  // (a failed rejoin every few periods kept the formation standing in sessions).
+  lost.asked(1, 2000);
+  lost.update({{{1, true, false, true, false}}}, 2050);
+  lost.update(f, 2200);
+  EXPECT_FALSE(lost.may_ask(1, 2200));
+  lost.update(f, 3000);
+  EXPECT_TRUE(lost.may_ask(1, 3000));
 }
 
 TEST(SeesFpHolder, OnlyARobotHoldingAnFpWithinRScanCounts) {

@@ -131,6 +131,7 @@ class BaseStation {
   core::ShapeKind shape_;  // the shape the leader assigns
   std::vector<std::optional<core::Observation>> observations_;
   LeaderTrail trail_;
+  uint8_t trail_leader_id_ = core::kNoRobot;  // whose path trail_ is (the robot holding FP 0)
   LostFollowers lost_;
   std::optional<tracking::Vec2> trail_point_;  // where the leader goes back to (none: its course)
   uint8_t returning_for_ = core::kNoRobot;     // the lost follower it went back for (the log's)

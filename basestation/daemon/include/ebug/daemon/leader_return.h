@@ -51,6 +51,10 @@ class LeaderTrail {
   // to drive to (none: the course's own target).
   std::optional<tracking::Vec2> update(const tracking::Vec2& leader_mm, bool follower_lost);
 
+  // Another robot leads now (an election after the FL was lost): it goes on along the same path from
+  // the point nearest to it.
+  void take_over(const tracking::Vec2& leader_mm);
+
   Phase phase() const { return phase_; }
   size_t size() const { return points_.size(); }
 
