@@ -3,6 +3,8 @@
 #ifndef EBUG_TESTS_DAEMON_CONFIG_ERROR_OF_H
 #define EBUG_TESTS_DAEMON_CONFIG_ERROR_OF_H
 
+#include <gtest/gtest.h>
+
 #include <string>
 
 #include "ebug/daemon/daemon_config.h"
@@ -17,6 +19,14 @@ inline std::string config_error_of(const std::string& text, const std::string& f
     return error.what();
   }
   return "";
+}
+
+// A [run] on/off setting given `bad_value` is refused naming the file, the field and what it takes.
+inline void expect_run_bool_refused(const std::string& field, const std::string& bad_value) {
+  const std::string error = config_error_of("[run]\n" + field + " = " + bad_value + "\n", "arena.toml");
+  EXPECT_NE(error.find("arena.toml"), std::string::npos) << error;
+  EXPECT_NE(error.find(field), std::string::npos) << error;
+  EXPECT_NE(error.find("true or false"), std::string::npos) << error;
 }
 
 }  // namespace ebug::basestation::daemon

@@ -224,10 +224,7 @@ TEST(LeaderReturnsSetting, OnWithTheImprovedControllerOffWithThePapersNeverOnboa
   EXPECT_TRUE(leader_returns(parse_daemon_config("[run]\nmode = \"stock\"\n", "arena.toml").run));
   EXPECT_FALSE(leader_returns(
       parse_daemon_config("[run]\nmode = \"onboard\"\nleader_returns = true\n", "arena.toml").run));
-  const std::string error = config_error_of("[run]\nleader_returns = \"yes\"\n", "arena.toml");
-  EXPECT_NE(error.find("arena.toml"), std::string::npos) << error;
-  EXPECT_NE(error.find("leader_returns"), std::string::npos) << error;
-  EXPECT_NE(error.find("true or false"), std::string::npos) << error;
+  expect_run_bool_refused("leader_returns", "\"yes\"");
 }
 
 // The scene that showed it: the mirrored chicane's line at its default setting. The robot on FP 1 stops

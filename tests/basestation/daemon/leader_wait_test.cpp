@@ -109,10 +109,7 @@ TEST(LeaderWaitsSetting, OnWithTheImprovedControllerOffWithThePapersAndSetByName
   EXPECT_TRUE(leader_waits(
       parse_daemon_config("[run]\ncontroller = \"paper\"\nleader_waits = true\n", "arena.toml").run));
   EXPECT_FALSE(leader_waits(parse_daemon_config("[run]\nleader_waits = false\n", "arena.toml").run));
-  const std::string error = config_error_of("[run]\nleader_waits = 1\n", "arena.toml");
-  EXPECT_NE(error.find("arena.toml"), std::string::npos) << error;
-  EXPECT_NE(error.find("leader_waits"), std::string::npos) << error;
-  EXPECT_NE(error.find("true or false"), std::string::npos) << error;
+  expect_run_bool_refused("leader_waits", "1");
 }
 
 // The scene that showed it (the funnel speed sweep): the right-angled triangle behind a leader at

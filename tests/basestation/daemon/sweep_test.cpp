@@ -635,31 +635,37 @@ TEST(SweepScenes, ReassignedFpsTakeTheTriangleThroughAt150) {
   expect_scene_needs_option(TrialKey{speed, 4, 1}, core::ParamId::kMorphReassignsFps);
 }
 
-// sweep --leader-waits: part of the settings when set (so a folder of the other setting is refused and a
-// rerun reads it back), left out when not (the folders of sweeps before the setting still resume).
-TEST(SweepLeaderWaits, IsPartOfTheSettingsWhenSet) {
+// An on|off sweep setting (--leader-waits, --leader-returns): part of the settings when set (so a folder
+// of the other setting is refused and a rerun reads it back), left out when not (the folders of sweeps
+// before the setting still resume).
+void expect_optional_setting_in_the_settings(std::optional<bool> SweepSpec::*setting,
+                                             const std::string& name) {
   const SweepSpec by_controller = tiny_spec();
-  EXPECT_EQ(sweep_settings_json(by_controller).find("leader_waits"), std::string::npos);
+  EXPECT_EQ(sweep_settings_json(by_controller).find(name), std::string::npos);
   SweepSpec off = tiny_spec();
-  off.leader_waits = false;
-  EXPECT_NE(sweep_settings_json(off).find("\"leader_waits\": false"), std::string::npos);
+  off.*setting = false;
+  EXPECT_NE(sweep_settings_json(off).find("\"" + name + "\": false"), std::string::npos);
 
   SweepRunOptions options;
   options.trial_runner = bookkeeping_trial;
-  const fs::path dir = fresh_dir("leader-waits");
+  const fs::path dir = fresh_dir(name);
   run_sweep(off, dir, options);
   const SweepSpec read_back = spec_from_settings_file(dir / "sweep.json");
-  ASSERT_TRUE(read_back.leader_waits.has_value());
-  EXPECT_FALSE(*read_back.leader_waits);
+  ASSERT_TRUE((read_back.*setting).has_value()) << name;
+  EXPECT_FALSE(*(read_back.*setting)) << name;
   EXPECT_NO_THROW(check_same_settings(dir / "sweep.json", read_back));
   expect_config_error([&] { check_same_settings(dir / "sweep.json", by_controller); },
-                      "settings.leader_waits is false, this sweep does not set it",
+                      "settings." + name + " is false, this sweep does not set it",
                       "a folder swept with it off");
   SweepSpec on = tiny_spec();
-  on.leader_waits = true;
-  expect_config_error([&] { check_same_settings(dir / "sweep.json", on); }, "settings.leader_waits is false",
+  on.*setting = true;
+  expect_config_error([&] { check_same_settings(dir / "sweep.json", on); }, "settings." + name + " is false",
                       "a folder swept with it off, resumed with it on");
   fs::remove_all(dir);
+}
+
+TEST(SweepLeaderWaits, IsPartOfTheSettingsWhenSet) {
+  expect_optional_setting_in_the_settings(&SweepSpec::leader_waits, "leader_waits");
 }
 
 // What a trial runs with: the sweep's setting, else the controller's default.
@@ -675,26 +681,10 @@ TEST(SweepLeaderWaits, ReachesTheTrialsRunSettings) {
   EXPECT_TRUE(leader_waits(trial_config(spec, TrialKey{paper, 0, 0}).run));
 }
 
-// sweep --leader-returns, like --leader-waits: in the settings only when set, refused across settings,
-// and each trial's run setting (by the controller when not set; never onboard).
+// sweep --leader-returns, like --leader-waits; each trial's run setting (by the controller when not set;
+// never onboard).
 TEST(SweepLeaderReturns, IsPartOfTheSettingsWhenSetAndReachesTheTrials) {
-  const SweepSpec by_controller = tiny_spec();
-  EXPECT_EQ(sweep_settings_json(by_controller).find("leader_returns"), std::string::npos);
-  SweepSpec off = tiny_spec();
-  off.leader_returns = false;
-  EXPECT_NE(sweep_settings_json(off).find("\"leader_returns\": false"), std::string::npos);
-  SweepRunOptions options;
-  options.trial_runner = bookkeeping_trial;
-  const fs::path dir = fresh_dir("leader-returns");
-  run_sweep(off, dir, options);
-  const SweepSpec read_back = spec_from_settings_file(dir / "sweep.json");
-  ASSERT_TRUE(read_back.leader_returns.has_value());
-  EXPECT_FALSE(*read_back.leader_returns);
-  EXPECT_NO_THROW(check_same_settings(dir / "sweep.json", read_back));
-  expect_config_error([&] { check_same_settings(dir / "sweep.json", by_controller); },
-                      "settings.leader_returns is false, this sweep does not set it",
-                      "a folder swept with it off");
-  fs::remove_all(dir);
+  expect_optional_setting_in_the_settings(&SweepSpec::leader_returns, "leader_returns");
 
   SweepSpec spec = tiny_spec();
   const SeriesKey improved{Experiment::kNoise, core::ControllerVariant::kImproved, core::ShapeKind::kLine};
