@@ -40,6 +40,20 @@ Stat stat_of(const std::vector<double>& values) {
   return s;
 }
 
+// What went wrong in the world during trials, counted the same per value and per controller.
+struct Incidents {
+  int collisions = 0;      // contacts begun
+  int with_collision = 0;  // trials with one
+  int left_arena = 0;      // trials in which a robot's centre left the arena rectangle (its edge is no wall)
+
+  void add(const TrialResult& trial) {
+    const int contacts = trial.collisions_robot_obstacle + trial.collisions_robot_robot;
+    collisions += contacts;
+    with_collision += contacts > 0 ? 1 : 0;
+    left_arena += trial.robots_left_arena > 0 ? 1 : 0;
+  }
+};
+
 struct Point {
   double value = 0.0;
   int trials = 0;
@@ -47,9 +61,7 @@ struct Point {
   int broken = 0;
   int broken_past_exit = 0;  // of those, the first break began once every body was past the exit
   int failed = 0;
-  int with_collision = 0;
-  int collisions = 0;
-  int left_arena = 0;  // trials in which a robot's centre left the arena rectangle (its edge is no wall)
+  Incidents incidents;
   Stat deviation_mm;
   Stat completion_s;
   Stat all_past_exit_s;
@@ -133,10 +145,7 @@ std::vector<Series> aggregate(const SweepSpec& spec, const std::vector<TrialResu
         p.broken += r->breaks > 0 ? 1 : 0;
         p.broken_past_exit += broke_past_exit(*r) ? 1 : 0;
         p.failed += trial_failed(*r) ? 1 : 0;
-        const int contacts = r->collisions_robot_obstacle + r->collisions_robot_robot;
-        p.collisions += contacts;
-        p.with_collision += contacts > 0 ? 1 : 0;
-        p.left_arena += r->robots_left_arena > 0 ? 1 : 0;
+        p.incidents.add(*r);
         deviation.push_back(r->deviation_mean_mm);
         if (r->completion_time_s) completion.push_back(*r->completion_time_s);
         if (r->all_past_exit_s) past_exit.push_back(*r->all_past_exit_s);
@@ -228,9 +237,9 @@ std::string sweep_summary_json(const SweepSpec& spec, const std::vector<TrialRes
       j["broken"] = p.broken;
       j["broken_past_exit"] = p.broken_past_exit;
       j["failed"] = p.failed;
-      j["with_collision"] = p.with_collision;
-      j["collisions"] = p.collisions;
-      j["left_arena"] = p.left_arena;
+      j["with_collision"] = p.incidents.with_collision;
+      j["collisions"] = p.incidents.collisions;
+      j["left_arena"] = p.incidents.left_arena;
       j["deviation_mm"] = stat_json(p.deviation_mm);
       j["completion_time_s"] = stat_json(p.completion_s);
       j["all_past_exit_s"] = stat_json(p.all_past_exit_s);
@@ -245,19 +254,17 @@ std::string sweep_summary_json(const SweepSpec& spec, const std::vector<TrialRes
   document["series"] = series_json;
   nlohmann::ordered_json totals;
   for (core::ControllerVariant c : spec.controllers) {
-    int trials = 0, collisions = 0, with_collision = 0, left_arena = 0;
+    int trials = 0;
+    Incidents incidents;
     for (const TrialResult& row : rows) {
       if (row.key.series.controller != c) continue;
       ++trials;
-      const int contacts = row.collisions_robot_obstacle + row.collisions_robot_robot;
-      collisions += contacts;
-      with_collision += contacts > 0 ? 1 : 0;
-      left_arena += row.robots_left_arena > 0 ? 1 : 0;
+      incidents.add(row);
     }
     totals[controller_option_name(c)] = {{"trials", trials},
-                                         {"collisions", collisions},
-                                         {"with_collision", with_collision},
-                                         {"left_arena", left_arena}};
+                                         {"collisions", incidents.collisions},
+                                         {"with_collision", incidents.with_collision},
+                                         {"left_arena", incidents.left_arena}};
   }
   document["totals"] = totals;
   return document.dump(2) + "\n";

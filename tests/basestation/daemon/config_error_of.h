@@ -21,6 +21,11 @@ inline std::string config_error_of(const std::string& text, const std::string& f
   return "";
 }
 
+// The run settings of a configuration text (arena.toml), for the settings chosen by the controller.
+inline RunSettings run_of(const std::string& text) {
+  return parse_daemon_config(text, "arena.toml").run;
+}
+
 // A [run] on/off setting given `bad_value` is refused naming the file, the field and what it takes.
 inline void expect_run_bool_refused(const std::string& field, const std::string& bad_value) {
   const std::string error = config_error_of("[run]\n" + field + " = " + bad_value + "\n", "arena.toml");

@@ -216,14 +216,12 @@ TEST(SeesFpHolder, OnlyARobotHoldingAnFpWithinRScanCounts) {
 }
 
 TEST(LeaderReturnsSetting, OnWithTheImprovedControllerOffWithThePapersNeverOnboardAndSetByName) {
-  EXPECT_TRUE(leader_returns(parse_daemon_config("[run]\nshape = \"line\"\n", "arena.toml").run));
-  EXPECT_FALSE(leader_returns(parse_daemon_config("[run]\ncontroller = \"paper\"\n", "arena.toml").run));
-  EXPECT_TRUE(leader_returns(
-      parse_daemon_config("[run]\ncontroller = \"paper\"\nleader_returns = true\n", "arena.toml").run));
-  EXPECT_FALSE(leader_returns(parse_daemon_config("[run]\nleader_returns = false\n", "arena.toml").run));
-  EXPECT_TRUE(leader_returns(parse_daemon_config("[run]\nmode = \"stock\"\n", "arena.toml").run));
-  EXPECT_FALSE(leader_returns(
-      parse_daemon_config("[run]\nmode = \"onboard\"\nleader_returns = true\n", "arena.toml").run));
+  EXPECT_TRUE(leader_returns(run_of("[run]\nshape = \"line\"\n")));
+  EXPECT_FALSE(leader_returns(run_of("[run]\ncontroller = \"paper\"\n")));
+  EXPECT_TRUE(leader_returns(run_of("[run]\ncontroller = \"paper\"\nleader_returns = true\n")));
+  EXPECT_FALSE(leader_returns(run_of("[run]\nleader_returns = false\n")));
+  EXPECT_TRUE(leader_returns(run_of("[run]\nmode = \"stock\"\n")));
+  EXPECT_FALSE(leader_returns(run_of("[run]\nmode = \"onboard\"\nleader_returns = true\n")));
   expect_run_bool_refused("leader_returns", "\"yes\"");
 }
 

@@ -104,11 +104,10 @@ TEST(FollowerLinks, LeavesOutLeadersOfAnotherShapeUntrackedOnesAndUnassignedRobo
 }
 
 TEST(LeaderWaitsSetting, OnWithTheImprovedControllerOffWithThePapersAndSetByName) {
-  EXPECT_TRUE(leader_waits(parse_daemon_config("[run]\nshape = \"line\"\n", "arena.toml").run));
-  EXPECT_FALSE(leader_waits(parse_daemon_config("[run]\ncontroller = \"paper\"\n", "arena.toml").run));
-  EXPECT_TRUE(leader_waits(
-      parse_daemon_config("[run]\ncontroller = \"paper\"\nleader_waits = true\n", "arena.toml").run));
-  EXPECT_FALSE(leader_waits(parse_daemon_config("[run]\nleader_waits = false\n", "arena.toml").run));
+  EXPECT_TRUE(leader_waits(run_of("[run]\nshape = \"line\"\n")));
+  EXPECT_FALSE(leader_waits(run_of("[run]\ncontroller = \"paper\"\n")));
+  EXPECT_TRUE(leader_waits(run_of("[run]\ncontroller = \"paper\"\nleader_waits = true\n")));
+  EXPECT_FALSE(leader_waits(run_of("[run]\nleader_waits = false\n")));
   expect_run_bool_refused("leader_waits", "1");
 }
 

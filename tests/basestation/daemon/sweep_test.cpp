@@ -272,13 +272,8 @@ TEST(Sweep, ABreakCountsAsPastTheExitOnlyOnceEveryBodyWasPast) {
   EXPECT_TRUE(broke_past_exit(row));
 }
 
-// Issue 10's physical limit is the leader's own time through the course plus the formation's depth at the
-// formation speed. The line's leader starts inside the funnel's mouth (its clock starts when the formation
-// has formed, 140 mm past the entry line), so a limit from the whole course length at the formation speed
-// was 2 s too long at 70 mm/s and put the line's mean through time (18.1 s) below its "limit" (20.6 s).
-TEST(Sweep, ThePhysicalLimitIsTheLeadersOwnTimePlusTheDepthAtTheFormationSpeed) {
-  SweepSpec spec = tiny_spec();
-  spec.shapes = {core::ShapeKind::kLine};
+// Rows of the improved line's noise series, two values of two trials, each set by `fill(value, trial, row)`.
+std::vector<TrialResult> improved_line_rows(const std::function<void(int, int, TrialResult*)>& fill) {
   std::vector<TrialResult> rows;
   for (int value = 0; value < 2; ++value) {
     for (int trial = 0; trial < 2; ++trial) {
@@ -286,13 +281,26 @@ TEST(Sweep, ThePhysicalLimitIsTheLeadersOwnTimePlusTheDepthAtTheFormationSpeed) 
       row.key =
           TrialKey{SeriesKey{Experiment::kNoise, core::ControllerVariant::kImproved, core::ShapeKind::kLine},
                    value, trial};
-      row.funnel_entry_s = 0.2;
-      row.leader_exit_s = 8.4 + 0.2 * trial;  // the leader's own time: 8.2 s and 8.4 s
-      // Value 1: nobody got through, so there is no limit to compare with.
-      if (value == 0) row.all_past_exit_s = 18.2 + 0.2 * trial;
+      fill(value, trial, &row);
       rows.push_back(row);
     }
   }
+  return rows;
+}
+
+// Issue 10's physical limit is the leader's own time through the course plus the formation's depth at the
+// formation speed. The line's leader starts inside the funnel's mouth (its clock starts when the formation
+// has formed, 140 mm past the entry line), so a limit from the whole course length at the formation speed
+// was 2 s too long at 70 mm/s and put the line's mean through time (18.1 s) below its "limit" (20.6 s).
+TEST(Sweep, ThePhysicalLimitIsTheLeadersOwnTimePlusTheDepthAtTheFormationSpeed) {
+  SweepSpec spec = tiny_spec();
+  spec.shapes = {core::ShapeKind::kLine};
+  const std::vector<TrialResult> rows = improved_line_rows([](int value, int trial, TrialResult* row) {
+    row->funnel_entry_s = 0.2;
+    row->leader_exit_s = 8.4 + 0.2 * trial;  // the leader's own time: 8.2 s and 8.4 s
+    // Value 1: nobody got through, so there is no limit to compare with.
+    if (value == 0) row->all_past_exit_s = 18.2 + 0.2 * trial;
+  });
   const nlohmann::json summary = nlohmann::json::parse(sweep_summary_json(spec, rows));
   const double depth_mm = summary["course"]["depth_mm"]["line"].get<double>();
   EXPECT_NEAR(depth_mm, 720.0, 1e-3);  // 2 l_constraint(0), the line's starting depth
@@ -310,18 +318,10 @@ TEST(Sweep, ThePhysicalLimitIsTheLeadersOwnTimePlusTheDepthAtTheFormationSpeed) 
 TEST(Sweep, CountsTheTrialsInWhichARobotLeftTheArena) {
   SweepSpec spec = tiny_spec();
   spec.shapes = {core::ShapeKind::kLine};
-  std::vector<TrialResult> rows;
-  for (int value = 0; value < 2; ++value) {
-    for (int trial = 0; trial < 2; ++trial) {
-      TrialResult row;
-      row.key =
-          TrialKey{SeriesKey{Experiment::kNoise, core::ControllerVariant::kImproved, core::ShapeKind::kLine},
-                   value, trial};
-      // Value 0: one trial with a robot off the arena; value 1: both, one of them with two robots.
-      row.robots_left_arena = value == 0 ? trial : 1 + trial;
-      rows.push_back(row);
-    }
-  }
+  // Value 0: one trial with a robot off the arena; value 1: both, one of them with two robots.
+  const std::vector<TrialResult> rows = improved_line_rows([](int value, int trial, TrialResult* row) {
+    row->robots_left_arena = value == 0 ? trial : 1 + trial;
+  });
   const nlohmann::json summary = nlohmann::json::parse(sweep_summary_json(spec, rows));
   const nlohmann::json& points = summary["series"][0]["points"];
   ASSERT_EQ(points.size(), 2u);
