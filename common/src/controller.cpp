@@ -114,12 +114,18 @@ void dispatch(const PeerMessage& m, const ControllerInput& in, ControllerState* 
   }
 }
 
-__attribute__((noinline)) void start_session(ControllerState* s, uint16_t epoch, uint8_t from_fp,
+// Returns false when this robot sits the session out: it does not know who holds the FPs before
+// `from_fp` (a newcomer whose join has not finished, its table cleared), so it could only bid for FP 0,
+// which nobody else contests in a session from a later FP, and the formation would have two FLs. It
+// drops its join and stays without an FP; it is asked to join again.
+__attribute__((noinline)) bool start_session(ControllerState* s, uint16_t epoch, uint8_t from_fp,
                                              uint8_t chosen_leader) {
+  s->join.collecting = false;
+  if (from_fp > s->assignment.fp_count) return false;
   assignment_session_start(&s->session, &s->assignment, epoch, from_fp, chosen_leader);
   s->morph.evaluating = false;
-  s->join.collecting = false;
   s->no_free_fp = false;
+  return true;
 }
 
 // Returns whether a session started that takes the bids which came with this step's messages: a rebuild,
@@ -135,23 +141,20 @@ bool apply_requests(const Requests& requests, const ShapeTable& shapes, uint32_t
     // Improved (morph_reassigns_fps): every robot applies the decision in the same step, so each opens the
     // same session from FP 1 (the FL keeps FP 0), and the followers bid for the new shape's FPs in order.
     if (params_reassign) {  // (a rebuild of the same step, below, starts its own session instead)
-      start_session(s, static_cast<uint16_t>(s->session.epoch + 1), 1, kNoRobot);
-      started = true;
+      started = start_session(s, static_cast<uint16_t>(s->session.epoch + 1), 1, kNoRobot);
     }
   }
   if (requests.pick.present) {
     const RebuildPick& pick = requests.pick;
     if (pick.reason == RebuildReason::kLost) {
       scaling_forget(&s->scaling, pick.subject_id);
-      start_session(s, pick.epoch, pick.from_fp, kNoRobot);
-    } else {
-      if (pick.shape_index < shapes.count) {
-        s->shape_index = pick.shape_index;
-        s->start_shape = pick.shape_index;
-      }
-      start_session(s, pick.epoch, 0, pick.subject_id);
+      return start_session(s, pick.epoch, pick.from_fp, kNoRobot);
     }
-    return true;
+    if (pick.shape_index < shapes.count) {
+      s->shape_index = pick.shape_index;
+      s->start_shape = pick.shape_index;
+    }
+    return start_session(s, pick.epoch, 0, pick.subject_id);
   }
   if (s->join.collecting && !requests.join_request_seen) {
     const bool learning = s->join.learning;

@@ -91,6 +91,37 @@ TEST(RebuildAdded, ANewRobotJoinsFromItsNearestNonLeaderFp) {
   }
 }
 
+// A newcomer has cleared its table; if the FL's morph decision (morph_reassigns_fps: a session from
+// FP 1, the FL keeps FP 0) reaches it with the replies to its join, it does not know who holds FP 0 and
+// would bid for it alone: the formation had two FLs (the daemon's mirrored chicane, a rejoin at
+// 90 mm/s). It sits that session out instead and stays without an FP until it is asked again.
+TEST(RebuildAdded, ANewcomerThatHearsAMorphBeforeItsJoinFinishesNeverTakesTheLeadersFp) {
+  Swarm swarm;
+  swarm.params.morph_reassigns_fps = 1;
+  const uint8_t ids[] = {1, 2, 3, 9};
+  form(&swarm, shape_builtin(ShapeKind::kLine, 4), ids, 4, 3);
+  swarm.present[3] = true;
+  swarm.pending[3] = FormationCommand{FormationCommandKind::kJoin, 0, kNoRobot};
+  swarm.step();  // 9 asks
+  swarm.step();  // the formation answers with kJoinReply
+  ASSERT_EQ(
+      peer_list_push(&swarm.air, PeerMessage{PeerKind::kMorphDecision, 7, kNoRobot, 0, kNoFp,
+                                             static_cast<uint16_t>(swarm.states[0].morph.round + 1), 0.0f}),
+      Status::kOk);
+  for (int i = 0; i < 10; ++i) {
+    swarm.step();
+    EXPECT_NE(swarm.outputs[3].fp_index, 0) << "step " << i;
+    EXPECT_EQ(swarm.outputs[0].fp_index, 0) << "step " << i;
+  }
+  EXPECT_EQ(swarm.outputs[3].fp_index, kNoFp);
+  EXPECT_FALSE(swarm.outputs[3].assigning);
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_EQ(swarm.states[r].assignment.robot_at[0], 1) << "robot " << r;
+    EXPECT_EQ(swarm.outputs[r].fp_index, r)
+        << "robot " << r << ": the morph session reassigned the followers";
+  }
+}
+
 TEST(RebuildAdded, ANewRobotNobodyAnswersStaysWithoutAnFp) {
   Swarm swarm;
   swarm.shapes.count = 1;
