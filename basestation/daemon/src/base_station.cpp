@@ -60,7 +60,9 @@ BaseStation::BaseStation(const DaemonConfig& config, const core::ShapeTable& sha
       tracked_robot_(config.arena.robots.size(), false),
       tracking_lost_(config.arena.robots.size(), false),
       hellos_configured_(config.arena.robots.size(), 0),
+      coming_(config.arena.robots.size(), false),
       shape_(config.run.shape),
+      leader_(config.run.leader_id),
       trail_(config.params),
       lost_(config.params) {
   links_.set_signing(signing_.get());
@@ -178,6 +180,7 @@ int BaseStation::tick(uint32_t now_ms) {
   hand_silent_robots_to_rebuild(now_ms);
   laser_->set_world(tracked_);
 
+  update_formation_leader();
   update_leader_speed();
   update_leader_return(now_ms);
   const std::vector<RobotControl>& robots = control_.robots();
@@ -202,6 +205,7 @@ int BaseStation::tick(uint32_t now_ms) {
                                                    body.velocity_mm_s.y() * std::sin(body.pose.theta_rad));
   }
   observations_ = inputs.observations;
+  update_lost_follower_drives(inputs);
   update_leader_arrival();
   if (config_.run.mode == ControlMode::kOnboard) {
     command_onboard(now_ms, inputs);
@@ -233,6 +237,21 @@ std::vector<RobotPlace> BaseStation::robot_places() const {
   return places;
 }
 
+void BaseStation::update_formation_leader() {
+  std::vector<RobotPlace> places;  // a robot that died is not the FL, whatever its last output said
+  const std::vector<RobotPlace> all = robot_places();
+  for (size_t i = 0; i < all.size(); ++i) {
+    if (!silent_[i]) places.push_back(all[i]);
+  }
+  const uint8_t before = leader_.id();
+  leader_.update(places);
+  if (leader_.id() != before) {
+    events_.push_back("robot " + std::to_string(leader_.id()) +
+                      " leads the formation (it holds FP 0; robot " + std::to_string(before) +
+                      " led it before)");
+  }
+}
+
 void BaseStation::update_leader_speed() {
   leader_speed_mm_s_ = config_.course.leader_speed_mm_s;
   if (!leader_waits(config_.run)) return;
@@ -258,15 +277,10 @@ void BaseStation::update_leader_return(uint32_t now_ms) {
   trail_point_.reset();
   if (!leader_returns(config_.run) || leader_drive_) return;
   const std::vector<RobotControl>& robots = control_.robots();
-  // The FL is whoever holds FP 0: a rebuild that lost the FL elects another (§2.1, closest to the
-  // destination). The path stays (the formation came along it, the new FL among it), and the new FL
-  // takes it up from its point nearest to it. (Nobody holds FP 0 while an assignment runs: the FL stays
-  // the one before.)
-  uint8_t leader_id = trail_leader_id_ != core::kNoRobot ? trail_leader_id_ : config_.run.leader_id;
-  for (const RobotControl& robot : robots) {
-    if (robot.output.fp_index == 0) leader_id = robot.robot_id;
-  }
+  const uint8_t leader_id = leader_.id();
   if (leader_id != trail_leader_id_) {
+    // After an election the path stays (the formation came along it, the new FL among it), and the
+    // new FL takes it up from its point nearest to it.
     const int new_leader = tracked_.robot_index(leader_id);
     if (trail_leader_id_ != core::kNoRobot && new_leader >= 0) {
       trail_.take_over(tracking::position_mm(tracked_.robots[static_cast<size_t>(new_leader)].pose));
@@ -311,12 +325,7 @@ void BaseStation::ask_lost_follower_to_rejoin(uint32_t now_ms, ControlInputs& in
   for (const RobotControl& robot : robots) {
     if (robot.output.assigning) return;  // a session runs: it may give the lost robot its FP anyway
   }
-  auto holds_fp = [&robots](uint8_t robot_id) {
-    for (const RobotControl& robot : robots) {
-      if (robot.robot_id == robot_id) return robot.output.fp_index != core::kNoFp;
-    }
-    return false;
-  };
+  auto holds_fp = [this](uint8_t robot_id) { return holds_an_fp(robot_id); };
   for (size_t i = 0; i < robots.size(); ++i) {
     const uint8_t id = robots[i].robot_id;
     if (!inputs.observations[i] || !lost_.may_ask(id, now_ms)) continue;
@@ -330,8 +339,46 @@ void BaseStation::ask_lost_follower_to_rejoin(uint32_t now_ms, ControlInputs& in
   }
 }
 
+// A lost follower comes forwards along the FL's path while the FL goes back along it, until it sees a
+// robot that holds an FP (it is asked to rejoin then): its own controller, without an FP, stands still.
+void BaseStation::update_lost_follower_drives(const ControlInputs& inputs) {
+  const std::vector<RobotControl>& robots = control_.robots();
+  lost_drives_.assign(robots.size(), std::nullopt);
+  if (!leader_returns(config_.run) || leader_drive_ || formation_command_pending_) return;
+  const int leader_seen = tracked_.robot_index(leader_.id());
+  if (leader_seen < 0) return;
+  const tracking::Vec2 leader_mm =
+      tracking::position_mm(tracked_.robots[static_cast<size_t>(leader_seen)].pose);
+  auto holds_fp = [this](uint8_t robot_id) { return holds_an_fp(robot_id); };
+  const double speed_mm_s =
+      std::min(config_.course.leader_speed_mm_s, static_cast<double>(config_.params.v_lock_mm_s));
+  for (size_t i = 0; i < robots.size(); ++i) {
+    const RobotControl& robot = robots[i];
+    const bool comes = lost_.lost(robot.robot_id) && robot.output.fp_index == core::kNoFp &&
+                       !robot.output.assigning && inputs.observations[i] &&
+                       !sees_fp_holder(*inputs.observations[i], config_.params, holds_fp);
+    if (comes) {
+      const tracking::RobotBody& body =
+          tracked_.robots[static_cast<size_t>(tracked_.robot_index(robot.robot_id))];
+      if (const std::optional<tracking::Vec2> point =
+              trail_.towards_leader(tracking::position_mm(body.pose), leader_mm)) {
+        const core::LeaderCommand drive =
+            lost_follower_drive(body.pose, *point, *inputs.observations[i], speed_mm_s, config_.params);
+        lost_drives_[i] = LeaderDrive{drive.v_mm_s, drive.omega_rad_s};
+      }
+    }
+    // Said once while it is lost (it stops and goes on as its way is blocked and clear again).
+    if (!lost_.lost(robot.robot_id)) coming_[i] = false;
+    if (lost_drives_[i] && !coming_[i]) {
+      coming_[i] = true;
+      events_.push_back("robot " + std::to_string(robot.robot_id) +
+                        " comes forwards along the leader's path ([run] leader_returns)");
+    }
+  }
+}
+
 void BaseStation::update_leader_arrival() {
-  const int seen = tracked_.robot_index(config_.run.leader_id);
+  const int seen = tracked_.robot_index(leader_.id());
   if (seen < 0) return;
   const tracking::Vec2 at_mm = tracking::position_mm(tracked_.robots[static_cast<size_t>(seen)].pose);
   const double reach_mm = static_cast<double>(config_.params.r_dzone_mm);
@@ -368,8 +415,9 @@ int BaseStation::command_offboard(uint32_t now_ms, ControlInputs& inputs) {
     if (!robot.stepped) continue;
     protocol::DriveEntry& entry = batch.entries[batch.count++];
     entry.robot_id = robot.robot_id;
-    entry.v_mm_s = robot.output.v_mm_s;
-    entry.omega_rad_s = robot.output.omega_rad_s;
+    const LeaderDrive drive = drive_of(static_cast<size_t>(&robot - control_.robots().data()));
+    entry.v_mm_s = drive.v_mm_s;
+    entry.omega_rad_s = drive.omega_rad_s;
   }
   if (config_.run.mode == ControlMode::kStock) {
     send_stock(now_ms);
@@ -418,7 +466,7 @@ void BaseStation::command_onboard(uint32_t now_ms, const ControlInputs& inputs) 
       ++observation_overflows_;
     }
     links_.unicast(sense, i, now_us);
-    if (links[i].robot_id != config_.run.leader_id) continue;
+    if (links[i].robot_id != leader_.id()) continue;
     if (leader_drive_) {
       // Onboard, a DRIVE to the leader steers the formation (firmware/app.h).
       protocol::Drive drive{};
@@ -435,14 +483,27 @@ void BaseStation::command_onboard(uint32_t now_ms, const ControlInputs& inputs) 
   }
 }
 
+bool BaseStation::holds_an_fp(uint8_t robot_id) const {
+  for (const RobotControl& robot : control_.robots()) {
+    if (robot.robot_id == robot_id) return robot.output.fp_index != core::kNoFp;
+  }
+  return false;
+}
+
+LeaderDrive BaseStation::drive_of(size_t robot_index) const {
+  if (robot_index < lost_drives_.size() && lost_drives_[robot_index]) return *lost_drives_[robot_index];
+  const core::ControllerOutput& out = control_.robots()[robot_index].output;
+  return LeaderDrive{out.v_mm_s, out.omega_rad_s};
+}
+
 void BaseStation::send_stock(uint32_t now_ms) {
   const std::vector<RobotControl>& robots = control_.robots();
   for (size_t i = 0; i < robots.size(); ++i) {
     if (silent_[i]) {
       links_.unicast_payload(stock_.stop(i, now_ms), i, us_of(now_ms));
     } else if (robots[i].stepped) {
-      links_.unicast_payload(stock_.drive(i, robots[i].output.v_mm_s, robots[i].output.omega_rad_s, now_ms),
-                             i, us_of(now_ms));
+      const LeaderDrive drive = drive_of(i);
+      links_.unicast_payload(stock_.drive(i, drive.v_mm_s, drive.omega_rad_s, now_ms), i, us_of(now_ms));
     }
   }
 }

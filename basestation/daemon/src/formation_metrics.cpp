@@ -26,7 +26,7 @@ FormationMetrics::FormationMetrics(const DaemonConfig& config, const core::Shape
       entry_line_mm_(course_entry_x_mm(config) - 0.5 * static_cast<double>(config.params.body_diameter_mm)),
       l0_mm_(static_cast<double>(config.params.l_constraint0_mm)),
       start_shape_index_(start_shape_index),
-      leader_id_(config.run.leader_id),
+      leader_(config.run.leader_id),
       shapes_(shapes) {
   // R_dzone: inside it eq. 6 holds the follower on its FP (the paper's own "at the FP" zone).
   summary_.rebuilt_tolerance_mm = static_cast<double>(config.params.r_dzone_mm);
@@ -44,12 +44,16 @@ void FormationMetrics::record(uint32_t now_ms, const std::vector<RobotSample>& r
   ever_lost_.resize(count, 0);
   fp_error_mm->assign(count, std::numeric_limits<double>::quiet_NaN());
 
+  std::vector<RobotPlace> places;
+  for (const RobotSample& robot : robots)
+    places.push_back(RobotPlace{robot.robot_id, robot.output->fp_index});
+  leader_.update(places);
   const RobotSample* leader = nullptr;
   bool all_placed = true;
   bool all_past_exit = true;
   for (const RobotSample& robot : robots) {
     const core::ControllerOutput& out = *robot.output;
-    if (robot.robot_id == leader_id_) {
+    if (robot.robot_id == leader_.id()) {
       leader = &robot;
     }
     all_placed = all_placed && out.fp_index != core::kNoFp && !out.assigning;
@@ -96,7 +100,7 @@ void FormationMetrics::record(uint32_t now_ms, const std::vector<RobotSample>& r
   for (size_t i = 0; i < count; ++i) {
     const core::ControllerOutput& out = *robots[i].output;
     const bool follower =
-        robots[i].robot_id != leader_id_ && out.fp_index != core::kNoFp && out.fp_index != 0;
+        robots[i].robot_id != leader_.id() && out.fp_index != core::kNoFp && out.fp_index != 0;
     if (out.ll_lost && !was_lost_[i]) {
       ++summary_.breaks;
       if (!summary_.first_break_s) {

@@ -374,7 +374,7 @@ std::string LabRun::status_line() const {
   line += " heard " + std::to_string(heard) + "/" + std::to_string(links.size()) + robots;
 
   const FormationSummary& course = metrics_.summary();
-  const int leader = base_station_.tracked().robot_index(config_.run.leader_id);
+  const int leader = base_station_.tracked().robot_index(base_station_.leader_id());
   line += "  |";
   if (base_station_.leader_drive()) line += " leader by keyboard,";
   if (leader >= 0) {

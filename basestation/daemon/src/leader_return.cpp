@@ -51,11 +51,25 @@ void LeaderTrail::take_over(const tracking::Vec2& leader_mm) {
 }
 
 size_t LeaderTrail::nearest_index(const tracking::Vec2& leader_mm) const {
+  return nearest_of_first(leader_mm, std::min(turn_index_ + 1, points_.size()));
+}
+
+size_t LeaderTrail::nearest_of_first(const tracking::Vec2& at_mm, size_t count) const {
   size_t nearest = 0;
-  for (size_t i = 1; i <= turn_index_ && i < points_.size(); ++i) {
-    if ((points_[i] - leader_mm).norm() < (points_[nearest] - leader_mm).norm()) nearest = i;
+  for (size_t i = 1; i < count; ++i) {
+    if ((points_[i] - at_mm).norm() < (points_[nearest] - at_mm).norm()) nearest = i;
   }
   return nearest;
+}
+
+std::optional<tracking::Vec2> LeaderTrail::towards_leader(const tracking::Vec2& follower_mm,
+                                                          const tracking::Vec2& leader_mm) const {
+  if (points_.empty()) return std::nullopt;
+  const size_t leader_index = nearest_of_first(leader_mm, points_.size());
+  size_t index = nearest_of_first(follower_mm, leader_index + 1);
+  while (index < leader_index && (points_[index] - follower_mm).norm() < reach_mm_) ++index;
+  if ((points_[index] - follower_mm).norm() < reach_mm_) return std::nullopt;
+  return points_[index];
 }
 
 core::LeaderCommand trail_drive(const core::PlanarPose& pose, const tracking::Vec2& point, double speed_mm_s,
@@ -74,6 +88,27 @@ core::LeaderCommand trail_drive(const core::PlanarPose& pose, const tracking::Ve
   // Behind: the tail is what turns towards the point.
   const float steer_rad = cosine >= 0.0f ? bearing_rad : core::wrap_rad(bearing_rad + core::kPi);
   command.omega_rad_s = params.k_omega_per_s * steer_rad;
+  return command;
+}
+
+core::LeaderCommand lost_follower_drive(const core::PlanarPose& pose, const tracking::Vec2& point,
+                                        const core::Observation& obs, double speed_mm_s,
+                                        const core::Params& params) {
+  core::LeaderCommand command = trail_drive(pose, point, speed_mm_s, params);
+  const float ahead_rad = command.v_mm_s >= 0.0f ? 0.0f : core::kPi;
+  const float radius_mm = 0.5f * params.body_diameter_mm;
+  for (uint8_t i = 0; i < obs.object_count; ++i) {
+    // In the way: the nearest point of the object lies ahead, within R_avoid, and inside the lane the
+    // body sweeps (its width plus R_stop). A wall beside the lane does not stop it: the path the FL
+    // drove runs along walls.
+    const core::SensedObject& object = obs.objects[i];
+    const float off_rad = core::wrap_rad(object.bearing_rad - ahead_rad);
+    const float lateral_mm = (object.range_mm + radius_mm) * std::fabs(std::sin(off_rad));
+    if (object.range_mm <= params.r_avoid_mm && std::cos(off_rad) > 0.0f &&
+        lateral_mm < radius_mm + params.r_stop_mm) {
+      command.v_mm_s = 0.0f;
+    }
+  }
   return command;
 }
 

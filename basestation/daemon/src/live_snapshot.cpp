@@ -89,10 +89,10 @@ LiveSnapshot live_snapshot(const DaemonConfig& config, const BaseStation& statio
   snapshot.end = run.end;
   snapshot.paused = paused;
   snapshot.leader_drive = station.leader_drive();
-  snapshot.leader_id = config.run.leader_id;
+  snapshot.leader_id = station.leader_id();
   snapshot.formation = *run.formation;
 
-  const int leader_seen = tracked.robot_index(config.run.leader_id);
+  const int leader_seen = tracked.robot_index(snapshot.leader_id);
   std::optional<core::PlanarPose> leader_pose;
   if (leader_seen >= 0) {
     leader_pose = tracked.robots[static_cast<size_t>(leader_seen)].pose;
@@ -100,7 +100,7 @@ LiveSnapshot live_snapshot(const DaemonConfig& config, const BaseStation& statio
   }
   const core::ControllerOutput* leader_output = nullptr;
   for (const RobotControl& robot : control) {
-    if (robot.robot_id == config.run.leader_id && offboard_controllers) leader_output = &robot.output;
+    if (robot.robot_id == snapshot.leader_id && offboard_controllers) leader_output = &robot.output;
   }
 
   for (size_t i = 0; i < links.size(); ++i) {

@@ -11,7 +11,9 @@
 
 #include "arena_runs.h"
 #include "config_error_of.h"
+#include "ebug/core/angle.h"
 #include "ebug/daemon/daemon_config.h"
+#include "open_course.h"
 
 namespace ebug::basestation::daemon {
 namespace {
@@ -111,6 +113,27 @@ TEST(LeaderTrail, ANewLeaderWithoutAPathHasNowhereToGoBackTo) {
   EXPECT_EQ(trail.phase(), LeaderTrail::Phase::kCourse);
 }
 
+TEST(LeaderTrail, ALostFollowerIsSentForwardsAlongThePathNeverBeyondTheLeadersPoint) {
+  LeaderTrail trail(params());
+  EXPECT_FALSE(trail.towards_leader({0.0, 0.0}, {0.0, 0.0}).has_value()) << "no path yet";
+  drive_out(&trail, 1000.0);
+  const double reach_mm = params().r_dzone_mm + 0.5 * params().body_diameter_mm;
+  const std::optional<tracking::Vec2> point = trail.towards_leader({200.0, -80.0}, {1000.0, 0.0});
+  ASSERT_TRUE(point.has_value());
+  EXPECT_GT(point->x(), 200.0);
+  EXPECT_GE((*point - tracking::Vec2{200.0, -80.0}).norm(), reach_mm);
+  EXPECT_LT(point->x(), 200.0 + reach_mm + 0.5 * params().body_diameter_mm)
+      << "the next point past its reach";
+  EXPECT_FALSE(trail.towards_leader({990.0, 30.0}, {1000.0, 0.0}).has_value())
+      << "within reach of the FL's point";
+  // The FL back at 600 mm: a follower at 500 mm is sent no further than the FL's own point.
+  const std::optional<tracking::Vec2> capped = trail.towards_leader({500.0, 0.0}, {600.0, 0.0});
+  EXPECT_FALSE(capped.has_value());
+  const std::optional<tracking::Vec2> behind = trail.towards_leader({300.0, 0.0}, {600.0, 0.0});
+  ASSERT_TRUE(behind.has_value());
+  EXPECT_LE(behind->x(), 600.0);
+}
+
 TEST(TrailDrive, ForwardsToAPointAheadBackwardsWithItsTailToAPointBehindAndStopsWithinTheDeadZone) {
   const core::Params p = params();
   const core::PlanarPose pose{0.0, 0.0, 0.0};
@@ -201,6 +224,30 @@ TEST(LostFollowers, ALostFollowerIsAskedToRejoinAtMostOncePerTLost) {
   EXPECT_TRUE(lost.may_ask(1, 3000));
 }
 
+TEST(LostFollowerDrive, StopsForWhatLiesInItsLaneWithinRAvoidButNotForAWallBesideIt) {
+  const core::Params p = params();
+  const core::PlanarPose pose{0.0, 0.0, 0.0};
+  core::Observation obs{};
+  core::observation_clear(&obs, 0);
+  auto with = [&](float range_mm, float bearing_rad) {
+    core::Observation one = obs;
+    core::observation_add(
+        &one, core::SensedObject{core::ObjectKind::kObstacle, core::kNoRobot, range_mm, bearing_rad, 0.0f});
+    return one;
+  };
+  const core::LeaderCommand free = lost_follower_drive(pose, {500.0, 50.0}, obs, 70.0, p);
+  EXPECT_GT(free.v_mm_s, 0.0f);
+  const core::LeaderCommand blocked = lost_follower_drive(pose, {500.0, 50.0}, with(50.0f, 0.1f), 70.0, p);
+  EXPECT_EQ(blocked.v_mm_s, 0.0f);
+  EXPECT_EQ(blocked.omega_rad_s, free.omega_rad_s) << "it may still turn in place";
+  EXPECT_GT(lost_follower_drive(pose, {500.0, 50.0}, with(p.r_avoid_mm + 1.0f, 0.0f), 70.0, p).v_mm_s, 0.0f);
+  // A wall beside the lane: (50 + 60) sin 80 degrees = 108 mm off its centre line, beyond the body.
+  EXPECT_GT(lost_follower_drive(pose, {500.0, 50.0}, with(50.0f, 1.4f), 70.0, p).v_mm_s, 0.0f);
+  // Tail first to a point behind: what is in front of it is not in its way, what is behind is.
+  EXPECT_LT(lost_follower_drive(pose, {-500.0, 0.0}, with(50.0f, 0.0f), 70.0, p).v_mm_s, 0.0f);
+  EXPECT_EQ(lost_follower_drive(pose, {-500.0, 0.0}, with(50.0f, core::kPi), 70.0, p).v_mm_s, 0.0f);
+}
+
 TEST(SeesFpHolder, OnlyARobotHoldingAnFpWithinRScanCounts) {
   const core::Params p = params();
   core::Observation obs{};
@@ -262,6 +309,41 @@ TEST(LeaderReturns, TheMirroredChicanesLineStaysBrokenWithoutItAndCompletesWithI
   EXPECT_TRUE(said("leader going back along its path for robot "));
   EXPECT_TRUE(said("robot 1 asked to rejoin") || said("robot 2 asked to rejoin"));
   EXPECT_TRUE(said("leader back on its course"));
+}
+
+}  // namespace
+}  // namespace ebug::basestation::daemon
+
+namespace ebug::basestation::daemon {
+namespace {
+
+// A follower that starts out of sight behind the formation (1.2 m from the robot ahead, R_scan is
+// 600 mm) cannot bid and never gets an FP by itself: it comes forwards along the leader's path while
+// the leader goes back, until it sees the formation and is asked to rejoin.
+TEST(LeaderReturns, AFollowerLeftOutOfSightBehindComesForwardsAlongThePathAndJoins) {
+  DaemonConfig config = testing::open_course(3);
+  config.run.shape = core::ShapeKind::kLine;
+  config.run.duration_s = 40.0;
+  finalize_daemon_config(&config);
+  const double start_x_mm = config.arena.robots[1].true_pose->x_mm - 1340.0;
+  config.arena.robots[2].true_pose = core::PlanarPose{start_x_mm, config.course.leader_start.y_mm, 0.0};
+  ArenaSim sim(config, {});
+  std::vector<std::string> events;
+  std::optional<double> joined_at_x_mm;
+  while (!sim.done()) {
+    EXPECT_EQ(sim.step(), 0);
+    for (std::string& event : sim.take_events()) events.push_back(std::move(event));
+    const auto& robot = sim.robots()[2];
+    if (!joined_at_x_mm && robot.output.fp_index != core::kNoFp) joined_at_x_mm = robot.pose.x_mm;
+  }
+  ASSERT_TRUE(joined_at_x_mm.has_value()) << "robot 2 never got an FP";
+  EXPECT_GT(*joined_at_x_mm, start_x_mm + 300.0) << "it drove towards the formation before it joined";
+  EXPECT_NE(sim.robots()[2].output.fp_index, core::kNoFp) << "and holds its FP at the end";
+  EXPECT_EQ(sim.collisions().robot_robot(), 0);
+  EXPECT_TRUE(std::find(events.begin(), events.end(),
+                        "robot 2 comes forwards along the leader's path ([run] leader_returns)") !=
+              events.end());
+  EXPECT_GE(sim.base_station().rejoin_requests(), 1);
 }
 
 }  // namespace

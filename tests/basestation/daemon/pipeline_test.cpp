@@ -118,6 +118,31 @@ TEST(Pipeline, ARobotThatDiesIsLeftOutAndTheOthersRebuildWithoutIt) {
   EXPECT_EQ(sim->collisions().robot_robot(), 0);
 }
 
+// The FL is whoever holds FP 0 (§2.1): when the configured leader dies the followers elect another,
+// and the base station steers that one to the destination (offboard: its controller's destination
+// command; onboard: its GOAL) and takes its arrival as the formation's.
+TEST(Pipeline, WhenTheLeaderDiesTheElectedLeaderDrivesOnToTheDestination) {
+  for (const ControlMode mode : {ControlMode::kOffboard, ControlMode::kOnboard}) {
+    const std::string name = control_mode_option_name(mode);
+    DaemonConfig config = open_course(3, core::ShapeKind::kWedge, 90.0);
+    config.run.mode = mode;
+    config.run.robot_silent_ms = 1000;
+    config.course.destination_mm = tracking::Vec2{5000.0, 4000.0};
+    auto sim = start_run(config);
+    step_until(sim.get(), 3000);
+    ASSERT_EQ(sim->base_station().leader_id(), config.run.leader_id) << name;
+    sim->sil().power_off(0);
+    while (!sim->done() && !sim->base_station().leader_arrived()) EXPECT_EQ(sim->step(), 0) << name;
+    const uint8_t elected = sim->base_station().leader_id();
+    EXPECT_NE(elected, config.run.leader_id) << name;
+    ASSERT_TRUE(sim->base_station().leader_arrived()) << name << " within " << config.run.duration_s << " s";
+    const core::PlanarPose& leader = sim->robots()[elected].pose;
+    EXPECT_LT(std::hypot(leader.x_mm - 5000.0, leader.y_mm - 4000.0), config.params.r_dzone_mm + 60.0)
+        << name << ": robot " << int{elected} << " at " << leader.x_mm << ", " << leader.y_mm;
+    EXPECT_EQ(sim->collisions().robot_robot(), 0) << name;
+  }
+}
+
 // [course] waypoints: the leader heads for each in turn (the next once within R_dzone), then for the
 // destination, offboard (its controller's destination command) and onboard (its GOAL) alike.
 TEST(Pipeline, TheLeaderDrivesThroughTheWaypointsInOrderThenToTheDestination) {

@@ -27,6 +27,7 @@
 #include "ebug/daemon/offboard_control.h"
 #include "ebug/daemon/pose_source.h"
 #include "ebug/daemon/robot_links.h"
+#include "ebug/daemon/robot_place.h"
 #include "ebug/daemon/stock_commands.h"
 #include "ebug/hil/radio_link.h"
 #include "ebug/hil/session_log.h"
@@ -62,6 +63,9 @@ class BaseStation {
   RobotLinks& links() { return links_; }
   int64_t observation_overflows() const { return observation_overflows_; }
   int64_t unseen_robot_periods() const { return unseen_robot_periods_; }
+  // The formation's leader (FL): the robot holding FP 0, `[run] leader_id` until an election (§2.1)
+  // makes another one the FL. The base station steers it to the destination and waits for its arrival.
+  uint8_t leader_id() const { return leader_.id(); }
   bool leader_arrived() const { return leader_arrived_; }
   // The leader's speed of the last tick: the course's, times the wait for its formation (leader_wait.h)
   // when [run] leader_waits is on.
@@ -95,10 +99,17 @@ class BaseStation {
   void hand_silent_robots_to_rebuild(uint32_t now_ms);
   void report_tracking_changes();
   void update_leader_arrival();
-  std::vector<RobotPlace> robot_places() const;  // each robot's FP as the base station knows it
+  std::vector<RobotPlace> robot_places()
+      const;  // each robot's FP as the base station knows it (configuration order)
+  void update_formation_leader();
   void update_leader_speed();
   void update_leader_return(uint32_t now_ms);
   void ask_lost_follower_to_rejoin(uint32_t now_ms, ControlInputs& inputs);
+  void update_lost_follower_drives(const ControlInputs& inputs);
+  // What robot `robot_index` (configuration order) is driven at: its controller's output, or its drive
+  // along the leader's path while it is lost.
+  LeaderDrive drive_of(size_t robot_index) const;
+  bool holds_an_fp(uint8_t robot_id) const;  // offboard and stock: by its controller
   int command_offboard(uint32_t now_ms, ControlInputs& inputs);
   void command_onboard(uint32_t now_ms, const ControlInputs& inputs);
   core::LeaderCommand leader_command(const core::PlanarPose& pose) const;
@@ -125,16 +136,19 @@ class BaseStation {
   std::vector<bool> tracked_robot_;          // in the tracked world at the last tick
   std::vector<bool> tracking_lost_;          // its track was lost once (reported)
   std::vector<uint32_t> hellos_configured_;  // onboard: the HELLO count each robot was configured at
+  std::vector<bool> coming_;  // a lost follower driven along the leader's path (said once while lost)
   uint32_t next_sense_ms_ = 0;
   std::vector<std::string> events_;
   std::optional<LeaderDrive> leader_drive_;
   core::ShapeKind shape_;  // the shape the leader assigns
   std::vector<std::optional<core::Observation>> observations_;
+  FormationLeader leader_;  // the robot holding FP 0 (robot_place.h)
   LeaderTrail trail_;
   uint8_t trail_leader_id_ = core::kNoRobot;  // whose path trail_ is (the robot holding FP 0)
   LostFollowers lost_;
-  std::optional<tracking::Vec2> trail_point_;  // where the leader goes back to (none: its course)
-  uint8_t returning_for_ = core::kNoRobot;     // the lost follower it went back for (the log's)
+  std::optional<tracking::Vec2> trail_point_;            // where the leader goes back to (none: its course)
+  uint8_t returning_for_ = core::kNoRobot;               // the lost follower it went back for (the log's)
+  std::vector<std::optional<LeaderDrive>> lost_drives_;  // per robot: its drive along the path, if lost
   int leader_returns_ = 0;
   int rejoin_requests_ = 0;
 };

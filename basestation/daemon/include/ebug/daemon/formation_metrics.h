@@ -13,6 +13,7 @@
 #include "ebug/core/controller.h"
 #include "ebug/core/shape.h"
 #include "ebug/daemon/daemon_config.h"
+#include "ebug/daemon/robot_place.h"
 #include "ebug/tracking/pose.h"
 
 namespace ebug::basestation::daemon {
@@ -82,7 +83,7 @@ class FormationMetrics {
   double l0_mm_;
   uint8_t start_shape_index_;
   std::optional<double> rebuilt_since_s_;
-  uint8_t leader_id_;
+  FormationLeader leader_;  // whose pose the ideal FPs are placed from
   core::ShapeTable shapes_;
   std::optional<uint8_t> leader_shape_;
   std::vector<uint8_t> was_lost_;  // per robot index

@@ -8,10 +8,11 @@
 // The base station sees every robot. While a follower it tracks and hears has had no FP (and no
 // assignment ran) for t_lost_ms, it drives the formation leader (FL) back along the FL's own tracked
 // path, which is known to be passable, until that follower has an FP again; then forwards along the
-// same path to where it turned, and on along the course. A lost follower that sees a robot holding an
-// FP within R_scan is sent §4's "robot added" (the core's kJoin): it asks the FP holders for theirs and
-// the formation rebuilds from the FP nearest to it. A robot whose only FP is missing because the shape
-// has too few (no_free_fp) is not lost.
+// same path to where it turned, and on along the course. Meanwhile the lost follower, which its own
+// controller (no FP) holds still, is driven forwards along the same path towards the FL until it sees
+// a robot holding an FP within R_scan; then it is sent §4's "robot added" (the core's kJoin): it asks
+// the FP holders for theirs and the formation rebuilds from the FP nearest to it. A robot whose only FP
+// is missing because the shape has too few (no_free_fp) is not lost.
 //
 // This is a base-station setting ([run] leader_returns), on with the improved controller, for the
 // offboard and stock modes: onboard the FL drives itself to the GOAL it is sent, and the protocol has
@@ -55,6 +56,12 @@ class LeaderTrail {
   // the point nearest to it.
   void take_over(const tracking::Vec2& leader_mm);
 
+  // Where a lost follower at `follower_mm` goes to come forwards along the path to the FL at
+  // `leader_mm`: past the path's point nearest to it by one reach, never beyond the FL's own point
+  // (none: no path yet, or it is within reach of the FL's point).
+  std::optional<tracking::Vec2> towards_leader(const tracking::Vec2& follower_mm,
+                                               const tracking::Vec2& leader_mm) const;
+
   Phase phase() const { return phase_; }
   size_t size() const { return points_.size(); }
 
@@ -64,6 +71,8 @@ class LeaderTrail {
  private:
   // The point of the path (up to where it turned) nearest to the leader: where it is along the path.
   size_t nearest_index(const tracking::Vec2& leader_mm) const;
+  // The point among the first `count` nearest to `at_mm` (count > 0).
+  size_t nearest_of_first(const tracking::Vec2& at_mm, size_t count) const;
 
   std::deque<tracking::Vec2> points_;
   size_t index_ = 0;       // the point the FL is sent to (kBack, kForward)
@@ -80,6 +89,14 @@ class LeaderTrail {
 // most `speed_mm_s` times its cosine, as the core's kDestination; within R_dzone it stops.
 core::LeaderCommand trail_drive(const core::PlanarPose& pose, const tracking::Vec2& point, double speed_mm_s,
                                 const core::Params& params);
+
+// A lost follower's drive forwards along the FL's path to `point` (trail_drive at `speed_mm_s`): its
+// own controller has no FP to steer by and stands still. It stops while anything its `obs` shows lies
+// within R_avoid ahead in the lane its body sweeps (turning in place stays free: the body is round),
+// so it does not drive into a wall or a robot; its controller takes it over once it has an FP again.
+core::LeaderCommand lost_follower_drive(const core::PlanarPose& pose, const tracking::Vec2& point,
+                                        const core::Observation& obs, double speed_mm_s,
+                                        const core::Params& params);
 
 // What the base station knows of a follower's controller this period.
 struct FollowerState {

@@ -23,6 +23,7 @@
 
 #include "ebug/core/params.h"
 #include "ebug/core/shape.h"
+#include "ebug/daemon/robot_place.h"
 #include "ebug/tracking/world.h"
 
 namespace ebug::basestation::daemon {
@@ -36,16 +37,6 @@ struct LeaderLink {
 struct FollowerLinks {
   uint8_t robot_id = 0;
   std::vector<LeaderLink> links;
-};
-
-// Where a robot is in the formation, as the base station last knew it.
-struct RobotPlace {
-  uint8_t robot_id = 0;
-  uint8_t fp = core::kNoFp;
-  uint8_t shape_index = 0;
-  // l_constraint(t) of the robot's controller (offboard and stock); onboard TELEMETRY does not carry
-  // it, and l_constraint(0) stands in (scaling only shrinks it, so the leader slows later there).
-  double l_mm = 0.0;
 };
 
 // Where a follower loses an LL, centre to centre: R_scan from the body edge, plus one body.
