@@ -144,14 +144,14 @@ void join_receive_reply(JoinState* state, const PeerMessage& message, Assignment
 uint8_t join_finish(JoinState* state, Assignment* assignment) {
   state->collecting = false;
   if (state->learning) {
+    // Up to the last FP a replier holds. Onboard a reply may come a step late (the robots' steps are
+    // not in phase): the FL's missing leaves a hole at FP 0, which the newcomer never bids for (its
+    // session starts after it), instead of a table it would sit the session out with.
     uint8_t held = 0;
-    while (held < kMaxFps && assignment->robot_at[held] != kNoRobot) {
-      ++held;
+    for (uint8_t fp = 0; fp < kMaxFps; ++fp) {
+      if (assignment->robot_at[fp] != kNoRobot) held = static_cast<uint8_t>(fp + 1u);
     }
     assignment->fp_count = held;
-    for (uint8_t fp = held; fp < kMaxFps; ++fp) {
-      assignment->robot_at[fp] = kNoRobot;
-    }
   }
   return state->best_fp != kNoFp ? state->best_fp : assignment->fp_count;
 }

@@ -80,9 +80,10 @@ void supervise_link(App* app, uint32_t now) {
         app_enter(app, AppState::kStopped, StopKind::kRamp);
         return;
       }
-      if (app->state == AppState::kOffboard && app->drive_live && reached(now, app->drive_until_ms)) {
+      if (app->drive_live && reached(now, app->drive_until_ms)) {
         app->drive_live = false;  // time-to-live over: ramp down, keep listening
-        app_drive_twist(app, 0.0f, 0.0f);
+        if (app->state == AppState::kOffboard)
+          app_drive_twist(app, 0.0f, 0.0f);  // (onboard: the controller's)
       }
       break;
     case AppState::kStopped:

@@ -22,6 +22,7 @@ bool needs_signature(protocol::MessageType type) {
     case protocol::MessageType::kFormationShape:
     case protocol::MessageType::kConfig:
     case protocol::MessageType::kGoal:
+    case protocol::MessageType::kJoin:
     case protocol::MessageType::kParamSet:
     case protocol::MessageType::kParamBlock:
     case protocol::MessageType::kCounterFloors:

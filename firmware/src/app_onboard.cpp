@@ -127,14 +127,20 @@ void app_onboard_step(App* app) {
   core::peer_list_clear(&app->inbox);
 
   const core::ControllerOutput& out = app->control_out;
-  const uint16_t step_flags = kFaultControlError | kFaultLeaderLost;
+  const uint16_t step_flags = kFaultControlError | kFaultLeaderLost | kFaultAssigning | kFaultNoFreeFp;
   uint16_t flags = static_cast<uint16_t>(app->fault_flags & ~step_flags);
   if (status != core::Status::kOk) flags |= kFaultControlError;
   if (out.ll_lost) flags |= kFaultLeaderLost;
+  if (out.assigning) flags |= kFaultAssigning;
+  if (out.no_free_fp) flags |= kFaultNoFreeFp;
   if (out.overflow) flags |= kFaultControlOverflow;
   app->fault_flags = flags;
   app_send_peer_messages(app, out.outbox);
-  app_drive_twist(app, out.v_mm_s, out.omega_rad_s);
+  // Without an FP the controller stands the robot still; a DRIVE sent to it moves it for its
+  // time-to-live (the base station bringing a lost follower back along the leader's path).
+  const bool driven = out.fp_index == core::kNoFp && !out.assigning && app->drive_live;
+  app_drive_twist(app, driven ? app->leader.v_mm_s : out.v_mm_s,
+                  driven ? app->leader.omega_rad_s : out.omega_rad_s);
 }
 
 }  // namespace firmware

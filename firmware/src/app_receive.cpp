@@ -34,11 +34,20 @@ void on_drive(App* app, float v_mm_s, float omega_rad_s, uint16_t ttl_ms) {
     app->drive_live = ttl_ms > 0;
     app_drive_twist(app, app->drive_live ? v_mm_s : 0.0f, app->drive_live ? omega_rad_s : 0.0f);
   } else if (app->state == AppState::kOnboard) {
-    // Onboard, a DRIVE steers the formation leader (a human driving the FL, paper §5).
+    // Onboard, a DRIVE steers the formation leader (a human driving the FL, paper §5), and for its
+    // time-to-live drives a robot that holds no FP (app_onboard_step).
     app->leader.kind = core::LeaderCommandKind::kVelocity;
     app->leader.v_mm_s = v_mm_s;
     app->leader.omega_rad_s = omega_rad_s;
+    app->drive_until_ms = app_now(*app) + ttl_ms;
+    app->drive_live = ttl_ms > 0;
   }
+}
+
+void on_join(App* app, const protocol::Join& join) {
+  if (app->state != AppState::kOnboard || !is_self(*app, join.robot_id)) return;
+  app->pending_formation.kind = core::FormationCommandKind::kJoin;
+  app->pending_formation.leader_id = core::kNoRobot;
 }
 
 void on_sense(App* app, const protocol::Sense& sense) {
@@ -136,6 +145,7 @@ void handle_message(App* app, const uint8_t* bytes, size_t length, bool reassemb
     protocol::ParamBlock block;
     protocol::Fragment fragment;
     protocol::CounterFloors floors;
+    protocol::Join join;
   } scratch;
   switch (header.type) {
     case protocol::MessageType::kDrive: {
@@ -194,6 +204,11 @@ void handle_message(App* app, const uint8_t* bytes, size_t length, bool reassemb
     case protocol::MessageType::kGoal: {
       protocol::Goal& goal = scratch.goal;
       if (decode(app, bytes, length, &goal)) app_set_goal(app, goal);
+      break;
+    }
+    case protocol::MessageType::kJoin: {
+      protocol::Join& join = scratch.join;
+      if (decode(app, bytes, length, &join)) on_join(app, join);
       break;
     }
     case protocol::MessageType::kCounterFloors: {

@@ -168,6 +168,21 @@ TEST(RebuildAdded, TheNewcomerLearnsTheAssignmentAndAppendsWhenNoFollowerSeesIt)
   EXPECT_EQ(join.shape_index, 2);
 }
 
+// Onboard the FL's reply may reach the newcomer a step after the others' (the robots' steps are not in
+// phase): its table then has a hole at FP 0, kept as a hole, so that the session it starts from FP 1
+// with the others never offers it FP 0 (a table cut at the hole would make it sit the session out).
+TEST(RebuildAdded, ANewcomerWithoutTheLeadersReplyKeepsAHoleAtFpZero) {
+  JoinState join;
+  join_begin(&join, 9, true);
+  Assignment learned;
+  assignment_clear(&learned);
+  join_receive_reply(&join, PeerMessage{PeerKind::kJoinReply, 2, 9, 0, 1, 3, 150.0f}, &learned);
+  EXPECT_EQ(join_finish(&join, &learned), 1);
+  EXPECT_EQ(learned.fp_count, 2);
+  EXPECT_EQ(learned.robot_at[0], kNoRobot);
+  EXPECT_EQ(learned.robot_at[1], 2);
+}
+
 TEST(RebuildPick, NewestEpochThenLowestFpThenLowestSubject) {
   RebuildPick pick;
   rebuild_pick_init(&pick);

@@ -144,15 +144,16 @@ TEST_F(SignedRobot, UnsignedCommandsAreRefusedButStopIsTaken) {
   EXPECT_TRUE(moves_after(signed_message(drive(100.0f, 0.0f, 1000), 2, cmac_.key())));
   h_.send(drive(-100.0f, 0.0f, 1000));
   h_.send(config(protocol::RobotMode::kIdle));
+  h_.send(protocol::Join{0});  // joining a formation changes the robot too
   h_.run_ms(5);
-  EXPECT_EQ(refused(), 2);
+  EXPECT_EQ(refused(), 3);
   EXPECT_EQ(h_.state(), AppState::kOffboard);
   h_.send(stop_for(core::kNoRobot));  // unsigned: STOP can only make the robot safer
   h_.run_ms(5);
   EXPECT_EQ(h_.state(), AppState::kStopped);
-  EXPECT_EQ(refused(), 2);
+  EXPECT_EQ(refused(), 3);
   h_.run_ms(200);
-  EXPECT_EQ(h_.last_telemetry()->rx_refused, 2);
+  EXPECT_EQ(h_.last_telemetry()->rx_refused, 3);
 }
 
 TEST_F(SignedRobot, ForgedDrivesMoveNothing) {

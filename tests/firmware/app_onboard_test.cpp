@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "app_harness.h"
+#include "ebug/core/rebuild.h"
 
 namespace ebug::firmware::testing {
 namespace {
@@ -118,13 +119,50 @@ TEST_F(AppOnboard, FragmentedSenseIsReassembled) {
   EXPECT_EQ(h.app().observation.capture_time_ms, 5u);
 }
 
-TEST_F(AppOnboard, DriveSteersTheLeaderInsteadOfTheWheels) {
+TEST_F(AppOnboard, DriveBecomesTheLeadersCommand) {
   sense_for(100);
   h.send(drive(80.0f, 0.2f, 300));
   h.run_ms(1);
   EXPECT_EQ(h.state(), AppState::kOnboard);
   EXPECT_EQ(h.app().leader.kind, core::LeaderCommandKind::kVelocity);
   EXPECT_FLOAT_EQ(h.app().leader.v_mm_s, 80.0f);
+}
+
+// The base station brings a lost follower back along the leader's path: its controller, without an
+// FP, stands it still, so the DRIVE moves it, for its time-to-live only.
+TEST_F(AppOnboard, ADriveMovesARobotWithoutAnFpForItsTimeToLive) {
+  sense_for(100);
+  ASSERT_EQ(h.app().control_out.fp_index, core::kNoFp);
+  EXPECT_FLOAT_EQ(h.app().command_v_mm_s, 0.0f);
+  h.send(drive(80.0f, 0.2f, 300));
+  sense_for(200);
+  EXPECT_FLOAT_EQ(h.app().command_v_mm_s, 80.0f);
+  EXPECT_FLOAT_EQ(h.app().command_omega_rad_s, 0.2f);
+  sense_for(200);  // past the 300 ms
+  EXPECT_FLOAT_EQ(h.app().command_v_mm_s, 0.0f);
+  EXPECT_EQ(h.state(), AppState::kOnboard);
+}
+
+// JOIN (§4, "a robot added"): the robot's controller asks the formation for its FPs.
+TEST_F(AppOnboard, JoinAddsThisRobotToTheRunningFormationAndOnlyThisOne) {
+  sense_for(100);
+  auto asked_to_join = [this] {
+    for (const SentMessage& m : h.sent_of(MessageType::kPeer)) {
+      for (uint8_t i = 0; i < m.message.body.peer.count; ++i) {
+        const core::PeerMessage& peer = m.message.body.peer.items[i];
+        if (peer.kind == core::PeerKind::kRebuild &&
+            core::rebuild_reason(peer) == core::RebuildReason::kAdded)
+          return true;
+      }
+    }
+    return false;
+  };
+  h.send(protocol::Join{7});  // another robot's
+  sense_for(200);
+  EXPECT_FALSE(asked_to_join());
+  h.send(protocol::Join{0});
+  sense_for(200);
+  EXPECT_TRUE(asked_to_join());
 }
 
 TEST_F(AppOnboard, GoalBecomesADestinationRelativeToTheRobot) {

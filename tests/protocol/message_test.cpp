@@ -503,7 +503,7 @@ TEST(SchemaHash, IsTheHashOfTheMessageSetAndSentInEveryHeader) {
   // Pinned: a change to message_defs.h (or to the hashing) must show up here, together with the
   // regenerated tables of docs/protocol.md (`ebug-frame schema`), which print the same value.
   constexpr uint16_t compile_time = kSchemaHash;
-  EXPECT_EQ(compile_time, 0x51CE);
+  EXPECT_EQ(compile_time, 0xD2BB);
   EXPECT_NE(record_schema(SchemaTag(), kSchemaSeed, static_cast<const Drive*>(nullptr)),
             record_schema(SchemaTag(), kSchemaSeed, static_cast<const DriveEntry*>(nullptr)));
   const Bytes wire = encode(Stop{StopReason::kOperator, core::kNoRobot});

@@ -219,29 +219,33 @@ core::ControllerOutput reported_output(const RobotLink& link, const core::Params
   out.fp_index = link.telemetry ? link.telemetry->fp_index : core::kNoFp;
   out.shape_index = link.telemetry ? link.telemetry->shape_index : 0;
   out.l_constraint_mm = params.l_constraint0_mm;
-  out.ll_lost = link.telemetry && (link.telemetry->fault_flags & firmware::kFaultLeaderLost) != 0;
+  const uint16_t flags = link.telemetry ? link.telemetry->fault_flags : 0;
+  out.ll_lost = (flags & firmware::kFaultLeaderLost) != 0;
+  out.assigning = (flags & firmware::kFaultAssigning) != 0;
+  out.no_free_fp = (flags & firmware::kFaultNoFreeFp) != 0;
   return out;
 }
 
 std::vector<RobotPlace> BaseStation::robot_places() const {
   std::vector<RobotPlace> places;
   auto add = [&places](uint8_t robot_id, const core::ControllerOutput& out) {
-    places.push_back(
-        RobotPlace{robot_id, out.fp_index, out.shape_index, static_cast<double>(out.l_constraint_mm)});
+    places.push_back(RobotPlace{robot_id, out.fp_index, out.shape_index,
+                                static_cast<double>(out.l_constraint_mm), out.assigning, out.no_free_fp});
   };
-  if (config_.run.mode == ControlMode::kOnboard) {
-    for (const RobotLink& link : links_.robots()) add(link.robot_id, reported_output(link, config_.params));
-  } else {
+  if (config_.run.mode != ControlMode::kOnboard) {
     for (const RobotControl& robot : control_.robots()) add(robot.robot_id, robot.output);
+    return places;
   }
+  // Onboard: each robot's TELEMETRY (its FP, shape and the controller's state flags).
+  for (const RobotLink& link : links_.robots()) add(link.robot_id, reported_output(link, config_.params));
   return places;
 }
 
 void BaseStation::update_formation_leader() {
+  places_ = robot_places();
   std::vector<RobotPlace> places;  // a robot that died is not the FL, whatever its last output said
-  const std::vector<RobotPlace> all = robot_places();
-  for (size_t i = 0; i < all.size(); ++i) {
-    if (!silent_[i]) places.push_back(all[i]);
+  for (size_t i = 0; i < places_.size(); ++i) {
+    if (!silent_[i]) places.push_back(places_[i]);
   }
   const uint8_t before = leader_.id();
   leader_.update(places);
@@ -255,8 +259,7 @@ void BaseStation::update_formation_leader() {
 void BaseStation::update_leader_speed() {
   leader_speed_mm_s_ = config_.course.leader_speed_mm_s;
   if (!leader_waits(config_.run)) return;
-  const std::vector<RobotPlace> places = robot_places();
-  const std::vector<FollowerLinks> followers = follower_links(tracked_, places, shapes_);
+  const std::vector<FollowerLinks> followers = follower_links(tracked_, places_, shapes_);
   const LeaderWait wait = leader_wait(followers, config_.params);
   leader_speed_mm_s_ *= wait.factor;
   // Said when the leader is down to half its speed and when it is back at full speed (not at every
@@ -276,7 +279,6 @@ void BaseStation::update_leader_speed() {
 void BaseStation::update_leader_return(uint32_t now_ms) {
   trail_point_.reset();
   if (!leader_returns(config_.run) || leader_drive_) return;
-  const std::vector<RobotControl>& robots = control_.robots();
   const uint8_t leader_id = leader_.id();
   if (leader_id != trail_leader_id_) {
     // After an election the path stays (the formation came along it, the new FL among it), and the
@@ -288,14 +290,16 @@ void BaseStation::update_leader_return(uint32_t now_ms) {
     trail_leader_id_ = leader_id;
   }
   std::vector<FollowerState> followers;
-  for (size_t i = 0; i < robots.size(); ++i) {
-    const RobotControl& robot = robots[i];
-    if (robot.robot_id == leader_id) continue;
-    followers.push_back(
-        FollowerState{robot.robot_id, tracked_.robot_index(robot.robot_id) >= 0 && !silent_[i],
-                      robot.output.fp_index != core::kNoFp, robot.output.assigning, robot.output.no_free_fp});
+  for (size_t i = 0; i < places_.size(); ++i) {
+    const RobotPlace& place = places_[i];
+    if (place.robot_id == leader_id) continue;
+    followers.push_back(FollowerState{place.robot_id,
+                                      tracked_.robot_index(place.robot_id) >= 0 && !silent_[i],
+                                      place.fp != core::kNoFp, place.assigning, place.no_free_fp});
   }
-  lost_.update(followers, now_ms);
+  // Counted from the formation's start: before it nobody has an FP, and onboard the robots may take
+  // longer than t_lost_ms to boot and be configured.
+  if (!formation_command_pending_) lost_.update(followers, now_ms);
   const int seen = tracked_.robot_index(leader_id);
   if (seen < 0) return;  // nothing to steer by: the leader's own controller stops it (not driven)
   const uint8_t lost_id = formation_command_pending_ ? core::kNoRobot : lost_.first_lost();
@@ -319,31 +323,29 @@ void BaseStation::update_leader_return(uint32_t now_ms) {
   if (after == LeaderTrail::Phase::kCourse) events_.push_back("leader back on its course");
 }
 
-void BaseStation::ask_lost_follower_to_rejoin(uint32_t now_ms, ControlInputs& inputs) {
-  if (!leader_returns(config_.run) || formation_command_pending_) return;
-  const std::vector<RobotControl>& robots = control_.robots();
-  for (const RobotControl& robot : robots) {
-    if (robot.output.assigning) return;  // a session runs: it may give the lost robot its FP anyway
+int BaseStation::follower_to_rejoin(uint32_t now_ms, const ControlInputs& inputs) {
+  if (!leader_returns(config_.run) || formation_command_pending_) return -1;
+  for (const RobotPlace& place : places_) {
+    if (place.assigning) return -1;  // a session runs: it may give the lost robot its FP anyway
   }
   auto holds_fp = [this](uint8_t robot_id) { return holds_an_fp(robot_id); };
-  for (size_t i = 0; i < robots.size(); ++i) {
-    const uint8_t id = robots[i].robot_id;
+  for (size_t i = 0; i < places_.size(); ++i) {
+    const uint8_t id = places_[i].robot_id;
     if (!inputs.observations[i] || !lost_.may_ask(id, now_ms)) continue;
     if (!sees_fp_holder(*inputs.observations[i], config_.params, holds_fp)) continue;
-    inputs.command = core::FormationCommand{core::FormationCommandKind::kJoin, 0, id};
     lost_.asked(id, now_ms);
     ++rejoin_requests_;
     events_.push_back("robot " + std::to_string(id) +
                       " asked to rejoin (§4, a robot added): it sees a robot that holds an FP");
-    return;  // one command per period
+    return static_cast<int>(i);  // one request per period
   }
+  return -1;
 }
 
 // A lost follower comes forwards along the FL's path while the FL goes back along it, until it sees a
 // robot that holds an FP (it is asked to rejoin then): its own controller, without an FP, stands still.
 void BaseStation::update_lost_follower_drives(const ControlInputs& inputs) {
-  const std::vector<RobotControl>& robots = control_.robots();
-  lost_drives_.assign(robots.size(), std::nullopt);
+  lost_drives_.assign(places_.size(), std::nullopt);
   if (!leader_returns(config_.run) || leader_drive_ || formation_command_pending_) return;
   const int leader_seen = tracked_.robot_index(leader_.id());
   if (leader_seen < 0) return;
@@ -352,10 +354,10 @@ void BaseStation::update_lost_follower_drives(const ControlInputs& inputs) {
   auto holds_fp = [this](uint8_t robot_id) { return holds_an_fp(robot_id); };
   const double speed_mm_s =
       std::min(config_.course.leader_speed_mm_s, static_cast<double>(config_.params.v_lock_mm_s));
-  for (size_t i = 0; i < robots.size(); ++i) {
-    const RobotControl& robot = robots[i];
-    const bool comes = lost_.lost(robot.robot_id) && robot.output.fp_index == core::kNoFp &&
-                       !robot.output.assigning && inputs.observations[i] &&
+  for (size_t i = 0; i < places_.size(); ++i) {
+    const RobotPlace& robot = places_[i];
+    const bool comes = lost_.lost(robot.robot_id) && robot.fp == core::kNoFp && !robot.assigning &&
+                       inputs.observations[i] &&
                        !sees_fp_holder(*inputs.observations[i], config_.params, holds_fp);
     if (comes) {
       const tracking::RobotBody& body =
@@ -406,7 +408,10 @@ int BaseStation::command_offboard(uint32_t now_ms, ControlInputs& inputs) {
     inputs.command = core::FormationCommand{core::FormationCommandKind::kAssign, static_cast<uint8_t>(shape_),
                                             config_.run.leader_id};
   }
-  ask_lost_follower_to_rejoin(now_ms, inputs);
+  if (const int rejoin = follower_to_rejoin(now_ms, inputs); rejoin >= 0) {
+    inputs.command = core::FormationCommand{core::FormationCommandKind::kJoin, 0,
+                                            places_[static_cast<size_t>(rejoin)].robot_id};
+  }
   const int errors = control_.step(now_ms, inputs);
   protocol::DriveBatch batch{};
   batch.ttl_ms = config_.run.drive_ttl_ms;
@@ -457,6 +462,10 @@ void BaseStation::command_onboard(uint32_t now_ms, const ControlInputs& inputs) 
       formation_command_pending_ = false;
     }
   }
+  if (const int rejoin = follower_to_rejoin(now_ms, inputs); rejoin >= 0) {
+    links_.unicast(protocol::Join{links[static_cast<size_t>(rejoin)].robot_id}, static_cast<size_t>(rejoin),
+                   now_us);
+  }
   if (now_ms < next_sense_ms_) return;
   next_sense_ms_ = now_ms + config_.run.sense_period_ms;
   for (size_t i = 0; i < links.size(); ++i) {
@@ -466,26 +475,33 @@ void BaseStation::command_onboard(uint32_t now_ms, const ControlInputs& inputs) 
       ++observation_overflows_;
     }
     links_.unicast(sense, i, now_us);
-    if (links[i].robot_id != leader_.id()) continue;
-    if (leader_drive_) {
-      // Onboard, a DRIVE to the leader steers the formation (firmware/app.h).
+    auto send_drive = [&](float v_mm_s, float omega_rad_s) {
       protocol::Drive drive{};
-      drive.v_mm_s = leader_drive_->v_mm_s;
-      drive.omega_rad_s = leader_drive_->omega_rad_s;
+      drive.v_mm_s = v_mm_s;
+      drive.omega_rad_s = omega_rad_s;
       drive.ttl_ms = config_.run.drive_ttl_ms;
       links_.unicast(drive, i, now_us);
+    };
+    // A lost follower: its drive along the leader's path (the firmware drives a robot without an FP).
+    if (lost_drives_[i]) send_drive(lost_drives_[i]->v_mm_s, lost_drives_[i]->omega_rad_s);
+    if (links[i].robot_id != leader_.id()) continue;
+    const core::PlanarPose& pose =
+        tracked_.robots[static_cast<size_t>(tracked_.robot_index(links[i].robot_id))].pose;
+    if (leader_drive_ || trail_point_) {
+      // Onboard, a DRIVE to the leader steers the formation (firmware/app.h): by hand, or back along
+      // its path for a lost follower.
+      const core::LeaderCommand command = leader_command(pose);
+      send_drive(command.v_mm_s, command.omega_rad_s);
     } else {
-      const int seen = tracked_.robot_index(links[i].robot_id);
-      links_.unicast(leader_goal(tracked_.robots[static_cast<size_t>(seen)].pose, leader_target_mm(),
-                                 leader_arrived_ ? 0.0 : leader_speed_mm_s_),
-                     i, now_us);
+      links_.unicast(leader_goal(pose, leader_target_mm(), leader_arrived_ ? 0.0 : leader_speed_mm_s_), i,
+                     now_us);
     }
   }
 }
 
 bool BaseStation::holds_an_fp(uint8_t robot_id) const {
-  for (const RobotControl& robot : control_.robots()) {
-    if (robot.robot_id == robot_id) return robot.output.fp_index != core::kNoFp;
+  for (const RobotPlace& place : places_) {
+    if (place.robot_id == robot_id) return place.fp != core::kNoFp;
   }
   return false;
 }

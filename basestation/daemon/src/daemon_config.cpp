@@ -336,8 +336,7 @@ bool leader_waits(const RunSettings& run) {
 }
 
 bool leader_returns(const RunSettings& run) {
-  return run.mode != ControlMode::kOnboard &&
-         run.leader_returns.value_or(run.controller == core::ControllerVariant::kImproved);
+  return run.leader_returns.value_or(run.controller == core::ControllerVariant::kImproved);
 }
 
 const char* controller_option_name(core::ControllerVariant variant) {

@@ -262,13 +262,14 @@ TEST(SeesFpHolder, OnlyARobotHoldingAnFpWithinRScanCounts) {
   EXPECT_TRUE(sees_fp_holder(obs, p, [](uint8_t id) { return id == 2; }));
 }
 
-TEST(LeaderReturnsSetting, OnWithTheImprovedControllerOffWithThePapersNeverOnboardAndSetByName) {
+TEST(LeaderReturnsSetting, OnWithTheImprovedControllerOffWithThePapersInEveryModeAndSetByName) {
   EXPECT_TRUE(leader_returns(run_of("[run]\nshape = \"line\"\n")));
   EXPECT_FALSE(leader_returns(run_of("[run]\ncontroller = \"paper\"\n")));
   EXPECT_TRUE(leader_returns(run_of("[run]\ncontroller = \"paper\"\nleader_returns = true\n")));
   EXPECT_FALSE(leader_returns(run_of("[run]\nleader_returns = false\n")));
   EXPECT_TRUE(leader_returns(run_of("[run]\nmode = \"stock\"\n")));
-  EXPECT_FALSE(leader_returns(run_of("[run]\nmode = \"onboard\"\nleader_returns = true\n")));
+  EXPECT_TRUE(leader_returns(run_of("[run]\nmode = \"onboard\"\n")));
+  EXPECT_FALSE(leader_returns(run_of("[run]\nmode = \"onboard\"\nleader_returns = false\n")));
   expect_run_bool_refused("leader_returns", "\"yes\"");
 }
 
@@ -319,10 +320,14 @@ namespace {
 
 // A follower that starts out of sight behind the formation (1.2 m from the robot ahead, R_scan is
 // 600 mm) cannot bid and never gets an FP by itself: it comes forwards along the leader's path while
-// the leader goes back, until it sees the formation and is asked to rejoin.
-TEST(LeaderReturns, AFollowerLeftOutOfSightBehindComesForwardsAlongThePathAndJoins) {
+// the leader goes back, until it sees the formation and is asked to rejoin. Offboard the base station
+// drives it and sends its controller kJoin; onboard it sends the eBug DRIVE and JOIN.
+class LeftBehind : public ::testing::TestWithParam<ControlMode> {};
+
+TEST_P(LeftBehind, AFollowerOutOfSightBehindComesForwardsAlongThePathAndJoins) {
   DaemonConfig config = testing::open_course(3);
   config.run.shape = core::ShapeKind::kLine;
+  config.run.mode = GetParam();
   config.run.duration_s = 40.0;
   finalize_daemon_config(&config);
   const double start_x_mm = config.arena.robots[1].true_pose->x_mm - 1340.0;
@@ -339,12 +344,20 @@ TEST(LeaderReturns, AFollowerLeftOutOfSightBehindComesForwardsAlongThePathAndJoi
   ASSERT_TRUE(joined_at_x_mm.has_value()) << "robot 2 never got an FP";
   EXPECT_GT(*joined_at_x_mm, start_x_mm + 300.0) << "it drove towards the formation before it joined";
   EXPECT_NE(sim.robots()[2].output.fp_index, core::kNoFp) << "and holds its FP at the end";
+  EXPECT_EQ(sim.robots()[0].output.fp_index, 0) << "the leader still leads";
   EXPECT_EQ(sim.collisions().robot_robot(), 0);
   EXPECT_TRUE(std::find(events.begin(), events.end(),
                         "robot 2 comes forwards along the leader's path ([run] leader_returns)") !=
               events.end());
+  EXPECT_GE(sim.base_station().leader_return_count(), 1);
   EXPECT_GE(sim.base_station().rejoin_requests(), 1);
 }
+
+INSTANTIATE_TEST_SUITE_P(LeaderReturns, LeftBehind,
+                         ::testing::Values(ControlMode::kOffboard, ControlMode::kOnboard),
+                         [](const auto& param) {
+                           return std::string(control_mode_option_name(param.param));
+                         });
 
 }  // namespace
 }  // namespace ebug::basestation::daemon

@@ -681,8 +681,8 @@ TEST(SweepLeaderWaits, ReachesTheTrialsRunSettings) {
   EXPECT_TRUE(leader_waits(trial_config(spec, TrialKey{paper, 0, 0}).run));
 }
 
-// sweep --leader-returns, like --leader-waits; each trial's run setting (by the controller when not set;
-// never onboard).
+// sweep --leader-returns, like --leader-waits; each trial's run setting (by the controller when not set,
+// in every mode).
 TEST(SweepLeaderReturns, IsPartOfTheSettingsWhenSetAndReachesTheTrials) {
   expect_optional_setting_in_the_settings(&SweepSpec::leader_returns, "leader_returns");
 
@@ -693,7 +693,9 @@ TEST(SweepLeaderReturns, IsPartOfTheSettingsWhenSetAndReachesTheTrials) {
   EXPECT_FALSE(leader_returns(trial_config(spec, TrialKey{paper, 0, 0}).run));
   spec.leader_returns = true;
   EXPECT_TRUE(leader_returns(trial_config(spec, TrialKey{paper, 0, 0}).run));
-  spec.mode = ControlMode::kOnboard;
+  spec.mode = ControlMode::kOnboard;  // every mode
+  EXPECT_TRUE(leader_returns(trial_config(spec, TrialKey{improved, 0, 0}).run));
+  spec.leader_returns = false;
   EXPECT_FALSE(leader_returns(trial_config(spec, TrialKey{improved, 0, 0}).run));
 }
 

@@ -86,6 +86,10 @@ enum FaultFlag : uint16_t {
   // Signing is on but cannot work: the key block or the counters in EEPROM are corrupt, a counter
   // could not be stored, or the board has no AES. Every command that needs a signature is refused.
   kFaultAuth = 1u << 13,
+  // Not faults: the onboard controller's state, which the base station's leader_returns needs to tell
+  // a follower left without an FP from one whose assignment runs or whose shape has no FP left.
+  kFaultAssigning = 1u << 14,  // an FP assignment session runs
+  kFaultNoFreeFp = 1u << 15,   // without an FP because the shape has none left for it
 };
 
 // Built-in shapes are generated on demand; custom shapes need storage (about 300 bytes each).
@@ -153,7 +157,7 @@ struct App {
 
   uint32_t last_poll_ms;
   uint32_t last_command_ms;  // last valid command (link supervision)
-  uint32_t drive_until_ms;   // end of the DRIVE time-to-live (offboard)
+  uint32_t drive_until_ms;   // end of the DRIVE time-to-live (offboard; onboard: a robot without an FP)
   bool drive_live;
   float command_v_mm_s;  // the twist being executed (offboard: DRIVE; onboard: controller)
   float command_omega_rad_s;

@@ -109,6 +109,10 @@
   F(AngleQ15, heading_rad)     \
   F(SpeedMmS, speed_mm_s)
 
+// §4's "robot added": the robot `robot_id` joins the running formation (its controller's kJoin). The
+// base station sends it, onboard, to a follower that lost its FP and now sees a robot holding one.
+#define EBUG_RECORD_Join(F, A) F(RobotId, robot_id)
+
 // The base station's word on each robot's newest signed counter it verified, so that a robot that
 // booted takes a robot's PEER only above it (docs/protocol.md, "Signed messages").
 #define EBUG_RECORD_CounterFloor(F, A) \
@@ -181,6 +185,7 @@
   R(FormationShape)              \
   R(Config)                      \
   R(Goal)                        \
+  R(Join)                        \
   R(CounterFloor)                \
   R(CounterFloors)               \
   R(ParamGet)                    \
@@ -215,6 +220,7 @@
   M(0x41, Config, Config, config)                          \
   M(0x42, Goal, Goal, goal)                                \
   M(0x43, CounterFloors, CounterFloors, counter_floors)    \
+  M(0x44, Join, Join, join)                                \
   M(0x50, ParamGet, ParamGet, param_get)                   \
   M(0x51, ParamSet, ParamSet, param_set)                   \
   M(0x52, ParamValue, ParamValue, param_value)             \

@@ -104,12 +104,13 @@ class BaseStation {
   void update_formation_leader();
   void update_leader_speed();
   void update_leader_return(uint32_t now_ms);
-  void ask_lost_follower_to_rejoin(uint32_t now_ms, ControlInputs& inputs);
+  // The lost follower (configuration index) to ask to rejoin this period, -1 none; counted and logged.
+  int follower_to_rejoin(uint32_t now_ms, const ControlInputs& inputs);
   void update_lost_follower_drives(const ControlInputs& inputs);
   // What robot `robot_index` (configuration order) is driven at: its controller's output, or its drive
   // along the leader's path while it is lost.
   LeaderDrive drive_of(size_t robot_index) const;
-  bool holds_an_fp(uint8_t robot_id) const;  // offboard and stock: by its controller
+  bool holds_an_fp(uint8_t robot_id) const;  // by this period's places_
   int command_offboard(uint32_t now_ms, ControlInputs& inputs);
   void command_onboard(uint32_t now_ms, const ControlInputs& inputs);
   core::LeaderCommand leader_command(const core::PlanarPose& pose) const;
@@ -142,7 +143,8 @@ class BaseStation {
   std::optional<LeaderDrive> leader_drive_;
   core::ShapeKind shape_;  // the shape the leader assigns
   std::vector<std::optional<core::Observation>> observations_;
-  FormationLeader leader_;  // the robot holding FP 0 (robot_place.h)
+  std::vector<RobotPlace> places_;  // robot_places() at the start of this period
+  FormationLeader leader_;          // the robot holding FP 0 (robot_place.h)
   LeaderTrail trail_;
   uint8_t trail_leader_id_ = core::kNoRobot;  // whose path trail_ is (the robot holding FP 0)
   LostFollowers lost_;
@@ -156,8 +158,9 @@ class BaseStation {
 // The robots' ids in configuration order.
 std::vector<uint8_t> robot_ids(const DaemonConfig& config);
 
-// Onboard, what a robot's TELEMETRY says of its controller's output: its FP, shape and lost-leader flag
-// (no FP before the first TELEMETRY). TELEMETRY does not carry l_constraint(t): l_constraint(0) stands in.
+// Onboard, what a robot's TELEMETRY says of its controller's output: its FP, shape and the lost-leader,
+// assigning and no-free-FP flags (no FP before the first TELEMETRY). TELEMETRY does not carry
+// l_constraint(t): l_constraint(0) stands in.
 core::ControllerOutput reported_output(const RobotLink& link, const core::Params& params);
 
 }  // namespace ebug::basestation::daemon

@@ -85,7 +85,7 @@ struct RunSettings {
   std::optional<bool> leader_waits;
   // The base station drives the leader back along its path for a follower left without an FP, and asks
   // that follower to rejoin once it sees the formation (leader_return.h); none: on with the improved
-  // controller. Offboard and stock only (leader_returns()).
+  // controller. Every mode (onboard by DRIVE and JOIN).
   std::optional<bool> leader_returns;
   core::ShapeKind shape = core::ShapeKind::kWedge;  // the starting shape (Fig. 8)
   int robots = 3;
@@ -109,8 +109,7 @@ struct RunSettings {
 bool leader_waits(const RunSettings& run);
 
 // Whether the base station's leader goes back for a lost follower: [run] leader_returns, else by the
-// controller; never onboard, where the leader drives itself to its GOAL and no message makes an eBug
-// join (leader_return.h).
+// controller (leader_return.h).
 bool leader_returns(const RunSettings& run);
 
 // What the SIL camera is: `kModel` hands over the true marker poses with the noise below

@@ -14,9 +14,11 @@
 // the FP holders for theirs and the formation rebuilds from the FP nearest to it. A robot whose only FP
 // is missing because the shape has too few (no_free_fp) is not lost.
 //
-// This is a base-station setting ([run] leader_returns), on with the improved controller, for the
-// offboard and stock modes: onboard the FL drives itself to the GOAL it is sent, and the protocol has
-// no message yet that makes an eBug join.
+// This is a base-station setting ([run] leader_returns), on with the improved controller, in every
+// mode. Offboard and in stock mode the base station runs the robots' controllers and commands them
+// directly (the FL's leader command, the follower's drive, the controller's kJoin); onboard it sends
+// the FL a DRIVE instead of its GOAL while it goes back, a lost follower a DRIVE (the firmware drives a
+// robot without an FP by it), and the follower to rejoin a JOIN.
 #ifndef EBUG_DAEMON_LEADER_RETURN_H
 #define EBUG_DAEMON_LEADER_RETURN_H
 

@@ -18,6 +18,8 @@ struct RobotPlace {
   // l_constraint(t) of the robot's controller (offboard and stock); onboard TELEMETRY does not carry
   // it, and l_constraint(0) stands in (scaling only shrinks it, so the leader slows later there).
   double l_mm = 0.0;
+  bool assigning = false;   // an assignment session runs on it
+  bool no_free_fp = false;  // without an FP because the shape has none left for it: not lost
 };
 
 // The formation's leader (FL) is whoever holds FP 0 (§2.1): a rebuild that lost the FL elects another,
