@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <initializer_list>
+
 #include "ebug/core/rebuild.h"
 #include "swarm_harness.h"
 
@@ -154,33 +156,40 @@ TEST(RebuildAdded, TheLeadersFpIsNeverTheStartingPoint) {
   EXPECT_EQ(join.epoch, 5);
 }
 
-TEST(RebuildAdded, TheNewcomerLearnsTheAssignmentAndAppendsWhenNoFollowerSeesIt) {
+// Newcomer 9 hears `replies` and finishes its join: where its session starts, and what it learned.
+struct Learned {
   JoinState join;
-  join_begin(&join, 9, true);
-  Assignment learned;
-  assignment_clear(&learned);
-  join_receive_reply(&join, PeerMessage{PeerKind::kJoinReply, 1, 9, 2, 0, 3, 100.0f}, &learned);
-  join_receive_reply(&join, PeerMessage{PeerKind::kJoinReply, 2, 9, 2, 1, 3, -1.0f}, &learned);
-  EXPECT_EQ(join_finish(&join, &learned), 2);  // only the FL sees it: append after FP 1
-  EXPECT_EQ(learned.fp_count, 2);
-  EXPECT_EQ(learned.robot_at[0], 1);
-  EXPECT_EQ(learned.robot_at[1], 2);
-  EXPECT_EQ(join.shape_index, 2);
+  Assignment table;
+  uint8_t from_fp;
+};
+Learned newcomer_hears(std::initializer_list<PeerMessage> replies) {
+  Learned out{};
+  join_begin(&out.join, 9, true);
+  assignment_clear(&out.table);
+  for (const PeerMessage& reply : replies) join_receive_reply(&out.join, reply, &out.table);
+  out.from_fp = join_finish(&out.join, &out.table);
+  return out;
+}
+
+TEST(RebuildAdded, TheNewcomerLearnsTheAssignmentAndAppendsWhenNoFollowerSeesIt) {
+  const Learned learned = newcomer_hears({PeerMessage{PeerKind::kJoinReply, 1, 9, 2, 0, 3, 100.0f},
+                                          PeerMessage{PeerKind::kJoinReply, 2, 9, 2, 1, 3, -1.0f}});
+  EXPECT_EQ(learned.from_fp, 2);  // only the FL sees it: append after FP 1
+  EXPECT_EQ(learned.table.fp_count, 2);
+  EXPECT_EQ(learned.table.robot_at[0], 1);
+  EXPECT_EQ(learned.table.robot_at[1], 2);
+  EXPECT_EQ(learned.join.shape_index, 2);
 }
 
 // Onboard the FL's reply may reach the newcomer a step after the others' (the robots' steps are not in
 // phase): its table then has a hole at FP 0, kept as a hole, so that the session it starts from FP 1
 // with the others never offers it FP 0 (a table cut at the hole would make it sit the session out).
 TEST(RebuildAdded, ANewcomerWithoutTheLeadersReplyKeepsAHoleAtFpZero) {
-  JoinState join;
-  join_begin(&join, 9, true);
-  Assignment learned;
-  assignment_clear(&learned);
-  join_receive_reply(&join, PeerMessage{PeerKind::kJoinReply, 2, 9, 0, 1, 3, 150.0f}, &learned);
-  EXPECT_EQ(join_finish(&join, &learned), 1);
-  EXPECT_EQ(learned.fp_count, 2);
-  EXPECT_EQ(learned.robot_at[0], kNoRobot);
-  EXPECT_EQ(learned.robot_at[1], 2);
+  const Learned learned = newcomer_hears({PeerMessage{PeerKind::kJoinReply, 2, 9, 0, 1, 3, 150.0f}});
+  EXPECT_EQ(learned.from_fp, 1);
+  EXPECT_EQ(learned.table.fp_count, 2);
+  EXPECT_EQ(learned.table.robot_at[0], kNoRobot);
+  EXPECT_EQ(learned.table.robot_at[1], 2);
 }
 
 TEST(RebuildPick, NewestEpochThenLowestFpThenLowestSubject) {

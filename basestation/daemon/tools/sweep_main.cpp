@@ -41,7 +41,7 @@ struct SweepOptions {
   double speed_max = 290.0;
   std::string mode = "offboard";
   std::string leader_waits;    // "on", "off"; empty: by the controller
-  std::string leader_returns;  // "on", "off"; empty: by the controller and the mode
+  std::string leader_returns;  // "on", "off"; empty: by the controller
   double duration_s = 90.0;
   double jitter_mm = 10.0;
   double jitter_deg = 5.0;
@@ -307,9 +307,9 @@ void add_sweep_command(CLI::App* app) {
   g_sweep
       ->add_option("--leader-returns", o.leader_returns,
                    "on|off: the base station drives the leader back along its path for a follower left "
-                   "without an FP and asks that follower to rejoin ([run] leader_returns, docs/algorithm.md) "
-                   "in every trial; part of the settings (sweep.json); default by the controller (on with "
-                   "improved, off with paper); never onboard")
+                   "without an FP, brings that follower forwards along it and asks it to rejoin ([run] "
+                   "leader_returns, docs/algorithm.md) in every trial; part of the settings (sweep.json); "
+                   "default by the controller (on with improved, off with paper), in every mode")
       ->check(CLI::IsMember({"on", "off"}));
   tools::add_number(g_sweep, "--duration-s", o.duration_s, "simulated time limit of each trial; default 90",
                     0.05, 86400.0);
