@@ -415,12 +415,14 @@ int BaseStation::command_offboard(uint32_t now_ms, ControlInputs& inputs) {
   const int errors = control_.step(now_ms, inputs);
   protocol::DriveBatch batch{};
   batch.ttl_ms = config_.run.drive_ttl_ms;
-  for (const RobotControl& robot : control_.robots()) {
+  const std::vector<RobotControl>& robots = control_.robots();
+  for (size_t i = 0; i < robots.size(); ++i) {
+    const RobotControl& robot = robots[i];
     if (robot.robot_id == config_.run.leader_id && robot.stepped) formation_command_pending_ = false;
     if (!robot.stepped) continue;
     protocol::DriveEntry& entry = batch.entries[batch.count++];
     entry.robot_id = robot.robot_id;
-    const LeaderDrive drive = drive_of(static_cast<size_t>(&robot - control_.robots().data()));
+    const LeaderDrive drive = drive_of(i);
     entry.v_mm_s = drive.v_mm_s;
     entry.omega_rad_s = drive.omega_rad_s;
   }

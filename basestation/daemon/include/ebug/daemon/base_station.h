@@ -99,8 +99,8 @@ class BaseStation {
   void hand_silent_robots_to_rebuild(uint32_t now_ms);
   void report_tracking_changes();
   void update_leader_arrival();
-  std::vector<RobotPlace> robot_places()
-      const;  // each robot's FP as the base station knows it (configuration order)
+  // Each robot's FP as the base station knows it (configuration order).
+  std::vector<RobotPlace> robot_places() const;
   void update_formation_leader();
   void update_leader_speed();
   void update_leader_return(uint32_t now_ms);
